@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.18)
+project(rfcorr VERSION 0.1.0 LANGUAGES C CXX)
+
+# The library lives in common/ (one folder per topic), every stages/main_<name>.cpp becomes the executable
+# rfcorr-<name>, every tests/**/*.cpp joins one Catch2 binary whose test cases ctest lists one by one.
+# Files are globbed so that adding a module, a stage or a test needs no edit here.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RFCORR_BUILD_TESTS "Build the test suite" ON)
+set(RFCORR_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The shared datasets (with their unpack script); tests that need real shapes are skipped when absent")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CGAL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+
+file(GLOB_RECURSE RFCORR_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/common/*.cpp)
+add_library(rfcorr_common STATIC ${RFCORR_COMMON_SOURCES})
+target_include_directories(rfcorr_common PUBLIC ${CMAKE_SOURCE_DIR}/common ${SPECTRA_INCLUDE_DIR}
+                           ${CHOLMOD_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(rfcorr_common PUBLIC RFCORR_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
+target_link_libraries(rfcorr_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+                      ${HDF5_C_LIBRARIES} CGAL::CGAL PkgConfig::MATIO ${CHOLMOD_LIBRARY}
+                      ${SUITESPARSE_CONFIG_LIBRARY})
+target_compile_options(rfcorr_common PRIVATE -Wall -Wextra)
+
+file(GLOB RFCORR_STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stages/main_*.cpp)
+set(RFCORR_STAGES "")
+foreach(src ${RFCORR_STAGE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  string(REPLACE "main_" "" name ${name})
+  string(REPLACE "_" "-" name ${name})
+  add_executable(rfcorr-${name} ${src})
+  target_link_libraries(rfcorr-${name} PRIVATE rfcorr_common)
+  target_compile_options(rfcorr-${name} PRIVATE -Wall -Wextra)
+  set_target_properties(rfcorr-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  list(APPEND RFCORR_STAGES rfcorr-${name})
+endforeach()
+
+if(RFCORR_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  file(GLOB_RECURSE RFCORR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(rfcorr_tests ${RFCORR_TEST_SOURCES})
+  target_link_libraries(rfcorr_tests PRIVATE rfcorr_common Catch2::Catch2)
+  target_include_directories(rfcorr_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_compile_definitions(rfcorr_tests PRIVATE
+    RFCORR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    RFCORR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    RFCORR_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/data"
+    RFCORR_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
+  if(RFCORR_STAGES)
+    add_dependencies(rfcorr_tests ${RFCORR_STAGES})
+  endif()
+  # Real shapes come from the shared datasets, unpacked into the build folder once (the shared copy may be
+  # read-only); without them the tests that need them print RFCORR-SKIP and ctest counts them as skipped.
+  add_test(NAME data.unpack
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/unpack-test-data.sh ${RFCORR_SHARED_DATA} ${CMAKE_BINARY_DIR}/data)
+  set_tests_properties(data.unpack PROPERTIES FIXTURES_SETUP test_data SKIP_REGULAR_EXPRESSION "RFCORR-SKIP")
+  catch_discover_tests(rfcorr_tests
+    PROPERTIES FIXTURES_REQUIRED test_data SKIP_REGULAR_EXPRESSION "RFCORR-SKIP" TIMEOUT 900)
+endif()

@@ -1,0 +1,20 @@
+#pragma once
+// The triangle mesh every stage works on: vertex positions and 0-based triangle indices.
+#include <Eigen/Core>
+#include <string>
+
+namespace rfcorr::mesh {
+
+using Vertices = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using Faces = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+/// A triangle soup with shared vertices. Face orientation is whatever the file had; nothing here assumes a
+/// manifold or a consistent orientation (the geodesic module repairs a copy when it needs a half-edge mesh).
+struct TriMesh {
+  Vertices V;  ///< #V x 3 positions
+  Faces F;     ///< #F x 3 vertex indices, 0-based
+  int num_vertices() const { return int(V.rows()); }
+  int num_faces() const { return int(F.rows()); }
+};
+
+}  // namespace rfcorr::mesh
