@@ -1,0 +1,25 @@
+#pragma once
+// The table of wave kernel signatures p(x; e, k) (paper Eq. 5) that the forest samples its split functions
+// from: one row per (k, e) pair of a grid, one column per vertex. Feature-major so that the forest, which
+// evaluates one feature over many samples at a time, reads contiguous memory.
+#include <Eigen/Core>
+
+namespace rfcorr::wks {
+
+using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct WksTable {
+  Eigen::VectorXd energies;  ///< n_e energies e (not log e), ascending
+  Eigen::VectorXi k_values;  ///< n_k eigenpair counts, ascending, each in 1..(#eigenpairs - 1)
+  double sigma = 0;          ///< width of the log-normal filter, in log-energy units
+  FeatureMatrix values;      ///< (n_k * n_e) x #V; row feature_index(ik, ie) holds p(.; energies[ie], k_values[ik])
+
+  int num_energies() const { return int(energies.size()); }
+  int num_k() const { return int(k_values.size()); }
+  int num_features() const { return int(values.rows()); }
+  int num_vertices() const { return int(values.cols()); }
+  /// Row of the table holding p(.; energies[ie], k_values[ik]).
+  int feature_index(int ik, int ie) const { return ik * num_energies() + ie; }
+};
+
+}  // namespace rfcorr::wks
