@@ -1,0 +1,126 @@
+#pragma once
+// Options declared once, COLMAP-style: a stage's Options struct binds each field with its name and help in a
+// `declare(OptionSet&)` method; the same declaration then serves the config file (configs/default.json,
+// one section per stage), `--set section.key=value`, `--print-config` and `--help`, and the default printed is
+// always the value the code initialises the field with.
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace rfcorr::config {
+
+/// The options of one config section, bound to the fields of an Options struct.
+class OptionSet {
+ public:
+  /// @param[in] section  name of the section in the config file (e.g. "spectrum")
+  explicit OptionSet(std::string section) : section_(std::move(section)) {}
+
+  /// Binds `key` to `*field`; the field's current value is recorded as the default.
+  /// Supported types: bool, int, int64_t, uint64_t, double, std::string, std::vector<int>, std::vector<double>.
+  template <class T>
+  void add(const std::string& key, T* field, const std::string& help);
+
+  const std::string& section() const { return section_; }
+  bool has(const std::string& key) const;
+
+  /// The current values, as a JSON object (key -> value).
+  nlohmann::json to_json() const;
+  /// The declared defaults, as a JSON object.
+  nlohmann::json defaults_json() const;
+
+  /// Sets every key of a JSON object; an unknown key or a value of the wrong type is a UsageError naming
+  /// `origin` (e.g. the config file), the section and the key.
+  void apply_json(const nlohmann::json& values, const std::string& origin);
+
+  /// Sets one key from command-line text: parsed as JSON where it is JSON (numbers, true/false, [1,2]),
+  /// otherwise taken as a string.
+  void apply_text(const std::string& key, const std::string& text, const std::string& origin);
+
+  /// Help lines: "  section.key = default   help".
+  std::string help() const;
+
+ private:
+  struct Entry {
+    std::string key, type, help;
+    nlohmann::json default_value;
+    std::function<nlohmann::json()> get;
+    std::function<void(const nlohmann::json&)> set;  // throws nlohmann::json::exception on a type mismatch
+  };
+  const Entry* find(const std::string& key) const;
+  void set_checked(const Entry& e, const nlohmann::json& value, const std::string& origin) const;
+
+  std::string section_;
+  std::vector<Entry> entries_;
+};
+
+/// Names of every config section any stage binds; a config file naming another section is rejected, so
+/// that a typo in a section name cannot silently leave the defaults in force.
+const std::vector<std::string>& known_sections();
+
+/// Builds the OptionSet of an Options struct that has `void declare(OptionSet&)`.
+template <class Options>
+OptionSet bind(const std::string& section, Options* options) {
+  OptionSet set(section);
+  options->declare(set);
+  return set;
+}
+
+// ---- implementation of the template -------------------------------------------------------------------
+
+namespace detail {
+template <class T> struct TypeName;
+template <> struct TypeName<bool> { static constexpr const char* value = "bool"; };
+template <> struct TypeName<int> { static constexpr const char* value = "int"; };
+template <> struct TypeName<int64_t> { static constexpr const char* value = "int"; };
+template <> struct TypeName<uint64_t> { static constexpr const char* value = "uint"; };
+template <> struct TypeName<double> { static constexpr const char* value = "number"; };
+template <> struct TypeName<std::string> { static constexpr const char* value = "string"; };
+template <> struct TypeName<std::vector<int>> { static constexpr const char* value = "int list"; };
+template <> struct TypeName<std::vector<double>> { static constexpr const char* value = "number list"; };
+
+// nlohmann converts freely between numbers (3.7 -> int 3, -1 -> uint); a config value must have the type the
+// option declares, so check the JSON kind first.
+template <class T>
+bool kind_fits(const nlohmann::json& v) {
+  if constexpr (std::is_same_v<T, bool>) return v.is_boolean();
+  else if constexpr (std::is_same_v<T, double>) return v.is_number();
+  else if constexpr (std::is_same_v<T, uint64_t>) return v.is_number_unsigned();
+  else if constexpr (std::is_integral_v<T>) return v.is_number_integer();
+  else if constexpr (std::is_same_v<T, std::string>) return v.is_string();
+  else if constexpr (std::is_same_v<T, std::vector<int>>) {
+    if (!v.is_array()) return false;
+    for (const auto& x : v) if (!x.is_number_integer()) return false;
+    return true;
+  } else {
+    if (!v.is_array()) return false;
+    for (const auto& x : v) if (!x.is_number()) return false;
+    return true;
+  }
+}
+}  // namespace detail
+
+template <class T>
+void OptionSet::add(const std::string& key, T* field, const std::string& help) {
+  Entry e;
+  e.key = key;
+  e.type = detail::TypeName<T>::value;
+  e.help = help;
+  e.default_value = *field;
+  e.get = [field]() { return nlohmann::json(*field); };
+  e.set = [field, key](const nlohmann::json& v) {
+    if (!detail::kind_fits<T>(v))
+      throw nlohmann::json::type_error::create(302, std::string("expected ") + detail::TypeName<T>::value +
+                                                        ", got " + v.dump(), nullptr);
+    if constexpr (std::is_same_v<T, int>) {
+      auto x = v.get<int64_t>();
+      if (x < INT32_MIN || x > INT32_MAX)
+        throw nlohmann::json::type_error::create(302, "integer out of range: " + v.dump(), nullptr);
+    }
+    *field = v.get<T>();
+  };
+  entries_.push_back(std::move(e));
+}
+
+}  // namespace rfcorr::config

@@ -1,0 +1,97 @@
+#include "io/artifact.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+#include "util/error.hpp"
+
+namespace rfcorr::io {
+namespace {
+
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string temporary_name(const std::string& path) {
+  // Beside the target so that the final rename stays on one file system (and so is atomic).
+  return path + ".tmp." + std::to_string(::getpid());
+}
+
+}  // namespace
+
+nlohmann::json describe_input(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open for reading");
+  uint64_t hash = 1469598103934665603ull;
+  uint64_t bytes = 0;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), std::streamsize(buf.size()));
+    std::streamsize n = in.gcount();
+    for (std::streamsize i = 0; i < n; ++i) {
+      hash ^= uint8_t(buf[size_t(i)]);
+      hash *= 1099511628211ull;
+    }
+    bytes += uint64_t(n);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return {{"path", path}, {"bytes", bytes}, {"fnv1a64", hex}};
+}
+
+ArtifactWriter::ArtifactWriter(std::string path, const Provenance& p)
+    : path_(std::move(path)), tmp_path_(temporary_name(path_)), file_(File::create(tmp_path_)) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& in : p.inputs) inputs.push_back(describe_input(in));
+  Group r = file_.root();
+  write_attr(r, "kind", p.kind);
+  write_attr(r, "stage", p.stage);
+  write_attr(r, "rfcorr_version", std::string(RFCORR_VERSION));
+  write_attr(r, "config", p.config.dump());
+  write_attr(r, "inputs", inputs.dump());
+  write_attr(r, "created", utc_now());
+}
+
+ArtifactWriter::~ArtifactWriter() {
+  if (committed_) return;
+  try {
+    file_.close();
+  } catch (...) {
+  }
+  std::error_code ec;
+  std::filesystem::remove(tmp_path_, ec);
+}
+
+void ArtifactWriter::commit() {
+  file_.close();
+  std::error_code ec;
+  std::filesystem::rename(tmp_path_, path_, ec);
+  if (ec) throw IoError(path_ + ": cannot move the finished file into place: " + ec.message());
+  committed_ = true;
+}
+
+ArtifactReader::ArtifactReader(const std::string& path, const std::string& expected_kind)
+    : file_(File::open_read(path)) {
+  if (expected_kind.empty()) return;
+  Group r = file_.root();
+  if (!has_attr(r, "kind"))
+    throw InputError(path, "", "not an rfcorr artifact (no 'kind' attribute); expected a '" + expected_kind + "' file");
+  std::string k = read_attr_string(r, "kind");
+  if (k != expected_kind)
+    throw InputError(path, "", "is a '" + k + "' artifact, expected a '" + expected_kind + "' artifact");
+}
+
+std::string ArtifactReader::kind() const { return read_attr_string(file_.root(), "kind"); }
+
+nlohmann::json ArtifactReader::config() const {
+  return nlohmann::json::parse(read_attr_string(file_.root(), "config"));
+}
+
+}  // namespace rfcorr::io

@@ -1,0 +1,63 @@
+#pragma once
+// One HDF5 file per stage output. The writer works on a temporary name beside the target and renames it on
+// commit(), so a failed or interrupted stage never leaves a file that looks finished and never destroys the
+// previous result. Every artifact records its provenance as root attributes.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "io/hdf5.hpp"
+
+namespace rfcorr::io {
+
+/// What made an artifact: stored as root attributes `kind`, `stage`, `rfcorr_version`, `config` (JSON text),
+/// `inputs` (JSON text: [{path, bytes, fnv1a64}]) and `created` (UTC, ISO 8601).
+struct Provenance {
+  std::string kind;            ///< artifact kind, e.g. "spectrum", "wks", "forest" (checked by readers)
+  std::string stage;           ///< executable that wrote it, e.g. "rfcorr-spectrum"
+  nlohmann::json config;       ///< the resolved configuration sections the stage used
+  std::vector<std::string> inputs;  ///< input files (sizes and checksums are recorded)
+};
+
+/// Size and FNV-1a 64-bit checksum of a file, as recorded in `inputs`.
+nlohmann::json describe_input(const std::string& path);
+
+/// Writes an artifact: open, fill root() with datasets, commit(). Destroying an uncommitted writer removes
+/// the temporary file.
+class ArtifactWriter {
+ public:
+  /// @param[in] path  final file name
+  /// @param[in] provenance  written as root attributes at once
+  ArtifactWriter(std::string path, const Provenance& provenance);
+  ~ArtifactWriter();
+  ArtifactWriter(const ArtifactWriter&) = delete;
+  ArtifactWriter& operator=(const ArtifactWriter&) = delete;
+
+  Group root() const { return file_.root(); }
+  /// Closes the file and renames it to its final name.
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, tmp_path_;
+  File file_;
+  bool committed_ = false;
+};
+
+/// Opens an artifact for reading and checks its kind, so that passing the wrong file gets a clear error.
+class ArtifactReader {
+ public:
+  /// @param[in] path  the file
+  /// @param[in] expected_kind  e.g. "spectrum"; empty accepts any kind
+  ArtifactReader(const std::string& path, const std::string& expected_kind);
+  Group root() const { return file_.root(); }
+  const std::string& path() const { return file_.path(); }
+  std::string kind() const;
+  /// The `config` attribute of the stage that wrote it.
+  nlohmann::json config() const;
+
+ private:
+  File file_;
+};
+
+}  // namespace rfcorr::io

@@ -1,0 +1,206 @@
+#include "stage/cli.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <new>
+#include <sstream>
+
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+namespace rfcorr::stage {
+
+Cli::Cli(std::string program, std::string summary) : program_(std::move(program)), summary_(std::move(summary)) {}
+
+void Cli::add_path(const std::string& flag, std::string* value, const std::string& help, bool required) {
+  files_.push_back({flag, help, value, nullptr, required, false, true});
+}
+
+void Cli::add_paths(const std::string& flag, std::vector<std::string>* values, const std::string& help,
+                    bool required) {
+  files_.push_back({flag, help, nullptr, values, required, false, true});
+}
+
+void Cli::add_value(const std::string& flag, std::string* value, const std::string& help, bool required) {
+  files_.push_back({flag, help, value, nullptr, required, false, false});
+}
+
+Cli::FileOption* Cli::find_option(const std::string& flag) {
+  for (auto& f : files_)
+    if (f.flag == flag) return &f;
+  return nullptr;
+}
+
+config::OptionSet* Cli::find_section(const std::string& name) {
+  for (auto& s : sections_)
+    if (s->section() == name) return s.get();
+  return nullptr;
+}
+
+void Cli::apply_config_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open the config file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw UsageError(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
+  if (!j.is_object()) throw UsageError(path + ": a config file is a JSON object of sections");
+  const auto& known = config::known_sections();
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!it.key().empty() && it.key()[0] == '_') continue;
+    if (std::find(known.begin(), known.end(), it.key()) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw UsageError(path + ": unknown section '" + it.key() + "' (the sections are: " + list + ")");
+    }
+    // Sections of other stages are checked by those stages; a shared config file serves them all.
+    if (auto* s = find_section(it.key())) s->apply_json(it.value(), path);
+  }
+}
+
+bool Cli::parse(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::vector<std::string> config_files;
+  std::vector<std::string> sets;
+  bool print_config = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string a = args[i];
+    std::string inline_value;
+    bool has_inline = false;
+    if (a.rfind("--", 0) == 0) {
+      auto eq = a.find('=');
+      if (eq != std::string::npos && a.rfind("--set", 0) != 0) {
+        inline_value = a.substr(eq + 1);
+        a = a.substr(0, eq);
+        has_inline = true;
+      }
+    }
+    auto next_value = [&](const std::string& flag) -> std::string {
+      if (has_inline) return inline_value;
+      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value (see --help)");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << help();
+      return false;
+    } else if (a == "--print-config") {
+      print_config = true;
+    } else if (a == "--quiet" || a == "-q") {
+      log::set_quiet(true);
+    } else if (a == "--config") {
+      config_files.push_back(next_value(a));
+    } else if (a == "--set" || a.rfind("--set=", 0) == 0) {
+      sets.push_back(a == "--set" ? next_value(a) : a.substr(6));
+    } else if (a == "--threads") {
+      std::string v = next_value(a);
+      int n = 0;
+      try {
+        n = std::stoi(v);
+      } catch (...) {
+      }
+      if (n < 1) throw UsageError("--threads " + v + ": expected a positive integer");
+      omp_set_num_threads(n);
+    } else if (FileOption* f = find_option(a)) {
+      f->seen = true;
+      if (f->value) {
+        *f->value = next_value(a);
+      } else if (has_inline) {
+        f->values->push_back(inline_value);
+      } else {
+        size_t before = f->values->size();
+        while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) f->values->push_back(args[++i]);
+        if (f->values->size() == before) throw UsageError(a + " needs at least one file (see --help)");
+      }
+    } else {
+      throw UsageError("unknown option '" + args[i] + "' (see " + program_ + " --help)");
+    }
+  }
+  for (const auto& path : config_files) apply_config_file(path);
+  for (const auto& s : sets) {
+    auto eq = s.find('=');
+    auto dot = s.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+      throw UsageError("--set " + s + ": expected section.key=value");
+    std::string section = s.substr(0, dot), key = s.substr(dot + 1, eq - dot - 1), value = s.substr(eq + 1);
+    config::OptionSet* set = find_section(section);
+    if (!set) {
+      std::string list;
+      for (const auto& x : sections_) list += (list.empty() ? "" : ", ") + x->section();
+      throw UsageError("--set " + s + ": " + program_ + " has no config section '" + section + "' (its sections: " +
+                       (list.empty() ? "none" : list) + ")");
+    }
+    set->apply_text(key, value, "--set");
+  }
+  if (print_config) {
+    std::cout << resolved_config().dump(2) << "\n";
+    return false;
+  }
+  for (const auto& f : files_)
+    if (f.required && !f.seen) throw UsageError("missing " + f.flag + " (" + f.help + "; see " + program_ + " --help)");
+  return true;
+}
+
+nlohmann::json Cli::resolved_config() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& s : sections_) j[s->section()] = s->to_json();
+  return j;
+}
+
+io::Provenance Cli::provenance(const std::string& kind, const std::vector<std::string>& inputs) const {
+  return io::Provenance{kind, program_, resolved_config(), inputs};
+}
+
+std::string Cli::help() const {
+  std::ostringstream out;
+  out << "usage: " << program_;
+  for (const auto& f : files_) {
+    std::string arg = f.flag + (f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
+    out << " " << (f.required ? arg : "[" + arg + "]");
+  }
+  out << " [options]\n\n" << summary_ << "\n\n";
+  if (!files_.empty()) {
+    out << "files:\n";
+    for (const auto& f : files_) {
+      std::string lhs = "  " + f.flag + (f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
+      out << lhs << std::string(lhs.size() < 28 ? 28 - lhs.size() : 1, ' ') << f.help
+          << (f.required ? "" : " (optional)") << "\n";
+    }
+    out << "\n";
+  }
+  out << "common options:\n"
+         "  --config FILE               JSON config, one section per stage (configs/default.json lists all);\n"
+         "                              sections of other stages are ignored, unknown keys are errors\n"
+         "  --set SECTION.KEY=VALUE     override one config value (after --config; repeatable)\n"
+         "  --print-config              print this stage's resolved config as JSON and exit\n"
+         "  --threads N                 worker threads (default: all cores; results do not depend on it)\n"
+         "  --quiet                     no progress or information on stderr\n"
+         "  --help                      this text\n";
+  for (const auto& s : sections_) out << "\nconfig section '" << s->section() << "' (default values shown):\n" << s->help();
+  out << "\nexit codes: 0 ok, 1 usage or config, 2 bad input, 3 numerical failure, 4 I/O failure, 5 internal error\n";
+  return out.str();
+}
+
+int run(Cli& cli, int argc, char** argv, const std::function<void()>& body) {
+  log::set_program(cli.program());
+  try {
+    if (!cli.parse(argc, argv)) return 0;
+    body();
+    return 0;
+  } catch (const Error& e) {
+    log::error(e.what());
+    return int(e.code());
+  } catch (const std::bad_alloc&) {
+    log::error("out of memory");
+    return int(ExitCode::kNumerical);
+  } catch (const std::exception& e) {
+    log::error(std::string("internal error: ") + e.what());
+    return int(ExitCode::kInternal);
+  }
+}
+
+}  // namespace rfcorr::stage

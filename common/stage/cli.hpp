@@ -1,0 +1,68 @@
+#pragma once
+// The command line every stage shares: its files (--mesh, --out, ...), its config sections (from --config
+// FILE and --set section.key=value, printed by --print-config and --help from the Options declarations), and
+// --quiet, --threads. Stages stay thin: declare, parse, read, call the library, write.
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "config/options.hpp"
+#include "io/artifact.hpp"
+
+namespace rfcorr::stage {
+
+class Cli {
+ public:
+  /// @param[in] program  executable name, e.g. "rfcorr-spectrum"
+  /// @param[in] summary  one paragraph for --help
+  Cli(std::string program, std::string summary);
+
+  /// A file option `--flag FILE`. Required ones missing are a usage error.
+  void add_path(const std::string& flag, std::string* value, const std::string& help, bool required = true);
+  /// A file-list option `--flag A B C` (or repeated `--flag A --flag B`).
+  void add_paths(const std::string& flag, std::vector<std::string>* values, const std::string& help,
+                 bool required = true);
+  /// A plain value option outside the config (e.g. `--label-file`), kept as text.
+  void add_value(const std::string& flag, std::string* value, const std::string& help, bool required = false);
+
+  /// Binds a config section to an Options struct with `void declare(config::OptionSet&)`.
+  template <class Options>
+  void add_section(const std::string& name, Options* options) {
+    sections_.push_back(std::make_unique<config::OptionSet>(config::bind(name, options)));
+  }
+
+  /// Parses the command line. Returns false when the stage has nothing more to do (--help or --print-config
+  /// printed). Throws UsageError on a bad command line or config.
+  bool parse(int argc, char** argv);
+
+  /// The resolved values of the bound sections: {section: {key: value}}.
+  nlohmann::json resolved_config() const;
+  /// Provenance for an artifact of `kind` made from `inputs`.
+  io::Provenance provenance(const std::string& kind, const std::vector<std::string>& inputs) const;
+  const std::string& program() const { return program_; }
+  std::string help() const;
+
+ private:
+  struct FileOption {
+    std::string flag, help;
+    std::string* value = nullptr;
+    std::vector<std::string>* values = nullptr;
+    bool required = false, seen = false, is_path = true;
+  };
+  FileOption* find_option(const std::string& flag);
+  config::OptionSet* find_section(const std::string& name);
+  void apply_config_file(const std::string& path);
+
+  std::string program_, summary_;
+  std::vector<FileOption> files_;
+  std::vector<std::unique_ptr<config::OptionSet>> sections_;
+};
+
+/// Runs a stage's body: sets the program name for messages, maps rfcorr errors to their exit codes with a
+/// one-line message, and catches everything else as an internal error.
+/// @return the process exit code
+int run(Cli& cli, int argc, char** argv, const std::function<void()>& body);
+
+}  // namespace rfcorr::stage
