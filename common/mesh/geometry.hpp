@@ -1,0 +1,28 @@
+#pragma once
+// Areas and the unit-area normalisation every stage applies first (docs/REFERENCE.md Sec. 1).
+#include <Eigen/Core>
+
+#include "mesh/mesh.hpp"
+
+namespace rfcorr::mesh {
+
+/// Area of each triangle, |(b - a) x (c - a)| / 2.
+/// @param[in] mesh  mesh with in-range indices
+/// @return #F vector of areas
+Eigen::VectorXd face_areas(const TriMesh& mesh);
+
+/// Total surface area (sum of face_areas).
+double surface_area(const TriMesh& mesh);
+
+/// The factor s = 1 / sqrt(area) that brings the mesh to unit total area.
+/// @throws NumericalError when the area is zero or not finite
+double unit_area_scale(const TriMesh& mesh);
+
+/// Scales the vertex positions by s = 1 / sqrt(area) about the origin, so that the total area becomes 1.
+/// Distances on the scaled mesh are s times the original ones; keep s to report them in the original units.
+/// @param[in,out] mesh  mesh to scale
+/// @return s
+/// @throws NumericalError when the area is zero or not finite
+double scale_to_unit_area(TriMesh& mesh);
+
+}  // namespace rfcorr::mesh
