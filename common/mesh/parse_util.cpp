@@ -105,7 +105,10 @@ bool parse_int64(std::string_view token, long long& value) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
-std::string Location::str() const { return std::string(kind) + " " + std::to_string(number); }
+std::string Location::str() const {
+  const bool is_line = std::strcmp(kind, "line") == 0;
+  return std::string(kind) + " " + std::to_string(number) + (is_line ? "" : " (from 0)");
+}
 
 void fail(const std::string& file, const Location& where, const std::string& problem) {
   throw InputError(file, where.str(), problem);

@@ -56,9 +56,9 @@ bool parse_int64(std::string_view token, long long& value);
 
 /// Where a face came from, formatted only when an error is reported: "line N" or "face element N".
 struct Location {
-  const char* kind;  ///< "line" (text formats) or "face element" (binary PLY, numbered from 0)
+  const char* kind;  ///< "line" (text formats, numbered from 1) or e.g. "face element" (binary PLY)
   long long number;
-  std::string str() const;
+  std::string str() const;  ///< "line 12", "face element 3 (from 0)"
 };
 
 /// Collects polygons as triangles, applying ReadOptions::polygons, and checks their vertex indices.

@@ -3,6 +3,7 @@
 #include <matio.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -72,6 +73,12 @@ const char* version_name(mat_ft v) {
   }
 }
 
+std::string format_number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
 std::string rows_by_cols(const matvar_t* v) {
   std::string s;
   for (int d = 0; d < v->rank; ++d) s += (d ? " x " : "") + std::to_string(v->dims[d]);
@@ -85,8 +92,8 @@ TriMesh read_mat(const std::string& path, const ReadOptions&) {
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) {
     if (looks_like_v73(path))
-      fail(path, "a MATLAB v7.3 (HDF5-based) file, which this build of matio cannot read; save it with "
-                 "save(..., '-v7') or convert it to OFF/PLY");
+      fail(path, "a MATLAB v7.3 (HDF5-based) file that matio cannot open: either the file is damaged or "
+                 "this matio was built without HDF5; save it with save(..., '-v7') or convert it to OFF/PLY");
     fail(path, "not a MATLAB .mat file that matio can read");
   }
   const std::string kind = std::string("MATLAB ") + version_name(Mat_GetVersion(mat.get())) + " file";
@@ -136,7 +143,7 @@ TriMesh read_mat(const std::string& path, const ReadOptions&) {
       const double x = rows_are_faces ? t[r + c * m] : t[3 * r + c];
       if (x != std::floor(x) || x < 1 || x > double(n))
         fail(path, "surface.TRIV(" + std::to_string(r + 1) + "," + std::to_string(c + 1) + ") = " +
-                       std::to_string(x) + " is not a vertex index in 1.." + std::to_string(n));
+                       format_number(x) + " is not a vertex index in 1.." + std::to_string(n));
       mesh.F(Eigen::Index(r), c) = int(x) - 1;
     }
   return mesh;

@@ -299,7 +299,7 @@ class PlyParser {
   [[noreturn]] void truncated(const Element& e, long long k, const Location& where) const {
     fail(name_, where,
          "truncated file: it ends inside " + e.name + " element " + std::to_string(k) + " of " +
-             std::to_string(e.count) + " (numbered from 0)");
+             std::to_string(e.count) + (format_ == Format::kAscii ? " (counting from 0)" : ""));
   }
 
   void store_coordinate(double x, long long k, const Location& where) {
