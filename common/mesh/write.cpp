@@ -19,7 +19,7 @@ namespace {
 /// Writes `data` to `path` through a temporary file in the same folder and a rename (atomic on POSIX).
 void write_file_atomically(const std::string& path, const std::string& data) {
   static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw IoError(path + ": cannot create " + tmp + ": " + std::strerror(errno));
   const bool written = std::fwrite(data.data(), 1, data.size(), f) == data.size();
