@@ -1,0 +1,335 @@
+#include "spectral/eigensolver.hpp"
+
+// Spectra's templates first, then the specialisations for the diagonal mass, then the solver that uses them.
+#include <Spectra/SymGEigsShiftSolver.h>
+
+#include "spectral/spectra_lanczos.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <cholmod.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+namespace rfcorr::spectral {
+
+Factorization parse_factorization(const std::string& name, const std::string& key) {
+  if (name == "cholmod-simplicial") return Factorization::kCholmodSimplicial;
+  if (name == "cholmod-supernodal") return Factorization::kCholmodSupernodal;
+  if (name == "eigen-ldlt") return Factorization::kEigenLdlt;
+  throw UsageError(key + " = '" + name + "': expected cholmod-simplicial, cholmod-supernodal or eigen-ldlt");
+}
+
+std::string to_string(Factorization f) {
+  switch (f) {
+    case Factorization::kCholmodSimplicial: return "cholmod-simplicial";
+    case Factorization::kCholmodSupernodal: return "cholmod-supernodal";
+    case Factorization::kEigenLdlt: return "eigen-ldlt";
+  }
+  return "?";
+}
+
+nlohmann::json EigenSolverStats::to_json() const {
+  return {{"factorize_seconds", factorize_seconds},
+          {"solve_seconds", solve_seconds},
+          {"orthogonalize_seconds", orthogonalize_seconds},
+          {"compress_seconds", compress_seconds},
+          {"eigenvector_seconds", eigenvector_seconds},
+          {"lanczos_seconds", lanczos_seconds},
+          {"solves", solves},
+          {"orthogonalization_passes", orthogonalization_passes},
+          {"restarts", restarts},
+          {"factor_nonzeros", factor_nonzeros},
+          {"ncv", ncv},
+          {"max_residual", max_residual}};
+}
+
+// ---- blocked, threaded basis products (declared in spectra_lanczos.hpp) -----------------------------------
+
+namespace detail {
+namespace {
+// Rows per block: a multiple of the SIMD width, large enough to amortise the threading, small enough that
+// a block of the basis stays in cache while it is used. Fixed, so that results do not depend on the threads.
+constexpr Eigen::Index kRowBlock = 4096;
+Eigen::Index num_blocks(Eigen::Index n) { return (n + kRowBlock - 1) / kRowBlock; }
+}  // namespace
+
+void transpose_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::VectorXd& z,
+                     Eigen::Ref<Eigen::VectorXd> out) {
+  const Eigen::Index n = V.rows(), nb = num_blocks(n);
+  Eigen::MatrixXd partial(V.cols(), nb);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+    partial.col(b).noalias() = V.middleRows(lo, len).transpose() * z.segment(lo, len);
+  }
+  out = partial.col(0);
+  for (Eigen::Index b = 1; b < nb; ++b) out += partial.col(b);
+}
+
+void subtract_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ref<const Eigen::VectorXd>& h,
+                    Eigen::Ref<Eigen::VectorXd> f) {
+  const Eigen::Index n = V.rows(), nb = num_blocks(n);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+    f.segment(lo, len).noalias() -= V.middleRows(lo, len) * h;
+  }
+}
+
+void times_in_place(Eigen::MatrixXd& V, const Eigen::MatrixXd& Q, Eigen::Index cols) {
+  const Eigen::Index n = V.rows(), nb = num_blocks(n);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+    Eigen::MatrixXd block = V.middleRows(lo, len) * Q.leftCols(cols);
+    V.block(lo, 0, len, cols) = block;
+  }
+}
+}  // namespace detail
+
+// ---- factorisations of K = W - sigma A ------------------------------------------------------------------
+
+namespace {
+
+/// A factorised symmetric positive definite matrix that solves K x = b.
+class Factor {
+ public:
+  virtual ~Factor() = default;
+  /// @param[in] K  lower triangle of the matrix, compressed
+  virtual void factorize(const SparseMatrix& K) = 0;
+  virtual void solve(const double* b, double* x) const = 0;
+  virtual long long nonzeros() const = 0;
+};
+
+class EigenLdltFactor : public Factor {
+ public:
+  void factorize(const SparseMatrix& K) override {
+    ldlt_.compute(K);
+    if (ldlt_.info() != Eigen::Success)
+      throw NumericalError("the LDL^T factorisation of W - shift A failed (Eigen: the matrix is not positive definite)");
+    if (!(ldlt_.vectorD().array() > 0).all())
+      throw NumericalError("W - shift A is not positive definite (a pivot of its LDL^T factorisation is <= 0)");
+  }
+  void solve(const double* b, double* x) const override {
+    Eigen::Map<Eigen::VectorXd>(x, ldlt_.rows()) = ldlt_.solve(Eigen::Map<const Eigen::VectorXd>(b, ldlt_.rows()));
+  }
+  long long nonzeros() const override { return ldlt_.matrixL().nestedExpression().nonZeros() + ldlt_.rows(); }
+
+ private:
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+};
+
+class CholmodFactor : public Factor {
+ public:
+  explicit CholmodFactor(bool supernodal) {
+    cholmod_start(&common_);
+    common_.print = 0;  // failures are reported through the status below
+    common_.nmethods = 1;
+    common_.method[0].ordering = CHOLMOD_AMD;  // METIS orders as well here but takes 8x longer (README)
+    common_.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    common_.final_ll = supernodal ? 1 : 0;
+  }
+  ~CholmodFactor() override {
+    if (factor_) cholmod_free_factor(&factor_, &common_);
+    cholmod_free_dense(&x_, &common_);
+    cholmod_free_dense(&y_, &common_);
+    cholmod_free_dense(&e_, &common_);
+    cholmod_finish(&common_);
+  }
+  void factorize(const SparseMatrix& K) override {
+    cholmod_sparse view{};
+    view.nrow = view.ncol = size_t(K.rows());
+    view.nzmax = size_t(K.nonZeros());
+    view.p = const_cast<int*>(K.outerIndexPtr());
+    view.i = const_cast<int*>(K.innerIndexPtr());
+    view.x = const_cast<double*>(K.valuePtr());
+    view.stype = -1;  // lower triangle
+    view.itype = CHOLMOD_INT;
+    view.xtype = CHOLMOD_REAL;
+    view.dtype = CHOLMOD_DOUBLE;
+    view.sorted = 1;
+    view.packed = 1;
+    factor_ = cholmod_analyze(&view, &common_);
+    if (!factor_ || common_.status < CHOLMOD_OK)
+      throw NumericalError("CHOLMOD could not analyse W - shift A (status " + std::to_string(common_.status) + ")");
+    cholmod_factorize(&view, factor_, &common_);
+    if (common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n)
+      throw NumericalError("W - shift A is not positive definite (CHOLMOD stopped at column " +
+                           std::to_string(factor_->minor) + ")");
+    if (common_.status < CHOLMOD_OK)
+      throw NumericalError("CHOLMOD could not factorise W - shift A (status " + std::to_string(common_.status) + ")");
+    nonzeros_ = (long long)common_.lnz;
+  }
+  void solve(const double* b, double* x) const override {
+    cholmod_dense rhs{};
+    rhs.nrow = rhs.nzmax = rhs.d = factor_->n;
+    rhs.ncol = 1;
+    rhs.x = const_cast<double*>(b);
+    rhs.xtype = CHOLMOD_REAL;
+    rhs.dtype = CHOLMOD_DOUBLE;
+    // cholmod_solve2 reuses x_, y_, e_ between calls instead of allocating per solve.
+    if (!cholmod_solve2(CHOLMOD_A, factor_, &rhs, nullptr, &x_, nullptr, &y_, &e_, &common_))
+      throw NumericalError("CHOLMOD solve failed (status " + std::to_string(common_.status) + ")");
+    std::copy_n(static_cast<const double*>(x_->x), factor_->n, x);
+  }
+  long long nonzeros() const override { return nonzeros_; }
+
+ private:
+  mutable cholmod_common common_;
+  cholmod_factor* factor_ = nullptr;
+  mutable cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
+  long long nonzeros_ = 0;
+};
+
+std::unique_ptr<Factor> make_factor(Factorization f) {
+  if (f == Factorization::kEigenLdlt) return std::make_unique<EigenLdltFactor>();
+  return std::make_unique<CholmodFactor>(f == Factorization::kCholmodSupernodal);
+}
+
+/// The solve half of Spectra's shift-invert operator (W - sigma A)^{-1} A; the multiplication by A is the
+/// DiagonalMass. The factorisation is done once, beforehand, so set_shift only checks the shift agrees.
+class ShiftSolveOp {
+ public:
+  using Scalar = double;
+  ShiftSolveOp(const Factor& factor, Eigen::Index n, double shift, EigenSolverStats* stats)
+      : factor_(factor), n_(n), shift_(shift), stats_(stats) {}
+  Eigen::Index rows() const { return n_; }
+  Eigen::Index cols() const { return n_; }
+  void set_shift(double sigma) {
+    if (sigma != shift_) throw std::logic_error("ShiftSolveOp: the factorisation was made for another shift");
+  }
+  void perform_op(const double* x, double* y) const {
+    log::Timer timer;
+    factor_.solve(x, y);
+    stats_->solve_seconds += timer.seconds();
+    ++stats_->solves;
+  }
+
+ private:
+  const Factor& factor_;
+  Eigen::Index n_;
+  double shift_;
+  EigenSolverStats* stats_;
+};
+
+/// Makes the largest-magnitude entry of each column positive (the first one on ties).
+void normalise_signs(Eigen::MatrixXd& vectors) {
+  for (Eigen::Index j = 0; j < vectors.cols(); ++j) {
+    Eigen::Index at = 0;
+    vectors.col(j).cwiseAbs().maxCoeff(&at);
+    if (vectors(at, j) < 0) vectors.col(j) = -vectors.col(j);
+  }
+}
+
+}  // namespace
+
+// ---- the solver -----------------------------------------------------------------------------------------
+
+struct ShiftInvertEigenSolver::Impl {
+  SparseMatrix W;  // a copy (a few MB), so that the solver does not depend on the caller's matrix living on
+  Eigen::VectorXd mass;
+  double shift;
+  std::unique_ptr<Factor> factor;
+  double factorize_seconds = 0;
+};
+
+ShiftInvertEigenSolver::ShiftInvertEigenSolver(const SparseMatrix& W, const Eigen::VectorXd& mass, double shift,
+                                               Factorization factorization)
+    : impl_(new Impl{W, mass, shift, make_factor(factorization)}) {
+  if (!(shift < 0)) {
+    std::ostringstream m;
+    m << "the shift must be negative (below the zero eigenvalue, so that W - shift A is positive definite), got "
+      << shift;
+    throw UsageError(m.str());
+  }
+  if (W.rows() != W.cols() || W.rows() != mass.size())
+    throw std::invalid_argument("ShiftInvertEigenSolver: W and the mass must have the same size");
+  if (!(mass.array() > 0).all()) throw NumericalError("the mass matrix has a non-positive entry");
+  log::Timer timer;
+  SparseMatrix shifted_mass(W.rows(), W.cols());
+  shifted_mass.setIdentity();
+  shifted_mass.diagonal() = -shift * mass;
+  SparseMatrix K = SparseMatrix(W + shifted_mass).triangularView<Eigen::Lower>();
+  K.makeCompressed();
+  impl_->factor->factorize(K);
+  impl_->factorize_seconds = timer.seconds();
+}
+
+ShiftInvertEigenSolver::~ShiftInvertEigenSolver() = default;
+
+double ShiftInvertEigenSolver::shift() const { return impl_->shift; }
+double ShiftInvertEigenSolver::factorize_seconds() const { return impl_->factorize_seconds; }
+long long ShiftInvertEigenSolver::factor_nonzeros() const { return impl_->factor->nonzeros(); }
+
+EigenDecomposition ShiftInvertEigenSolver::solve(int k, const EigenSolverOptions& options) const {
+  const Eigen::Index n = impl_->W.rows();
+  if (k < 1 || k >= n)
+    throw InputError("cannot compute " + std::to_string(k) + " eigenpairs of a mesh of " + std::to_string(n) +
+                     " vertices (at most #vertices - 1 = " + std::to_string(n - 1) + ")");
+  const int ncv = int(std::min<Eigen::Index>(options.ncv > 0 ? options.ncv : 2 * k + 1, n));
+  if (ncv <= k)
+    throw UsageError("ncv = " + std::to_string(options.ncv) + " must exceed the number of eigenpairs (" +
+                     std::to_string(k) + ")");
+
+  EigenDecomposition result;
+  EigenSolverStats& stats = result.stats;
+  stats.factorize_seconds = impl_->factorize_seconds;
+  stats.factor_nonzeros = impl_->factor->nonzeros();
+  stats.ncv = ncv;
+  detail::LanczosCounters counters;
+  ShiftSolveOp op(*impl_->factor, n, impl_->shift, &stats);
+  detail::DiagonalMass mass(impl_->mass, &counters);
+
+  log::Timer timer;
+  Spectra::SymGEigsShiftSolver<ShiftSolveOp, detail::DiagonalMass, Spectra::GEigsMode::ShiftInvert> eigs(
+      op, mass, k, ncv, impl_->shift);
+  eigs.init();  // Spectra's fixed pseudo-random start vector: deterministic
+  const Eigen::Index converged =
+      eigs.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance, Spectra::SortRule::SmallestAlge);
+  stats.lanczos_seconds = timer.seconds();
+  stats.restarts = eigs.num_iterations();
+  stats.orthogonalize_seconds = counters.orthogonalize_seconds;
+  stats.compress_seconds = counters.compress_seconds;
+  stats.orthogonalization_passes = counters.passes;
+  if (eigs.info() != Spectra::CompInfo::Successful || converged < k) {
+    std::ostringstream m;
+    m << "the eigensolver did not converge: " << converged << " of " << k << " eigenpairs after "
+      << eigs.num_iterations() << " iterations (ncv " << ncv << ", tolerance " << options.tolerance
+      << "); try a larger ncv or max_restarts";
+    throw NumericalError(m.str());
+  }
+
+  timer.reset();
+  result.values = eigs.eigenvalues();
+  {
+    // Eigen's threaded matrix product chooses its blocking from the thread count; one thread keeps the
+    // eigenvectors bit-identical whatever the number of threads.
+    const int threads = Eigen::nbThreads();
+    Eigen::setNbThreads(1);
+    result.vectors = eigs.eigenvectors();
+    Eigen::setNbThreads(threads);
+  }
+  normalise_signs(result.vectors);
+  stats.eigenvector_seconds = timer.seconds();
+  if (!result.values.allFinite() || !result.vectors.allFinite())
+    throw NumericalError("the eigensolver returned non-finite values");
+
+  // ||W phi - lambda A phi||_{A^-1}, relative to the largest eigenvalue: the scale of W on this subspace.
+  const Eigen::MatrixXd R = impl_->W * result.vectors - impl_->mass.asDiagonal() * result.vectors * result.values.asDiagonal();
+  const Eigen::VectorXd residual = (impl_->mass.cwiseInverse().asDiagonal() * R.cwiseAbs2()).colwise().sum().cwiseSqrt().transpose();
+  stats.max_residual = residual.maxCoeff() / std::max(std::abs(result.values(k - 1)), 1e-300);
+  return result;
+}
+
+EigenDecomposition smallest_eigenpairs(const SparseMatrix& W, const Eigen::VectorXd& mass, int k, double shift,
+                                       Factorization factorization, const EigenSolverOptions& options) {
+  return ShiftInvertEigenSolver(W, mass, shift, factorization).solve(k, options);
+}
+
+}  // namespace rfcorr::spectral

@@ -1,0 +1,132 @@
+#include "spectral/spectrum.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "io/artifact.hpp"
+#include "mesh/geometry.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+namespace rfcorr::spectral {
+
+LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, MassType mass, const std::string& name) {
+  LaplacianProblem p;
+  p.num_components = check_spectral_mesh(mesh, name);
+  p.mesh = mesh;
+  p.area = mesh::surface_area(mesh);
+  p.scale = mesh::scale_to_unit_area(p.mesh);
+  // Cotangents are scale-invariant; assembling on the scaled mesh keeps W and A consistent with mesh.V.
+  p.W = cotangent_stiffness(p.mesh);
+  p.mass = lumped_mass(p.mesh, mass);
+  if (!p.W.coeffs().allFinite() || !p.mass.allFinite())
+    throw InputError(name, "", "the Laplacian has non-finite entries (a face is too close to degenerate)");
+  return p;
+}
+
+Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name) {
+  const int n = problem.mesh.num_vertices(), k = options.num_eigenpairs;
+  if (k < 1) throw UsageError("spectrum.num_eigenpairs = " + std::to_string(k) + ": expected at least 1");
+  if (n <= k)
+    throw InputError(name, "", std::to_string(n) + " vertices are too few for " + std::to_string(k) +
+                                   " eigenpairs (spectrum.num_eigenpairs must be below the vertex count)");
+  if (options.disconnected != "warn" && options.disconnected != "error")
+    throw UsageError("spectrum.disconnected = '" + options.disconnected + "': expected warn or error");
+  if (problem.num_components > 1) {
+    const std::string what = std::to_string(problem.num_components) + " connected components, so the first " +
+                             std::to_string(problem.num_components) + " eigenvalues are 0";
+    if (options.disconnected == "error")
+      throw InputError(name, "", what + " (spectrum.disconnected = error)");
+    log::warn(name + ": " + what + "; the WKS skips them");
+  }
+  EigenSolverOptions eo;
+  eo.ncv = options.ncv;
+  eo.tolerance = options.tolerance;
+  eo.max_restarts = options.max_restarts;
+  EigenDecomposition d = smallest_eigenpairs(problem.W, problem.mass, k, options.shift,
+                                             parse_factorization(options.factorization, "spectrum.factorization"), eo);
+  Spectrum s;
+  s.mesh = problem.mesh;
+  s.scale = problem.scale;
+  s.area = problem.area;
+  s.num_components = problem.num_components;
+  s.eigenvalues = std::move(d.values);
+  s.eigenvectors = std::move(d.vectors);
+  s.mass = problem.mass;
+  s.stats = d.stats;
+  return s;
+}
+
+Spectrum compute_spectrum(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
+  return solve_spectrum(make_laplacian_problem(mesh, parse_mass_type(options.mass, "spectrum.mass"), name), options,
+                        name);
+}
+
+void write_spectrum(const io::Group& root, const Spectrum& s) {
+  {
+    auto [handle, group] = root.create_group("mesh");
+    io::write_matrix(group, "vertices", s.mesh.V);
+    io::write_matrix(group, "faces", s.mesh.F);
+  }
+  io::write_attr(root, "scale", s.scale);
+  io::write_attr(root, "area", s.area);
+  io::write_attr(root, "num_components", int64_t(s.num_components));
+  io::write_vector(root, "eigenvalues", s.eigenvalues);
+  io::write_matrix(root, "eigenvectors", s.eigenvectors.cast<float>().eval());
+  io::write_vector(root, "mass", s.mass);
+  io::write_attr(root, "solver_stats", s.stats.to_json().dump());
+}
+
+namespace {
+
+void require(bool ok, const std::string& file, const std::string& dataset, const std::string& problem) {
+  if (!ok) throw InputError(file, dataset, problem);
+}
+
+}  // namespace
+
+Spectrum read_spectrum(const std::string& path) {
+  io::ArtifactReader reader(path, "spectrum");
+  const io::Group root = reader.root();
+  Spectrum s;
+  {
+    auto [handle, group] = root.open_group("mesh");
+    s.mesh.V = io::read_matrix<double>(group, "vertices", -1, 3);
+    s.mesh.F = io::read_matrix<int32_t>(group, "faces", -1, 3);
+  }
+  const int n = s.mesh.num_vertices();
+  require(s.mesh.V.allFinite(), path, "/mesh/vertices", "non-finite coordinates");
+  require(s.mesh.F.size() == 0 || (s.mesh.F.minCoeff() >= 0 && s.mesh.F.maxCoeff() < n), path, "/mesh/faces",
+          "vertex index outside 0.." + std::to_string(n - 1));
+  s.scale = io::read_attr_double(root, "scale");
+  s.area = io::read_attr_double(root, "area");
+  s.num_components = int(io::read_attr_int(root, "num_components"));
+  s.eigenvalues = io::read_vector<double>(root, "eigenvalues");
+  const long k = long(s.eigenvalues.size());
+  s.eigenvectors = io::read_matrix<float>(root, "eigenvectors", n, k).cast<double>();
+  s.mass = io::read_vector<double>(root, "mass", n);
+  require(s.eigenvalues.allFinite(), path, "/eigenvalues", "non-finite values");
+  for (long i = 1; i < k; ++i)
+    require(s.eigenvalues(i) >= s.eigenvalues(i - 1), path, "/eigenvalues", "not in ascending order at " + std::to_string(i));
+  require(s.eigenvectors.allFinite(), path, "/eigenvectors", "non-finite values");
+  require((s.mass.array() > 0).all() && s.mass.allFinite(), path, "/mass", "entries must be positive and finite");
+  require(std::isfinite(s.scale) && s.scale > 0, path, "scale", "must be positive");
+  require(s.num_components >= 1, path, "num_components", "must be at least 1");
+  return s;
+}
+
+void write_operators(const io::Group& root, const LaplacianProblem& p) {
+  // CSR of a symmetric matrix = CSC of the same matrix, which is what Eigen stores.
+  auto [handle, group] = root.create_group("stiffness");
+  const SparseMatrix& W = p.W;
+  std::vector<int64_t> indptr(W.outerIndexPtr(), W.outerIndexPtr() + W.outerSize() + 1);
+  io::write_array<double>(group, "data", W.valuePtr(), {hsize_t(W.nonZeros())});
+  io::write_array<int32_t>(group, "indices", W.innerIndexPtr(), {hsize_t(W.nonZeros())});
+  io::write_array<int64_t>(group, "indptr", indptr.data(), {hsize_t(indptr.size())});
+  io::write_attr(group, "encoding-type", std::string("csr_matrix"));
+  io::write_attr(group, "encoding-version", std::string("0.1.0"));
+  io::write_attr(group, "shape", std::vector<int64_t>{W.rows(), W.cols()});
+  io::write_vector(root, "mass", p.mass);
+}
+
+}  // namespace rfcorr::spectral

@@ -1,0 +1,161 @@
+#include "wks/wks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "util/error.hpp"
+
+namespace rfcorr::wks {
+namespace {
+
+// Aubry's code floors eigenvalues at 1e-6 before taking logarithms.
+constexpr double kEigenvalueFloor = 1e-6;
+
+double log_eigenvalue(double lambda) { return std::log(std::max(lambda, kEigenvalueFloor)); }
+
+EnergyGrid even_log_grid(double log_min, double log_max, int num_energies, double variance) {
+  EnergyGrid g;
+  g.energies.resize(num_energies);
+  const double spacing = (log_max - log_min) / (num_energies - 1);
+  for (int i = 0; i < num_energies; ++i) g.energies(i) = std::exp(log_min + i * spacing);
+  g.sigma = variance * spacing;
+  return g;
+}
+
+void check_grid_arguments(int num_energies, double variance) {
+  if (num_energies < 2) throw UsageError("wks.num_energies = " + std::to_string(num_energies) + ": expected >= 2");
+  if (!(variance > 0)) {
+    std::ostringstream m;
+    m << "wks.variance = " << variance << ": expected > 0";
+    throw UsageError(m.str());
+  }
+}
+
+}  // namespace
+
+EnergyGrid aubry_energy_grid(const Eigen::VectorXd& eigenvalues, int num_zero_modes, int num_energies,
+                             double variance) {
+  check_grid_arguments(num_energies, variance);
+  if (num_zero_modes < 1 || num_zero_modes >= eigenvalues.size())
+    throw InputError("the energy grid needs a non-zero eigenvalue: " + std::to_string(eigenvalues.size()) +
+                     " eigenvalues, " + std::to_string(num_zero_modes) + " of them zero modes");
+  const double log_min = log_eigenvalue(eigenvalues(num_zero_modes));
+  const double log_max = log_eigenvalue(eigenvalues(eigenvalues.size() - 1)) / 1.02;
+  if (!(log_max > log_min)) {
+    std::ostringstream m;
+    m << "Aubry's energy grid is empty: log lambda_first = " << log_min << " is not below log(lambda_max)/1.02 = "
+      << log_max << " (is the shape at unit area? otherwise set wks.log_energy_range)";
+    throw InputError(m.str());
+  }
+  return even_log_grid(log_min, log_max, num_energies, variance);
+}
+
+EnergyGrid fixed_energy_grid(double log_min, double log_max, int num_energies, double variance) {
+  check_grid_arguments(num_energies, variance);
+  if (!(log_max > log_min) || !std::isfinite(log_min) || !std::isfinite(log_max)) {
+    std::ostringstream m;
+    m << "wks.log_energy_range = [" << log_min << ", " << log_max << "]: expected two finite values, ascending";
+    throw UsageError(m.str());
+  }
+  return even_log_grid(log_min, log_max, num_energies, variance);
+}
+
+Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
+                              int num_zero_modes, double energy, int k, double sigma) {
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(eigenvectors.rows());
+  double total = 0;
+  // Weights relative to the largest one: the ratio is unchanged and nothing underflows.
+  double peak = -INFINITY;
+  for (int i = num_zero_modes; i <= k; ++i) {
+    const double d = std::log(energy) - log_eigenvalue(eigenvalues(i));
+    peak = std::max(peak, -d * d / (2 * sigma * sigma));
+  }
+  for (int i = num_zero_modes; i <= k; ++i) {
+    const double d = std::log(energy) - log_eigenvalue(eigenvalues(i));
+    const double w = std::exp(-d * d / (2 * sigma * sigma) - peak);
+    sum += w * eigenvectors.col(i).cwiseAbs2();
+    total += w;
+  }
+  return sum / total;
+}
+
+WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
+                           int num_zero_modes, const EnergyGrid& grid, const Eigen::VectorXi& k_values) {
+  const int n = int(eigenvectors.rows()), K = int(eigenvalues.size()), c = num_zero_modes;
+  const int ne = int(grid.energies.size()), nk = int(k_values.size());
+  if (eigenvectors.cols() != K) throw std::invalid_argument("compute_wks_table: eigenvalues and eigenvectors disagree");
+  for (int ik = 0; ik < nk; ++ik)
+    if (k_values(ik) < c || k_values(ik) >= K || (ik > 0 && k_values(ik) <= k_values(ik - 1)))
+      throw std::invalid_argument("compute_wks_table: k_values must be ascending in num_zero_modes..K-1");
+  const int terms = nk ? k_values(nk - 1) - c + 1 : 0;
+
+  // Normalised weights, one row per feature (ik, ie), one column per term i = c..k_max; zero beyond k. Each
+  // row is scaled by its largest weight before normalising, so that no energy far from the spectrum
+  // underflows to 0 / 0.
+  Eigen::MatrixXd weights = Eigen::MatrixXd::Zero(nk * ne, terms);
+  for (int ik = 0; ik < nk; ++ik) {
+    for (int ie = 0; ie < ne; ++ie) {
+      const double log_e = std::log(grid.energies(ie));
+      Eigen::VectorXd exponent(k_values(ik) - c + 1);
+      for (int i = c; i <= k_values(ik); ++i) {
+        const double d = log_e - log_eigenvalue(eigenvalues(i));
+        exponent(i - c) = -d * d / (2 * grid.sigma * grid.sigma);
+      }
+      const Eigen::VectorXd w = (exponent.array() - exponent.maxCoeff()).exp().matrix();
+      weights.row(ik * ne + ie).head(w.size()) = w.transpose() / w.sum();
+    }
+  }
+
+  WksTable table;
+  table.energies = grid.energies;
+  table.k_values = k_values;
+  table.sigma = grid.sigma;
+  table.values.resize(nk * ne, n);
+  // Over fixed vertex blocks, each with a single-threaded product: the same bits for any thread count.
+  constexpr int kBlock = 512;
+  const int blocks = (n + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(dynamic)
+  for (int b = 0; b < blocks; ++b) {
+    const int lo = b * kBlock, len = std::min(kBlock, n - lo);
+    const Eigen::MatrixXd squares = eigenvectors.block(lo, c, len, terms).cwiseAbs2().transpose();  // terms x len
+    Eigen::MatrixXd block(nk * ne, len);
+    for (int ik = 0; ik < nk; ++ik) {
+      const int t = k_values(ik) - c + 1;
+      block.middleRows(ik * ne, ne).noalias() = weights.block(ik * ne, 0, ne, t) * squares.topRows(t);
+    }
+    table.values.middleCols(lo, len) = block.cast<float>();
+  }
+  return table;
+}
+
+Eigen::VectorXi resolve_k_values(const WksOptions& options, int num_eigenpairs, int num_zero_modes,
+                                 const std::string& what) {
+  std::vector<int> ks = options.k_values;
+  for (int k : ks)
+    if (k < 1) throw UsageError("wks.k_values: " + std::to_string(k) + " is not a positive eigenpair count");
+  for (int k : ks)
+    if (k >= num_eigenpairs)
+      throw InputError(what, "", "wks.k_values holds " + std::to_string(k) + " but the spectrum has " +
+                                     std::to_string(num_eigenpairs) + " eigenpairs (k must be below that)");
+  for (int k : ks)
+    if (k < num_zero_modes)
+      throw InputError(what, "", "wks.k_values holds " + std::to_string(k) + " but the shape has " +
+                                     std::to_string(num_zero_modes) + " zero eigenvalues to skip (k must be at least that)");
+  ks.push_back(num_eigenpairs - 1);
+  std::sort(ks.begin(), ks.end());
+  ks.erase(std::unique(ks.begin(), ks.end()), ks.end());
+  return Eigen::Map<const Eigen::VectorXi>(ks.data(), Eigen::Index(ks.size()));
+}
+
+EnergyGrid resolve_energy_grid(const WksOptions& options, const Eigen::VectorXd& eigenvalues, int num_zero_modes) {
+  if (options.log_energy_range.empty())
+    return aubry_energy_grid(eigenvalues, num_zero_modes, options.num_energies, options.variance);
+  if (options.log_energy_range.size() != 2)
+    throw UsageError("wks.log_energy_range: expected [] or [log e_min, log e_max], got " +
+                     std::to_string(options.log_energy_range.size()) + " values");
+  return fixed_energy_grid(options.log_energy_range[0], options.log_energy_range[1], options.num_energies,
+                           options.variance);
+}
+
+}  // namespace rfcorr::wks

@@ -1,0 +1,87 @@
+#pragma once
+// The wave kernel signature family of paper Eq. 5 (Aubry, Schlickewei, Cremers 2011), normalised as in
+// docs/REFERENCE.md Sec. 2:
+//
+//   p(x; e, k) = sum_{i=c..k} w_e(lambda_i) phi_i(x)^2 / sum_{i=c..k} w_e(lambda_i),
+//   w_e(lambda) = exp(-(log e - log lambda)^2 / (2 sigma^2)),
+//
+// where c is the number of zero eigenvalues skipped (1 for a connected shape: lambda_0 = 0 has no
+// logarithm) and k counts eigenpairs from index 1. The weight w_e is the paper's f_e^2: sigma here is the
+// standard deviation of the weight in log-energy, as in Aubry's code and pyFM (the paper's f_e itself has
+// standard deviation sqrt(2) sigma). With A-orthonormal phi, sum_x A_xx p(x; e, k) = 1 for every (e, k).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "config/options.hpp"
+#include "wks/wks_table.hpp"
+
+namespace rfcorr::wks {
+
+/// Config section "wks".
+struct WksOptions {
+  int num_energies = 100;
+  double variance = 6;
+  std::vector<int> k_values = {5, 10, 15, 20, 30, 40, 60, 99};
+  std::vector<double> log_energy_range = {};
+
+  void declare(config::OptionSet& s) {
+    s.add("num_energies", &num_energies, "energies e of the grid (Aubry: 100)");
+    s.add("variance", &variance, "sigma = variance x the log-energy spacing (Aubry's wks_variance: 6)");
+    s.add("k_values", &k_values,
+          "eigenpair counts k of the table, each in 1..#eigenpairs-1; k = #eigenpairs-1 (the standard WKS) "
+          "is always added");
+    s.add("log_energy_range", &log_energy_range,
+          "[log e_min, log e_max] for a grid shared by all shapes; empty = Aubry's recipe from each shape's "
+          "eigenvalues");
+  }
+};
+
+/// Energies e (ascending) and the filter width sigma (log-energy units).
+struct EnergyGrid {
+  Eigen::VectorXd energies;
+  double sigma = 0;
+};
+
+/// Aubry's recipe: log-energies evenly spaced from log lambda_c (the first non-zero eigenvalue) to
+/// log(lambda_max) / 1.02, sigma = variance x spacing; eigenvalues below 1e-6 count as 1e-6 as in his code.
+/// @param[in] eigenvalues     ascending
+/// @param[in] num_zero_modes  c, the number of leading zero eigenvalues (connected components)
+/// @param[in] num_energies    N >= 2
+/// @param[in] variance        Aubry's wks_variance
+EnergyGrid aubry_energy_grid(const Eigen::VectorXd& eigenvalues, int num_zero_modes, int num_energies,
+                             double variance);
+
+/// A grid from a fixed log-energy range (the same for every shape): N log-energies evenly spaced in
+/// [log_min, log_max], sigma = variance x spacing.
+EnergyGrid fixed_energy_grid(double log_min, double log_max, int num_energies, double variance);
+
+/// p(.; e, k) for one energy and one k, straight from the formula (no table).
+/// @param[in] eigenvalues     K, ascending
+/// @param[in] eigenvectors    #V x K, A-orthonormal
+/// @param[in] num_zero_modes  c: terms i = c..k are summed
+/// @param[in] energy          e > 0
+/// @param[in] k               c <= k < K
+/// @param[in] sigma           filter width in log-energy
+/// @return #V values
+Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
+                              int num_zero_modes, double energy, int k, double sigma);
+
+/// The table of p(x; e, k) over an energy grid and a k grid, in WksTable's feature-major layout.
+/// @param[in] eigenvalues     K, ascending
+/// @param[in] eigenvectors    #V x K, A-orthonormal
+/// @param[in] num_zero_modes  c >= 1
+/// @param[in] grid            energies and sigma
+/// @param[in] k_values        ascending, distinct, each in c..K-1
+/// Deterministic: computed over fixed vertex blocks, whatever the number of threads.
+WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
+                           int num_zero_modes, const EnergyGrid& grid, const Eigen::VectorXi& k_values);
+
+/// The grid and k values the options ask for on a spectrum of K eigenpairs with c zero modes: checks the
+/// options (UsageError naming the key), sorts and deduplicates k_values and adds K - 1.
+/// @param[in] what  the spectrum's file name, for messages about k values that do not fit it (InputError)
+Eigen::VectorXi resolve_k_values(const WksOptions& options, int num_eigenpairs, int num_zero_modes,
+                                 const std::string& what);
+EnergyGrid resolve_energy_grid(const WksOptions& options, const Eigen::VectorXd& eigenvalues, int num_zero_modes);
+
+}  // namespace rfcorr::wks

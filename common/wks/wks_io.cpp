@@ -1,0 +1,47 @@
+#include "wks/wks_io.hpp"
+
+#include <cmath>
+
+#include "io/artifact.hpp"
+#include "util/error.hpp"
+
+namespace rfcorr::wks {
+
+void write_wks_table(const io::Group& root, const WksTable& t) {
+  io::write_vector(root, "energies", t.energies);
+  io::write_vector(root, "k_values", t.k_values);
+  io::write_attr(root, "sigma", t.sigma);
+  io::write_attr(root, "num_energies", int64_t(t.num_energies()));
+  io::write_attr(root, "num_k", int64_t(t.num_k()));
+  io::write_attr(root, "layout", std::string("feature-major: values[ik * num_energies + ie, vertex]"));
+  io::write_attr(root, "formula",
+                 std::string("p(x;e,k) = sum_{i=c..k} w_e(l_i) phi_i(x)^2 / sum_{i=c..k} w_e(l_i), "
+                             "w_e(l) = exp(-(log e - log l)^2 / (2 sigma^2)), c = number of zero eigenvalues"));
+  io::write_array<float>(root, "values", t.values.data(), {hsize_t(t.values.rows()), hsize_t(t.values.cols())});
+}
+
+WksTable read_wks_table(const std::string& path) {
+  io::ArtifactReader reader(path, "wks");
+  const io::Group root = reader.root();
+  WksTable t;
+  t.energies = io::read_vector<double>(root, "energies");
+  t.k_values = io::read_vector<int32_t>(root, "k_values");
+  t.sigma = io::read_attr_double(root, "sigma");
+  const auto dims = io::dataset_dims(root, "values");
+  if (dims.size() != 2)
+    throw InputError(path, "/values", "expected a 2-D dataset [num_k * num_energies, num_vertices]");
+  const long features = long(t.energies.size()) * long(t.k_values.size());
+  t.values.resize(0, 0);
+  t.values = io::read_matrix<float>(root, "values", features, -1);
+  if (!(t.sigma > 0) || !std::isfinite(t.sigma)) throw InputError(path, "sigma", "must be positive");
+  for (Eigen::Index i = 0; i < t.energies.size(); ++i)
+    if (!(t.energies(i) > 0) || (i > 0 && !(t.energies(i) > t.energies(i - 1))))
+      throw InputError(path, "/energies", "must be positive and ascending (entry " + std::to_string(i) + ")");
+  for (Eigen::Index i = 0; i < t.k_values.size(); ++i)
+    if (t.k_values(i) < 1 || (i > 0 && t.k_values(i) <= t.k_values(i - 1)))
+      throw InputError(path, "/k_values", "must be positive and ascending (entry " + std::to_string(i) + ")");
+  if (!t.values.allFinite()) throw InputError(path, "/values", "non-finite values");
+  return t;
+}
+
+}  // namespace rfcorr::wks

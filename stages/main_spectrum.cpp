@@ -1,0 +1,46 @@
+// rfcorr-spectrum: mesh -> spectrum artifact (unit-area mesh, lumped mass, first k Laplace-Beltrami
+// eigenpairs). docs/artifacts.md describes the output.
+#include <sstream>
+
+#include "io/artifact.hpp"
+#include "mesh/read.hpp"
+#include "spectral/spectrum.hpp"
+#include "stage/cli.hpp"
+#include "util/log.hpp"
+
+using namespace rfcorr;
+
+int main(int argc, char** argv) {
+  std::string mesh_path, out_path, operators_path;
+  spectral::SpectrumOptions options;
+  stage::Cli cli("rfcorr-spectrum",
+                 "Scales a mesh to unit area and computes the first k eigenpairs of its cotangent Laplacian "
+                 "(W phi = lambda A phi, lumped mass), writing them with the mesh and the mass.");
+  cli.add_path("--mesh", &mesh_path, "input mesh (.off, .ply, .obj, .mat)");
+  cli.add_path("--out", &out_path, "output spectrum artifact (.h5)");
+  cli.add_path("--operators", &operators_path,
+               "also write W and A of the unit-area mesh here (for running another solver on them)", false);
+  cli.add_section("spectrum", &options);
+  return stage::run(cli, argc, argv, [&] {
+    const mesh::TriMesh mesh = mesh::read_mesh(mesh_path);
+    const spectral::LaplacianProblem problem =
+        spectral::make_laplacian_problem(mesh, spectral::parse_mass_type(options.mass, "spectrum.mass"), mesh_path);
+    if (!operators_path.empty()) {
+      io::ArtifactWriter ops(operators_path, cli.provenance("operators", {mesh_path}));
+      spectral::write_operators(ops.root(), problem);
+      ops.commit();
+    }
+    const spectral::Spectrum spectrum = spectral::solve_spectrum(problem, options, mesh_path);
+    const auto& st = spectrum.stats;
+    std::ostringstream m;
+    m << mesh_path << ": " << spectrum.num_vertices() << " vertices, " << spectrum.num_eigenpairs()
+      << " eigenpairs in " << st.factorize_seconds + st.lanczos_seconds + st.eigenvector_seconds
+      << " s (factorise " << st.factorize_seconds << " s, " << st.solves << " solves " << st.solve_seconds
+      << " s, orthogonalise " << st.orthogonalize_seconds << " s, restarts " << st.restarts << "), lambda_1 = "
+      << (spectrum.num_eigenpairs() > 1 ? spectrum.eigenvalues(1) : 0.0) << ", residual " << st.max_residual;
+    log::info(m.str());
+    io::ArtifactWriter out(out_path, cli.provenance("spectrum", {mesh_path}));
+    spectral::write_spectrum(out.root(), spectrum);
+    out.commit();
+  });
+}
