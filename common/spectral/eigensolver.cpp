@@ -53,17 +53,20 @@ nlohmann::json EigenSolverStats::to_json() const {
 
 namespace detail {
 namespace {
-// Rows per block: a multiple of the SIMD width, large enough to amortise the threading, small enough that
-// a block of the basis stays in cache while it is used. Fixed, so that results do not depend on the threads.
-constexpr Eigen::Index kRowBlock = 4096;
+// Rows per block: a multiple of the SIMD width, small enough for the blocks to balance over the threads.
+// Fixed, so that the results do not depend on the number of threads.
+constexpr Eigen::Index kRowBlock = 1024;
 Eigen::Index num_blocks(Eigen::Index n) { return (n + kRowBlock - 1) / kRowBlock; }
+// Below this many basis entries a product takes microseconds and waking the threads costs more than it saves
+// (much more on a loaded machine, where a thread may wait a whole time slice at the barrier).
+bool worth_threads(const Eigen::Ref<const Eigen::MatrixXd>& V) { return V.rows() * V.cols() >= (Eigen::Index(1) << 20); }
 }  // namespace
 
 void transpose_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::VectorXd& z,
                      Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index n = V.rows(), nb = num_blocks(n);
   Eigen::MatrixXd partial(V.cols(), nb);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(V))
   for (Eigen::Index b = 0; b < nb; ++b) {
     const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
     partial.col(b).noalias() = V.middleRows(lo, len).transpose() * z.segment(lo, len);
@@ -75,7 +78,7 @@ void transpose_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ve
 void subtract_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ref<const Eigen::VectorXd>& h,
                     Eigen::Ref<Eigen::VectorXd> f) {
   const Eigen::Index n = V.rows(), nb = num_blocks(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(V))
   for (Eigen::Index b = 0; b < nb; ++b) {
     const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
     f.segment(lo, len).noalias() -= V.middleRows(lo, len) * h;
@@ -84,7 +87,7 @@ void subtract_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ref
 
 void times_in_place(Eigen::MatrixXd& V, const Eigen::MatrixXd& Q, Eigen::Index cols) {
   const Eigen::Index n = V.rows(), nb = num_blocks(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(V))
   for (Eigen::Index b = 0; b < nb; ++b) {
     const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
     Eigen::MatrixXd block = V.middleRows(lo, len) * Q.leftCols(cols);

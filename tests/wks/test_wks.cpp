@@ -1,0 +1,222 @@
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+
+#include "io/artifact.hpp"
+#include "spectral/spectrum.hpp"
+#include "spectral/spectral_test_util.hpp"
+#include "test_support.hpp"
+#include "util/error.hpp"
+#include "wks/wks.hpp"
+#include "wks/wks_io.hpp"
+
+using namespace rfcorr;
+
+namespace {
+
+spectral::Spectrum spectrum_of(const mesh::TriMesh& m, int k) {
+  spectral::SpectrumOptions o;
+  o.num_eigenpairs = k;
+  return spectral::compute_spectrum(m, o, "test.off");
+}
+
+wks::WksTable table_of(const spectral::Spectrum& s, const std::vector<int>& ks, int num_energies = 30) {
+  wks::WksOptions o;
+  o.k_values = ks;
+  o.num_energies = num_energies;
+  const auto k_values = wks::resolve_k_values(o, s.num_eigenpairs(), s.num_components, "test.h5");
+  const auto grid = wks::resolve_energy_grid(o, s.eigenvalues, s.num_components);
+  return wks::compute_wks_table(s.eigenvalues, s.eigenvectors, s.num_components, grid, k_values);
+}
+
+double max_relative_difference(const wks::FeatureMatrix& a, const wks::FeatureMatrix& b) {
+  return ((a - b).cwiseAbs().array() / a.cwiseAbs().array().max(1e-30f)).maxCoeff();
+}
+
+std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+}  // namespace
+
+TEST_CASE("WKS by hand: one term is phi^2, an energy midway in log between two eigenvalues weighs them equally",
+          "[wks]") {
+  // Synthetic eigenpairs (the formula does not need them to come from a mesh): lambda = 0, 1, 4.
+  Eigen::VectorXd lambda(3);
+  lambda << 0, 1, 4;
+  Eigen::MatrixXd phi(2, 3);
+  phi << 1, 0.5, -2, 1, 3, 0.25;
+  // k = 1: a single term, whatever its weight.
+  const Eigen::VectorXd one = wks::wks_signature(lambda, phi, 1, 123.0, 1, 0.7);
+  CHECK(one(0) == Approx(0.25));
+  CHECK(one(1) == Approx(9));
+  // e = 2 is the geometric mean of 1 and 4: equal weights, so p = (phi_1^2 + phi_2^2) / 2.
+  const Eigen::VectorXd two = wks::wks_signature(lambda, phi, 1, 2.0, 2, 0.7);
+  CHECK(two(0) == Approx((0.25 + 4) / 2));
+  CHECK(two(1) == Approx((9 + 0.0625) / 2));
+  // e = 1, sigma = 1: weights 1 and exp(-(log 4)^2 / 2).
+  const double w = std::exp(-std::pow(std::log(4.0), 2) / 2);
+  const Eigen::VectorXd three = wks::wks_signature(lambda, phi, 1, 1.0, 2, 1.0);
+  CHECK(three(0) == Approx((0.25 + w * 4) / (1 + w)));
+  // The table computes the same numbers.
+  wks::EnergyGrid grid{Eigen::Vector2d(1.0, 2.0), 1.0};
+  const auto table = wks::compute_wks_table(lambda, phi, 1, grid, Eigen::Vector2i(1, 2));
+  REQUIRE(table.num_features() == 4);
+  CHECK(table.values(table.feature_index(1, 0), 0) == Approx((0.25 + w * 4) / (1 + w)));
+  CHECK(table.values(table.feature_index(0, 1), 1) == Approx(9));
+  CHECK(table.values(table.feature_index(1, 1), 1) == Approx(wks::wks_signature(lambda, phi, 1, 2.0, 2, 1.0)(1)));
+}
+
+TEST_CASE("WKS of the regular tetrahedron with all eigenpairs is 1 everywhere", "[wks]") {
+  // By symmetry lambda_1 = lambda_2 = lambda_3, so the weights are equal; A = I/4 at unit area, and the
+  // complete A-orthonormal basis has sum_i phi_i(x)^2 = 1 / A_xx = 4 with phi_0 = 1: p = (4 - 1) / 3 = 1.
+  mesh::TriMesh m;
+  m.V.resize(4, 3);
+  m.V << 1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1;
+  m.F.resize(4, 3);
+  m.F << 0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2;
+  const auto p = spectral::make_laplacian_problem(m, spectral::MassType::kBarycentric, "tet.off");
+  const auto dense = test::dense_eigenpairs(p.W, p.mass);
+  const Eigen::VectorXd lambda = dense.eigenvalues();
+  CHECK(lambda(1) == Approx(lambda(3)));
+  for (double e : {lambda(1) / 10, lambda(1), lambda(1) * 7}) {
+    const Eigen::VectorXd s = wks::wks_signature(lambda, dense.eigenvectors(), 1, e, 3, 0.5);
+    CHECK((s.array() - 1).abs().maxCoeff() < 1e-12);
+  }
+}
+
+TEST_CASE("the area integral of every WKS feature is 1, and the table equals the formula", "[wks]") {
+  const auto s = spectrum_of(test::perturbed(test::icosphere(3), 0.05, 21), 40);
+  const auto t = table_of(s, {1, 3, 10, 25});
+  REQUIRE(t.num_k() == 5);  // 39 (all) is added
+  CHECK(t.k_values(4) == 39);
+  REQUIRE(t.num_energies() == 30);
+  REQUIRE(t.num_vertices() == s.num_vertices());
+  const Eigen::VectorXf mass = s.mass.cast<float>();
+  for (int f = 0; f < t.num_features(); ++f) {
+    INFO("feature " << f);
+    CHECK(double(t.values.row(f).dot(mass.transpose())) == Approx(1).epsilon(1e-5));
+  }
+  for (int ik = 0; ik < t.num_k(); ++ik)
+    for (int ie = 0; ie < t.num_energies(); ie += 7) {
+      const Eigen::VectorXd direct = wks::wks_signature(s.eigenvalues, s.eigenvectors, 1, t.energies(ie), t.k_values(ik), t.sigma);
+      const Eigen::VectorXd tabled = t.values.row(t.feature_index(ik, ie)).transpose().cast<double>();
+      CHECK(((tabled - direct).cwiseAbs().array() / direct.cwiseAbs().array()).maxCoeff() < 1e-6);
+    }
+}
+
+TEST_CASE("Aubry's energy grid: log-spaced from lambda_1 to lambda_max^(1/1.02), sigma = 6 x spacing", "[wks]") {
+  Eigen::VectorXd lambda(5);
+  lambda << 1e-12, 3, 10, 50, 200;
+  const auto g = wks::aubry_energy_grid(lambda, 1, 100, 6);
+  REQUIRE(g.energies.size() == 100);
+  CHECK(g.energies(0) == Approx(3));
+  CHECK(std::log(g.energies(99)) == Approx(std::log(200.0) / 1.02));
+  const double spacing = (std::log(200.0) / 1.02 - std::log(3.0)) / 99;
+  CHECK(g.sigma == Approx(6 * spacing));
+  for (int i = 1; i < 100; ++i) CHECK(std::log(g.energies(i) / g.energies(i - 1)) == Approx(spacing));
+  // With two zero modes the grid starts at the first non-zero eigenvalue.
+  lambda(1) = 2e-13;
+  CHECK(wks::aubry_energy_grid(lambda, 2, 10, 6).energies(0) == Approx(10));
+  const auto fixed = wks::fixed_energy_grid(1, 5, 5, 2);
+  CHECK(fixed.energies(2) == Approx(std::exp(3.0)));
+  CHECK(fixed.sigma == Approx(2));
+  CHECK_THROWS_AS(wks::fixed_energy_grid(5, 1, 5, 2), UsageError);
+  CHECK_THROWS_AS(wks::aubry_energy_grid(lambda, 1, 1, 6), UsageError);
+}
+
+TEST_CASE("WKS is invariant to rigid motion, uniform scale and eigenvector signs, equivariant to renumbering",
+          "[wks]") {
+  const mesh::TriMesh m = test::perturbed(test::icosphere(3), 0.05, 22);
+  const auto s = spectrum_of(m, 30);
+  const auto ref = table_of(s, {5, 12});
+  SECTION("rigid motion and uniform scale") {
+    const auto moved = table_of(spectrum_of(test::rigidly_moved(m, 42.0, 23), 30), {5, 12});
+    CHECK(moved.energies.isApprox(ref.energies, 1e-10));
+    CHECK(max_relative_difference(ref.values, moved.values) < 1e-5);
+  }
+  SECTION("eigenvector signs") {
+    auto flipped = s;
+    for (int i = 0; i < 30; i += 3) flipped.eigenvectors.col(i) *= -1;
+    CHECK(table_of(flipped, {5, 12}).values == ref.values);
+  }
+  SECTION("vertex renumbering") {
+    const Eigen::VectorXi perm = test::random_permutation(m.num_vertices(), 24);
+    const auto renum = table_of(spectrum_of(test::renumbered(m, perm), 30), {5, 12});
+    wks::FeatureMatrix back(renum.values.rows(), renum.values.cols());
+    for (int v = 0; v < m.num_vertices(); ++v) back.col(perm(v)) = renum.values.col(v);  // new v = old perm(v)
+    CHECK(max_relative_difference(ref.values, back) < 1e-5);
+  }
+}
+
+TEST_CASE("WKS tables are finite far from the spectrum and identical for any number of threads", "[wks]") {
+  const auto s = spectrum_of(test::perturbed(test::icosphere(4), 0.02, 25), 30);  // 2,562 vertices: 6 blocks
+  wks::EnergyGrid far{Eigen::Vector3d(1e-30, 1.0, 1e30), 0.01};  // every weight would underflow unscaled
+  const auto t = wks::compute_wks_table(s.eigenvalues, s.eigenvectors, 1, far, Eigen::Vector2i(3, 29));
+  CHECK(t.values.allFinite());
+  // Far below the spectrum the smallest eigenvalue dominates, far above the largest (of those up to k).
+  CHECK((t.values.row(t.feature_index(1, 0)).transpose().cast<double>() - s.eigenvectors.col(1).cwiseAbs2()).cwiseAbs().maxCoeff() < 1e-4);
+  CHECK((t.values.row(t.feature_index(0, 2)).transpose().cast<double>() - s.eigenvectors.col(3).cwiseAbs2()).cwiseAbs().maxCoeff() < 1e-4);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto one = table_of(s, {4, 9});
+  omp_set_num_threads(2);
+  const auto two = table_of(s, {4, 9});
+  omp_set_num_threads(threads);
+  CHECK(one.values == two.values);
+}
+
+TEST_CASE("k values are sorted, deduplicated, completed by the standard WKS and checked", "[wks]") {
+  wks::WksOptions o;
+  o.k_values = {20, 5, 5, 10};
+  const Eigen::VectorXi k = wks::resolve_k_values(o, 100, 1, "s.h5");
+  CHECK(k == (Eigen::VectorXi(4) << 5, 10, 20, 99).finished());
+  o.k_values = {100};
+  CHECK_THAT(input_error_of([&] { wks::resolve_k_values(o, 100, 1, "s.h5"); }),
+             Catch::Contains("s.h5") && Catch::Contains("100"));
+  o.k_values = {1};
+  CHECK_THAT(input_error_of([&] { wks::resolve_k_values(o, 100, 2, "s.h5"); }), Catch::Contains("zero eigenvalues"));
+  o.k_values = {0};
+  CHECK_THROWS_AS(wks::resolve_k_values(o, 100, 1, "s.h5"), UsageError);
+  o.log_energy_range = {1.0};
+  CHECK_THROWS_AS(wks::resolve_energy_grid(o, Eigen::VectorXd::LinSpaced(10, 0, 9), 1), UsageError);
+}
+
+TEST_CASE("a WKS table survives writing and reading; malformed files are input errors", "[wks]") {
+  const auto s = spectrum_of(test::perturbed(test::icosphere(2), 0.05, 26), 20);
+  const auto t = table_of(s, {3, 8});
+  const auto dir = test::scratch_dir("wks_io");
+  auto write = [&](const std::string& name, const std::string& kind, const wks::WksTable& table) {
+    const std::string path = (dir / name).string();
+    io::ArtifactWriter w(path, {kind, "rfcorr-test", nlohmann::json::object(), {}});
+    wks::write_wks_table(w.root(), table);
+    w.commit();
+    return path;
+  };
+  const auto r = wks::read_wks_table(write("t.h5", "wks", t));
+  CHECK(r.energies == t.energies);
+  CHECK(r.k_values == t.k_values);
+  CHECK(r.sigma == t.sigma);
+  CHECK(r.values == t.values);
+  CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("kind.h5", "spectrum", t)); }),
+             Catch::Contains("kind.h5") && Catch::Contains("wks"));
+  auto short_table = t;
+  short_table.values.conservativeResize(t.num_features() - 1, t.num_vertices());
+  CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("short.h5", "wks", short_table)); }),
+             Catch::Contains("short.h5") && Catch::Contains("values"));
+  auto unsorted = t;
+  std::swap(unsorted.energies(0), unsorted.energies(1));
+  CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("order.h5", "wks", unsorted)); }),
+             Catch::Contains("order.h5") && Catch::Contains("energies"));
+  auto nan = t;
+  nan.values(2, 3) = NAN;
+  CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("nan.h5", "wks", nan)); }),
+             Catch::Contains("nan.h5") && Catch::Contains("values"));
+}
