@@ -22,7 +22,7 @@ namespace rfcorr::wks {
 struct WksOptions {
   int num_energies = 100;
   double variance = 6;
-  std::vector<int> k_values = {5, 10, 15, 20, 30, 40, 60, 99};
+  std::vector<int> k_values = {5, 9, 17, 30, 54, 99};
   std::vector<double> log_energy_range = {};
 
   void declare(config::OptionSet& s) {

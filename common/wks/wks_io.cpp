@@ -31,8 +31,14 @@ WksTable read_wks_table(const std::string& path) {
   if (dims.size() != 2)
     throw InputError(path, "/values", "expected a 2-D dataset [num_k * num_energies, num_vertices]");
   const long features = long(t.energies.size()) * long(t.k_values.size());
-  t.values.resize(0, 0);
-  t.values = io::read_matrix<float>(root, "values", features, -1);
+  if (long(dims[0]) != features)
+    throw InputError(path, "/values", "has " + std::to_string(dims[0]) + " rows, expected num_k x num_energies = " +
+                                          std::to_string(features));
+  // Straight into the table's memory: a table is hundreds of MB, and io::read_matrix would hold it twice.
+  t.values.resize(Eigen::Index(dims[0]), Eigen::Index(dims[1]));
+  io::Handle dataset(H5Dopen2(root.id(), "values", H5P_DEFAULT));
+  if (!dataset.valid() || H5Dread(dataset.id(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.values.data()) < 0)
+    throw IoError(path + ": cannot read /values");
   if (!(t.sigma > 0) || !std::isfinite(t.sigma)) throw InputError(path, "sigma", "must be positive");
   for (Eigen::Index i = 0; i < t.energies.size(); ++i)
     if (!(t.energies(i) > 0) || (i > 0 && !(t.energies(i) > t.energies(i - 1))))
