@@ -1,0 +1,48 @@
+#include "fmap/functional_map.hpp"
+
+#include "util/error.hpp"
+
+namespace rfcorr::fmap {
+
+Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi_R, const Eigen::VectorXd& mass_R,
+                                   const Basis& phi_M) {
+  if (X.rows() != phi_R.rows() || X.cols() != phi_M.rows() || mass_R.size() != phi_R.rows())
+    throw Error(ExitCode::kInternal, "fmap_from_soft_map: sizes do not fit");
+  // The brackets matter: (|R| x |M| sparse) * (|M| x k) first, never a dense |R| x |M|.
+  Eigen::MatrixXd X_phi = X * phi_M;
+  return phi_R.transpose() * (mass_R.asDiagonal() * X_phi);
+}
+
+std::vector<int> p2p_from_fmap(const Eigen::MatrixXd& C_MR, const Basis& phi_M, const Basis& phi_R,
+                               NearestMethod method) {
+  const Eigen::Index kR = C_MR.rows(), kM = C_MR.cols();
+  if (phi_M.cols() < kM || phi_R.cols() < kR) throw Error(ExitCode::kInternal, "p2p_from_fmap: basis too small");
+  RowMatrixXf targets = (phi_R.leftCols(kR) * C_MR).cast<float>();
+  RowMatrixXf queries = phi_M.leftCols(kM).cast<float>();
+  return NearestNeighbors(std::move(targets), method).query(queries);
+}
+
+Eigen::MatrixXd pullback_fmap_from_p2p(const std::vector<int>& T, const Basis& phi_M, const Eigen::VectorXd& mass_M,
+                                       const Basis& phi_R, int k_M, int k_R) {
+  if (Eigen::Index(T.size()) != phi_M.rows() || mass_M.size() != phi_M.rows() || phi_M.cols() < k_M ||
+      phi_R.cols() < k_R)
+    throw Error(ExitCode::kInternal, "pullback_fmap_from_p2p: sizes do not fit");
+  Eigen::MatrixXd pulled(phi_M.rows(), k_R);  // (Pi Phi_R)(m, :) = Phi_R(T(m), :)
+  for (Eigen::Index m = 0; m < phi_M.rows(); ++m) {
+    const int r = T[size_t(m)];
+    if (r < 0 || r >= phi_R.rows()) throw InputError("point map", "entry " + std::to_string(m), "target " + std::to_string(r) + " out of range");
+    pulled.row(m) = phi_R.row(r).head(k_R);
+  }
+  return phi_M.leftCols(k_M).transpose() * (mass_M.asDiagonal() * pulled);
+}
+
+std::vector<int> p2p_from_pullback_fmap(const Eigen::MatrixXd& C_RM, const Basis& phi_M, const Basis& phi_R,
+                                        NearestMethod method) {
+  const Eigen::Index kM = C_RM.rows(), kR = C_RM.cols();
+  if (phi_M.cols() < kM || phi_R.cols() < kR) throw Error(ExitCode::kInternal, "p2p_from_pullback_fmap: basis too small");
+  RowMatrixXf targets = phi_R.leftCols(kR).cast<float>();
+  RowMatrixXf queries = (phi_M.leftCols(kM) * C_RM).cast<float>();
+  return NearestNeighbors(std::move(targets), method).query(queries);
+}
+
+}  // namespace rfcorr::fmap

@@ -1,0 +1,51 @@
+#pragma once
+// Functional maps between two shapes with A-orthonormal Laplace-Beltrami bases (Phi^T A Phi = I, so the
+// projection of a function f is Phi^+ f = Phi^T A f).
+//
+// Direction conventions, written once (docs/functional-maps.md repeats them):
+//  * A correspondence M -> R is a left-stochastic matrix X (|R| x |M|, column m = distribution over R for the
+//    vertex m), as the forest predicts it (paper Eq. 2, 7).
+//  * C_MR (k_R x k_M) maps coefficients of functions on M to coefficients on R: C_MR = Phi_R^+ X Phi_M
+//    (paper Eq. 6/8, with Phi_R^+ in place of Phi_R^T because the bases are orthonormal w.r.t. the mass).
+//  * A point map T: M -> R also induces the pull-back C_RM = Phi_M^+ Pi Phi_R (k_M x k_R), Pi_{m,T(m)} = 1,
+//    which maps functions on R to functions on M; ZoomOut iterates in this form because Pi has exactly one
+//    entry per row whatever T is. For a near-isometry C_RM ~ C_MR^T.
+//  * Point maps are returned as vectors of |M| target indices into R.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "fmap/nearest.hpp"
+
+namespace rfcorr::fmap {
+
+using Basis = Eigen::MatrixXd;  ///< n x k eigenvectors, A-orthonormal
+using SparseColumnMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor>;
+
+/// C_MR = Phi_R^T A_R X Phi_M: the functional map induced by a soft correspondence (paper Eq. 8).
+/// @param[in] X       |R| x |M| left-stochastic correspondence
+/// @param[in] phi_R   |R| x k_R basis of R
+/// @param[in] mass_R  |R| lumped mass of R
+/// @param[in] phi_M   |M| x k_M basis of M
+/// @return k_R x k_M
+Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi_R, const Eigen::VectorXd& mass_R,
+                                   const Basis& phi_M);
+
+/// The point map M -> R encoded by C_MR: T(m) = the r whose row Phi_R(r,:) C_MR is nearest to Phi_M(m,:).
+/// @param[in] C_MR   k_R x k_M (uses its full size; pass a block for fewer eigenpairs)
+/// @param[in] phi_M  |M| x >= k_M
+/// @param[in] phi_R  |R| x >= k_R
+std::vector<int> p2p_from_fmap(const Eigen::MatrixXd& C_MR, const Basis& phi_M, const Basis& phi_R,
+                               NearestMethod method = NearestMethod::kAuto);
+
+/// The pull-back C_RM = Phi_M^T A_M Pi Phi_R of a point map T: M -> R, on the first k_M, k_R eigenpairs.
+/// @return k_M x k_R
+Eigen::MatrixXd pullback_fmap_from_p2p(const std::vector<int>& T, const Basis& phi_M, const Eigen::VectorXd& mass_M,
+                                       const Basis& phi_R, int k_M, int k_R);
+
+/// The point map M -> R encoded by a pull-back C_RM: T(m) = the r whose row Phi_R(r, :k_R) is nearest to
+/// Phi_M(m, :k_M) C_RM.
+std::vector<int> p2p_from_pullback_fmap(const Eigen::MatrixXd& C_RM, const Basis& phi_M, const Basis& phi_R,
+                                        NearestMethod method = NearestMethod::kAuto);
+
+}  // namespace rfcorr::fmap

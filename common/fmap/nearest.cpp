@@ -1,0 +1,93 @@
+#include "fmap/nearest.hpp"
+
+#include <nanoflann.hpp>
+
+#include <limits>
+
+#include "util/error.hpp"
+
+namespace rfcorr::fmap {
+
+struct NearestNeighbors::KdTree {
+  using Adaptor = nanoflann::KDTreeEigenMatrixAdaptor<RowMatrixXf, -1, nanoflann::metric_L2, true>;
+  Adaptor index;
+  KdTree(int dim, const RowMatrixXf& points) : index(dim, std::cref(points), 16) { index.index->buildIndex(); }
+};
+
+NearestMethod parse_nearest_method(const std::string& name) {
+  if (name == "auto") return NearestMethod::kAuto;
+  if (name == "kdtree") return NearestMethod::kKdTree;
+  if (name == "brute") return NearestMethod::kBruteForce;
+  throw UsageError("unknown nearest-neighbour method '" + name + "' (use auto, kdtree or brute)");
+}
+
+NearestNeighbors::NearestNeighbors(RowMatrixXf targets, NearestMethod method)
+    : targets_(std::move(targets)), method_(method) {
+  if (targets_.rows() == 0) throw InputError("nearest neighbours: no target points");
+  if (method_ == NearestMethod::kAuto)
+    method_ = targets_.cols() <= kKdTreeMaxDimension ? NearestMethod::kKdTree : NearestMethod::kBruteForce;
+  if (method_ == NearestMethod::kKdTree)
+    tree_ = std::make_unique<KdTree>(int(targets_.cols()), targets_);
+  else
+    target_norms_ = targets_.rowwise().squaredNorm();
+}
+
+NearestNeighbors::~NearestNeighbors() = default;
+NearestNeighbors::NearestNeighbors(NearestNeighbors&&) noexcept = default;
+NearestNeighbors& NearestNeighbors::operator=(NearestNeighbors&&) noexcept = default;
+
+std::vector<int> NearestNeighbors::query(const RowMatrixXf& queries) const {
+  if (queries.cols() != targets_.cols())
+    throw Error(ExitCode::kInternal, "nearest neighbours: queries have " + std::to_string(queries.cols()) +
+                                         " dimensions, targets " + std::to_string(targets_.cols()));
+  if (method_ == NearestMethod::kBruteForce) return query_brute_force(queries);
+  std::vector<int> result(static_cast<size_t>(queries.rows()));
+#pragma omp parallel for schedule(dynamic, 256)
+  for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+    Eigen::Index index = 0;
+    float dist = 0;
+    nanoflann::KNNResultSet<float, Eigen::Index> rs(1);
+    rs.init(&index, &dist);
+    tree_->index.index->findNeighbors(rs, queries.row(i).data(), nanoflann::SearchParams(32, 0.0f, false));
+    result[size_t(i)] = int(index);
+  }
+  return result;
+}
+
+std::vector<int> NearestNeighbors::query_brute_force(const RowMatrixXf& queries) const {
+  // ||q - t||^2 = ||q||^2 - 2 q.t + ||t||^2; ||q||^2 does not change the argmin. Blocks keep the distance
+  // tile in cache and let Eigen's GEMM kernel do the work.
+  constexpr Eigen::Index kQueryBlock = 256, kTargetBlock = 2048;
+  const Eigen::Index m = queries.rows(), n = targets_.rows();
+  std::vector<int> result(static_cast<size_t>(m));
+  const Eigen::Index blocks = (m + kQueryBlock - 1) / kQueryBlock;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    const Eigen::Index q0 = b * kQueryBlock, qn = std::min(kQueryBlock, m - q0);
+    Eigen::VectorXf best = Eigen::VectorXf::Constant(qn, std::numeric_limits<float>::infinity());
+    Eigen::VectorXi best_index = Eigen::VectorXi::Zero(qn);
+    Eigen::MatrixXf tile(qn, kTargetBlock);
+    for (Eigen::Index t0 = 0; t0 < n; t0 += kTargetBlock) {
+      const Eigen::Index tn = std::min(kTargetBlock, n - t0);
+      tile.leftCols(tn).noalias() = queries.middleRows(q0, qn) * targets_.middleRows(t0, tn).transpose();
+      for (Eigen::Index j = 0; j < tn; ++j) {
+        const float tj = target_norms_[t0 + j];
+        for (Eigen::Index i = 0; i < qn; ++i) {
+          float d = tj - 2.0f * tile(i, j);
+          if (d < best[i]) {
+            best[i] = d;
+            best_index[i] = int(t0 + j);
+          }
+        }
+      }
+    }
+    for (Eigen::Index i = 0; i < qn; ++i) result[size_t(q0 + i)] = best_index[i];
+  }
+  return result;
+}
+
+std::vector<int> nearest_rows(const RowMatrixXf& queries, const RowMatrixXf& targets, NearestMethod method) {
+  return NearestNeighbors(targets, method).query(queries);
+}
+
+}  // namespace rfcorr::fmap

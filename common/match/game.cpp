@@ -1,0 +1,175 @@
+#include "match/game.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "util/error.hpp"
+
+namespace rfcorr::match {
+
+Eigen::MatrixXd distortion_payoff(const std::vector<Candidate>& c, const Eigen::MatrixXd& dist_M,
+                                  const Eigen::MatrixXd& dist_R, double scale, bool use_prior) {
+  if (!(scale > 0)) throw InputError("distortion_payoff: the scale must be positive");
+  const Eigen::Index n = Eigen::Index(c.size());
+  for (const auto& a : c)
+    if (a.p < 0 || a.p >= dist_M.rows() || a.q < 0 || a.q >= dist_R.rows())
+      throw Error(ExitCode::kInternal, "distortion_payoff: candidate index out of range");
+  Eigen::MatrixXd pi = Eigen::MatrixXd::Zero(n, n);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (Eigen::Index a = 0; a < n; ++a) {
+    for (Eigen::Index b = a + 1; b < n; ++b) {
+      if (c[a].p == c[b].p || c[a].q == c[b].q) continue;
+      double distortion = std::abs(dist_M(c[a].p, c[b].p) - dist_R(c[a].q, c[b].q));
+      double v = std::exp(-distortion / scale);
+      if (use_prior) v *= std::sqrt(c[a].prior * c[b].prior);
+      pi(a, b) = v;
+      pi(b, a) = v;
+    }
+  }
+  return pi;
+}
+
+namespace {
+void check_game(const Eigen::MatrixXd& payoff, const Eigen::VectorXd& x0) {
+  if (payoff.rows() != payoff.cols() || x0.size() != payoff.rows())
+    throw Error(ExitCode::kInternal, "game dynamics: payoff and state sizes do not fit");
+  if ((x0.array() < 0).any() || std::abs(x0.sum() - 1) > 1e-9)
+    throw Error(ExitCode::kInternal, "game dynamics: the start is not on the simplex");
+}
+}  // namespace
+
+DynamicsResult replicator_dynamics(const Eigen::MatrixXd& payoff, const Eigen::VectorXd& x0,
+                                   const DynamicsOptions& options) {
+  check_game(payoff, x0);
+  if ((payoff.array() < 0).any()) throw InputError("replicator dynamics need a non-negative payoff");
+  DynamicsResult r;
+  r.x = x0;
+  for (r.iterations = 0; r.iterations < options.max_iterations; ++r.iterations) {
+    Eigen::VectorXd g = payoff * r.x;
+    double pi = r.x.dot(g);
+    if (pi <= 0) break;  // nothing pays: the state stays where it is
+    // Nash gap: the best pure strategy's advantage over the population.
+    double gap = 0;
+    for (Eigen::Index i = 0; i < g.size(); ++i) gap = std::max(gap, g[i] - pi);
+    if (gap < options.tolerance) {
+      r.converged = true;
+      break;
+    }
+    r.x = r.x.cwiseProduct(g) / pi;
+  }
+  r.payoff = r.x.dot(payoff * r.x);
+  return r;
+}
+
+DynamicsResult infection_immunization(const Eigen::MatrixXd& payoff, const Eigen::VectorXd& x0,
+                                      const DynamicsOptions& options) {
+  check_game(payoff, x0);
+  DynamicsResult r;
+  r.x = x0;
+  Eigen::VectorXd g = payoff * r.x;  // kept up to date in O(n) per step
+  const Eigen::Index n = g.size();
+  for (r.iterations = 0; r.iterations < options.max_iterations; ++r.iterations) {
+    const double pi = r.x.dot(g);
+    // The most infective pure strategy (largest g_i - pi) and the strategy in the support that does worst
+    // (smallest g_i - pi with x_i > 0), whose co-strategy is infective.
+    Eigen::Index up = 0, down = -1;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (g[i] > g[up]) up = i;
+      if (r.x[i] > 0 && (down < 0 || g[i] < g[down])) down = i;
+    }
+    const double gain_up = g[up] - pi;
+    const double gain_down = down >= 0 ? pi - g[down] : 0;
+    if (std::max(gain_up, gain_down) < options.tolerance) {
+      r.converged = true;
+      break;
+    }
+    // Direction d = y - x; for the co-strategy of e_j, y - x = x_j/(1-x_j) (x - e_j).
+    double delta, tau, eps_max = 1;
+    Eigen::VectorXd dg;  // Pi d
+    bool pure = gain_up >= gain_down;
+    if (pure) {
+      delta = gain_up;                                   // (e_i - x)^T Pi x
+      tau = payoff(up, up) - 2 * g[up] + pi;             // (e_i - x)^T Pi (e_i - x)
+      dg = payoff.col(up) - g;
+    } else {
+      const double xj = r.x[down];
+      if (xj >= 1) {  // the population is the pure strategy j and it is beaten by nothing better
+        r.converged = true;
+        break;
+      }
+      const double c = xj / (1 - xj);
+      delta = c * gain_down;
+      tau = c * c * (pi - 2 * g[down] + payoff(down, down));
+      dg = c * (g - payoff.col(down));
+      eps_max = 1;  // y lies on the simplex's face without j: eps = 1 removes j exactly
+    }
+    double eps = tau < 0 ? std::min(eps_max, -delta / tau) : eps_max;
+    if (pure) {
+      r.x *= (1 - eps);
+      r.x[up] += eps;
+    } else {
+      const double xj = r.x[down];
+      const double c = xj / (1 - xj);
+      r.x += eps * c * (r.x - Eigen::VectorXd::Unit(n, down));
+      if (eps >= eps_max) r.x[down] = 0;  // exact extinction, not a rounding residue
+      r.x = r.x.cwiseMax(0.0);
+    }
+    g += eps * dg;
+  }
+  r.x /= r.x.sum();
+  r.payoff = r.x.dot(payoff * r.x);
+  return r;
+}
+
+std::vector<Match> select_matches(const std::vector<Candidate>& candidates, const Eigen::MatrixXd& payoff,
+                                  const GameOptions& options) {
+  if (options.dynamics != "iid" && options.dynamics != "replicator")
+    throw UsageError("unknown game dynamics '" + options.dynamics + "' (use iid or replicator)");
+  std::vector<Match> matches;
+  std::vector<int> alive(candidates.size());
+  for (size_t i = 0; i < alive.size(); ++i) alive[i] = int(i);
+  for (int round = 0; round < options.rounds && alive.size() > 1; ++round) {
+    const Eigen::Index n = Eigen::Index(alive.size());
+    Eigen::MatrixXd sub(n, n);
+    for (Eigen::Index a = 0; a < n; ++a)
+      for (Eigen::Index b = 0; b < n; ++b) sub(a, b) = payoff(alive[size_t(a)], alive[size_t(b)]);
+    Eigen::VectorXd x0 = Eigen::VectorXd::Constant(n, 1.0 / double(n));
+    DynamicsResult eq = options.dynamics == "iid" ? infection_immunization(sub, x0, options.dynamics_options)
+                                                  : replicator_dynamics(sub, x0, options.dynamics_options);
+    const double xmax = eq.x.maxCoeff();
+    if (!(xmax > 0) || eq.payoff <= 0) break;
+    std::vector<Match> group;
+    for (Eigen::Index a = 0; a < n; ++a)
+      if (eq.x[a] > options.support_threshold * xmax) group.push_back({alive[size_t(a)], eq.x[a] / xmax, round});
+    // Keep the support one-to-one: among conflicting members keep the heavier (the zero mutual payoff makes
+    // conflicts rare at equilibrium, but ties at the barycentre can leave some).
+    std::sort(group.begin(), group.end(), [](const Match& l, const Match& r) {
+      return l.weight != r.weight ? l.weight > r.weight : l.candidate < r.candidate;
+    });
+    std::vector<Match> kept;
+    for (const auto& m : group) {
+      bool conflict = false;
+      for (const auto& k : kept)
+        conflict |= candidates[size_t(k.candidate)].p == candidates[size_t(m.candidate)].p ||
+                    candidates[size_t(k.candidate)].q == candidates[size_t(m.candidate)].q;
+      for (const auto& k : matches)
+        conflict |= candidates[size_t(k.candidate)].p == candidates[size_t(m.candidate)].p ||
+                    candidates[size_t(k.candidate)].q == candidates[size_t(m.candidate)].q;
+      if (!conflict) kept.push_back(m);
+    }
+    if (int(kept.size()) < options.min_group && round > 0) break;
+    matches.insert(matches.end(), kept.begin(), kept.end());
+    std::vector<int> next;
+    for (int a : alive) {
+      bool conflict = false;
+      for (const auto& m : matches)
+        conflict |= candidates[size_t(a)].p == candidates[size_t(m.candidate)].p ||
+                    candidates[size_t(a)].q == candidates[size_t(m.candidate)].q;
+      if (!conflict) next.push_back(a);
+    }
+    alive.swap(next);
+  }
+  return matches;
+}
+
+}  // namespace rfcorr::match
