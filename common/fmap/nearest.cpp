@@ -2,6 +2,7 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
 #include <limits>
 
 #include "util/error.hpp"
@@ -84,6 +85,68 @@ std::vector<int> NearestNeighbors::query_brute_force(const RowMatrixXf& queries)
     for (Eigen::Index i = 0; i < qn; ++i) result[size_t(q0 + i)] = best_index[i];
   }
   return result;
+}
+
+void NearestNeighbors::query_knn(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices,
+                                 Eigen::MatrixXf& distances) const {
+  if (queries.cols() != targets_.cols()) throw Error(ExitCode::kInternal, "nearest neighbours: dimensions differ");
+  k = std::min<int>(k, int(targets_.rows()));
+  indices.resize(queries.rows(), k);
+  distances.resize(queries.rows(), k);
+  if (method_ == NearestMethod::kBruteForce) return knn_brute_force(queries, k, indices, distances);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+    std::vector<Eigen::Index> idx(static_cast<size_t>(k));
+    std::vector<float> d(static_cast<size_t>(k));
+    nanoflann::KNNResultSet<float, Eigen::Index> rs(static_cast<size_t>(k));
+    rs.init(idx.data(), d.data());
+    tree_->index.index->findNeighbors(rs, queries.row(i).data(), nanoflann::SearchParams(32, 0.0f, true));
+    for (int j = 0; j < k; ++j) {
+      indices(i, j) = int(idx[size_t(j)]);
+      distances(i, j) = d[size_t(j)];
+    }
+  }
+}
+
+void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices,
+                                       Eigen::MatrixXf& distances) const {
+  constexpr Eigen::Index kQueryBlock = 256, kTargetBlock = 2048;
+  const Eigen::Index m = queries.rows(), n = targets_.rows();
+  const Eigen::Index blocks = (m + kQueryBlock - 1) / kQueryBlock;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    const Eigen::Index q0 = b * kQueryBlock, qn = std::min(kQueryBlock, m - q0);
+    // per query a max-heap of the k best (distance, index) pairs
+    std::vector<std::vector<std::pair<float, int>>> heaps(static_cast<size_t>(qn));
+    Eigen::MatrixXf tile(qn, kTargetBlock);
+    Eigen::VectorXf qnorm = queries.middleRows(q0, qn).rowwise().squaredNorm();
+    for (Eigen::Index t0 = 0; t0 < n; t0 += kTargetBlock) {
+      const Eigen::Index tn = std::min(kTargetBlock, n - t0);
+      tile.leftCols(tn).noalias() = queries.middleRows(q0, qn) * targets_.middleRows(t0, tn).transpose();
+      for (Eigen::Index i = 0; i < qn; ++i) {
+        auto& h = heaps[size_t(i)];
+        for (Eigen::Index j = 0; j < tn; ++j) {
+          std::pair<float, int> cand{std::max(0.0f, qnorm[i] + target_norms_[t0 + j] - 2.0f * tile(i, j)), int(t0 + j)};
+          if (int(h.size()) < k) {
+            h.push_back(cand);
+            std::push_heap(h.begin(), h.end());
+          } else if (cand < h.front()) {
+            std::pop_heap(h.begin(), h.end());
+            h.back() = cand;
+            std::push_heap(h.begin(), h.end());
+          }
+        }
+      }
+    }
+    for (Eigen::Index i = 0; i < qn; ++i) {
+      auto& h = heaps[size_t(i)];
+      std::sort_heap(h.begin(), h.end());
+      for (int j = 0; j < k; ++j) {
+        indices(q0 + i, j) = h[size_t(j)].second;
+        distances(q0 + i, j) = h[size_t(j)].first;
+      }
+    }
+  }
 }
 
 std::vector<int> nearest_rows(const RowMatrixXf& queries, const RowMatrixXf& targets, NearestMethod method) {

@@ -33,6 +33,11 @@ class NearestNeighbors {
   /// @return m indices into the targets
   std::vector<int> query(const RowMatrixXf& queries) const;
 
+  /// The k nearest target rows of each query row, nearest first (ties: the smaller index).
+  /// @param[out] indices    m x k target indices
+  /// @param[out] distances  m x k squared Euclidean distances
+  void query_knn(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices, Eigen::MatrixXf& distances) const;
+
   int dimension() const { return int(targets_.cols()); }
   NearestMethod method() const { return method_; }
 
@@ -41,6 +46,7 @@ class NearestNeighbors {
  private:
   struct KdTree;
   std::vector<int> query_brute_force(const RowMatrixXf& queries) const;
+  void knn_brute_force(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices, Eigen::MatrixXf& distances) const;
   RowMatrixXf targets_;
   Eigen::VectorXf target_norms_;
   NearestMethod method_;

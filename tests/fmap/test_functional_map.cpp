@@ -98,3 +98,30 @@ TEST_CASE("the closed-form regularised map zeroes the gradient of Eq. 16", "[fma
   // with no matches the prediction is returned unchanged
   CHECK(regularized_fmap(C_pred, D_p, D_q, Eigen::VectorXd::Zero(P), mu).isApprox(C_pred));
 }
+
+TEST_CASE("k nearest neighbours agree between backends and with a sort of all distances", "[fmap]") {
+  std::mt19937 rng(9);
+  std::normal_distribution<float> g;
+  const int k = 7;
+  for (int d : {4, 40}) {
+    RowMatrixXf t(1500, d), q(200, d);
+    for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
+    for (Eigen::Index i = 0; i < q.size(); ++i) q.data()[i] = g(rng);
+    for (auto method : {NearestMethod::kKdTree, NearestMethod::kBruteForce}) {
+      Eigen::MatrixXi idx;
+      Eigen::MatrixXf dist;
+      NearestNeighbors(t, method).query_knn(q, k, idx, dist);
+      for (Eigen::Index i = 0; i < q.rows(); ++i) {
+        Eigen::VectorXf all = (t.rowwise() - q.row(i)).rowwise().squaredNorm();
+        std::vector<int> order(size_t(t.rows()));
+        for (size_t j = 0; j < order.size(); ++j) order[j] = int(j);
+        std::sort(order.begin(), order.end(), [&](int a, int b) { return all[a] < all[b]; });
+        for (int j = 0; j < k; ++j) {
+          INFO("dimension " << d << " query " << i << " rank " << j);
+          CHECK(idx(i, j) == order[size_t(j)]);
+          CHECK(dist(i, j) == Approx(all[order[size_t(j)]]).epsilon(1e-3));
+        }
+      }
+    }
+  }
+}

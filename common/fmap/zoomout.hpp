@@ -1,0 +1,31 @@
+#pragma once
+// ZoomOut (Melzi, Ren, Rodola, Sharma, Wonka, Ovsjanikov, SIGGRAPH Asia 2019), from the paper's description:
+// starting from a point map, alternate (1) the pull-back functional map of the current point map on the first
+// k eigenpairs and (2) the point map that functional map encodes, growing k from k_start to k_end.
+// It refines whatever it is given: from a partly mirrored map it may settle on the mirror.
+#include <vector>
+
+#include "config/options.hpp"
+#include "fmap/functional_map.hpp"
+
+namespace rfcorr::fmap {
+
+struct ZoomOutOptions {
+  int k_start = 20;  ///< first spectral size
+  int k_end = 100;   ///< last spectral size (at most the number of eigenpairs)
+  int step = 5;      ///< increase of k per iteration
+  std::string nearest = "auto";  ///< nearest-neighbour backend: auto, kdtree or brute
+  void declare(config::OptionSet& s);
+};
+
+/// Refines a point map M -> R.
+/// @param[in] T0      initial point map (|M| targets into R)
+/// @param[in] phi_M   |M| x K basis of M (A-orthonormal)
+/// @param[in] mass_M  |M| lumped mass
+/// @param[in] phi_R   |R| x K basis of R
+/// @param[out] C_RM   the last pull-back functional map (k_end x k_end), if not null
+/// @return the refined point map
+std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
+                         const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr);
+
+}  // namespace rfcorr::fmap

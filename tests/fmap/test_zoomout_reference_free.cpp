@@ -1,0 +1,82 @@
+#include <catch2/catch.hpp>
+
+#include <Eigen/QR>
+#include <random>
+
+#include "fmap/reference_free.hpp"
+#include "fmap/zoomout.hpp"
+
+using namespace rfcorr::fmap;
+
+namespace {
+Basis orthonormal_basis(int n, int k, unsigned seed) {  // Phi^T diag(1/n) Phi = I
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd R(n, k);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < k; ++j) R(i, j) = g(rng);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(R);
+  return Eigen::MatrixXd(qr.householderQ() * Eigen::MatrixXd::Identity(n, k)) * std::sqrt(double(n));
+}
+
+SparseRowMatrix label_matrix(const std::vector<int>& label_of_vertex, int labels) {
+  SparseRowMatrix X(labels, int(label_of_vertex.size()));
+  std::vector<Eigen::Triplet<double>> t;
+  for (size_t v = 0; v < label_of_vertex.size(); ++v) t.emplace_back(label_of_vertex[v], int(v), 1.0);
+  X.setFromTriplets(t.begin(), t.end());
+  return X;
+}
+}  // namespace
+
+TEST_CASE("reference-free: two relabelled copies are matched through the labels", "[fmap]") {
+  const int n = 150;
+  Basis phi_L = orthonormal_basis(n, n, 1);  // the full basis: Phi Phi^T A is the identity
+  std::vector<int> label_M(n), label_N(n);
+  for (int v = 0; v < n; ++v) {
+    label_M[size_t(v)] = (v * 17 + 5) % n;
+    label_N[size_t(v)] = (v * 31 + 2) % n;
+  }
+  Basis phi_M(n, n), phi_N(n, n);  // each shape's basis is the label basis in its own vertex order
+  for (int v = 0; v < n; ++v) {
+    phi_M.row(v) = phi_L.row(label_M[size_t(v)]);
+    phi_N.row(v) = -phi_L.row(label_N[size_t(v)]);  // and with flipped signs on N
+  }
+  Eigen::VectorXd mass = Eigen::VectorXd::Constant(n, 1.0 / n);
+  Eigen::MatrixXd C = reference_free_fmap(label_matrix(label_M, n), label_matrix(label_N, n), phi_M, phi_N, mass);
+  CHECK(C.isApprox(-Eigen::MatrixXd::Identity(n, n), 1e-9));
+  std::vector<int> samples = {0, 7, 42, 149};
+  Eigen::MatrixXi cand = reference_free_candidates(C, phi_M, phi_N, samples, 3);
+  for (size_t s = 0; s < samples.size(); ++s) {
+    int m = samples[s];
+    CHECK(label_N[size_t(cand(Eigen::Index(s), 0))] == label_M[size_t(m)]);
+  }
+}
+
+TEST_CASE("ZoomOut recovers a permutation from a 30% corrupted map", "[fmap]") {
+  const int n = 3000, k = 30;
+  Basis phi_M = orthonormal_basis(n, k, 2);
+  std::vector<int> truth(n);
+  for (int m = 0; m < n; ++m) truth[size_t(m)] = int((uint64_t(m) * 1103 + 7) % n);
+  Basis phi_R(n, k);
+  for (int m = 0; m < n; ++m) phi_R.row(truth[size_t(m)]) = phi_M.row(m);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> any(0, n - 1);
+  std::vector<int> start = truth;
+  int corrupted = 0;
+  for (int m = 0; m < n; ++m)
+    if (m % 10 < 3) {
+      start[size_t(m)] = any(rng);
+      corrupted += start[size_t(m)] != truth[size_t(m)];
+    }
+  REQUIRE(corrupted > n / 4);
+  ZoomOutOptions o;
+  o.k_start = 10;
+  o.k_end = k;
+  o.step = 5;
+  Eigen::VectorXd mass = Eigen::VectorXd::Constant(n, 1.0 / n);
+  Eigen::MatrixXd C;
+  auto refined = zoomout(start, phi_M, mass, phi_R, o, &C);
+  CHECK(refined == truth);
+  CHECK(C.rows() == k);
+  CHECK(C.isApprox(Eigen::MatrixXd::Identity(k, k), 1e-6));
+}
