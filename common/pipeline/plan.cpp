@@ -1,0 +1,241 @@
+#include "pipeline/plan.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <set>
+
+#include "util/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace rfcorr::pipeline {
+namespace {
+
+const std::vector<std::string> kMethods = {"forest", "regularized", "zoomout", "wks"};
+const std::vector<std::string> kMeshExtensions = {".off", ".ply", ".obj", ".mat"};
+
+// "cat2" < "cat10": compare digit runs by value.
+bool natural_less(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit((unsigned char)a[i]) && std::isdigit((unsigned char)b[j])) {
+      size_t i2 = i, j2 = j;
+      while (i2 < a.size() && std::isdigit((unsigned char)a[i2])) ++i2;
+      while (j2 < b.size() && std::isdigit((unsigned char)b[j2])) ++j2;
+      unsigned long long x = std::stoull(a.substr(i, i2 - i)), y = std::stoull(b.substr(j, j2 - j));
+      if (x != y) return x < y;
+      i = i2;
+      j = j2;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+bool is_mesh(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return std::find(kMeshExtensions.begin(), kMeshExtensions.end(), ext) != kMeshExtensions.end();
+}
+
+template <class T>
+T get_or(const nlohmann::json& j, const std::string& key, T fallback, const std::string& origin) {
+  if (!j.contains(key)) return fallback;
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw UsageError(origin + ": '" + key + "' has the wrong type: " + j.at(key).dump());
+  }
+}
+
+// Meshes of the dataset folder: flat files (class from the name) or one folder per class (sequences).
+std::vector<Shape> discover(const fs::path& dir, const std::string& origin) {
+  std::vector<Shape> shapes;
+  if (!fs::is_directory(dir)) throw InputError(dir.string(), "", "no such data folder (" + origin + ")");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_regular_file() && is_mesh(e.path())) {
+      std::string name = e.path().stem().string();
+      shapes.push_back({name, e.path().string(), class_of(name)});
+    } else if (e.is_directory() && e.path().filename().string()[0] != '.' && e.path().filename() != "archives") {
+      for (const auto& f : fs::directory_iterator(e.path()))
+        if (f.is_regular_file() && is_mesh(f.path())) {
+          std::string klass = e.path().filename().string();
+          shapes.push_back({klass + "-" + f.path().stem().string(), f.path().string(), klass});
+        }
+    }
+  }
+  std::sort(shapes.begin(), shapes.end(), [](const Shape& a, const Shape& b) { return natural_less(a.name, b.name); });
+  return shapes;
+}
+
+void deep_merge(nlohmann::json& base, const nlohmann::json& over) {
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    if (it.value().is_object() && base.contains(it.key()) && base[it.key()].is_object())
+      deep_merge(base[it.key()], it.value());
+    else
+      base[it.key()] = it.value();
+  }
+}
+
+// A seeded choice of `count` shapes among `pool` (std::mt19937_64 and a Fisher-Yates shuffle written out,
+// so that the plan is the same with every standard library).
+std::vector<std::string> choose(std::vector<std::string> pool, size_t count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (size_t i = pool.size(); i > 1; --i) {
+    size_t j = size_t(rng() % i);
+    std::swap(pool[i - 1], pool[j]);
+  }
+  pool.resize(std::min(count, pool.size()));
+  return pool;
+}
+
+uint64_t hash_name(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (char c : s) h = (h ^ uint8_t(c)) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::string class_of(const std::string& name) {
+  size_t end = name.size();
+  while (end > 0 && std::isdigit((unsigned char)name[end - 1])) --end;
+  return end == 0 ? name : name.substr(0, end);
+}
+
+const Shape& Plan::shape(const std::string& name) const {
+  for (const auto& s : shapes)
+    if (s.name == name) return s;
+  throw UsageError("pipeline '" + this->name + "': no shape named '" + name + "'");
+}
+
+Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohmann::json& defaults) {
+  const std::string origin = "pipeline " + get_or<std::string>(p, "name", "(unnamed)", "pipeline");
+  if (!p.is_object()) throw UsageError("a pipeline is a JSON object");
+  static const std::set<std::string> known = {"name", "description", "dataset", "classes", "protocol", "train_count",
+                                              "min_class_size", "seed", "methods", "symmetry", "config", "runs",
+                                              "counts", "test", "class", "report", "max_tests"};
+  for (auto it = p.begin(); it != p.end(); ++it)
+    if (!known.count(it.key()) && it.key()[0] != '_') throw UsageError(origin + ": unknown key '" + it.key() + "'");
+
+  Plan plan;
+  plan.name = get_or<std::string>(p, "name", "", origin);
+  if (plan.name.empty()) throw UsageError(origin + ": 'name' is required");
+  plan.methods = get_or<std::vector<std::string>>(p, "methods", {"forest", "regularized"}, origin);
+  for (const auto& m : plan.methods)
+    if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
+      throw UsageError(origin + ": unknown method '" + m + "' (methods: forest, regularized, zoomout, wks)");
+  plan.symmetry = get_or<bool>(p, "symmetry", true, origin);
+  plan.report = p.value("report", nlohmann::json::object());
+  plan.config = defaults;
+  if (p.contains("config")) deep_merge(plan.config, p["config"]);
+
+  // The dataset: DATA/<dataset>/ when it holds meshes, else DATA itself (the embedded demo data is flat).
+  std::string dataset = get_or<std::string>(p, "dataset", "", origin);
+  fs::path dir = fs::path(data_dir) / dataset;
+  if (dataset.empty() || !fs::is_directory(dir)) dir = data_dir;
+  std::vector<Shape> all = discover(dir, origin);
+  auto wanted = get_or<std::vector<std::string>>(p, "classes", {}, origin);
+  for (const auto& s : all)
+    if (wanted.empty() || std::find(wanted.begin(), wanted.end(), s.klass) != wanted.end()) plan.shapes.push_back(s);
+  if (plan.shapes.empty()) throw InputError(dir.string(), "", "no meshes of the classes " + origin + " names");
+
+  std::map<std::string, std::vector<std::string>> by_class;
+  for (const auto& s : plan.shapes) by_class[s.klass].push_back(s.name);
+
+  const std::string protocol = get_or<std::string>(p, "protocol", "explicit", origin);
+  const uint64_t seed = get_or<uint64_t>(p, "seed", 1, origin);
+  const size_t train_count = get_or<size_t>(p, "train_count", 6, origin);
+  const size_t min_class = get_or<size_t>(p, "min_class_size", train_count + 1, origin);
+  const size_t max_tests = get_or<size_t>(p, "max_tests", 0, origin);
+  if (protocol == "leave_one_out") {
+    // The paper's protocol (Sec. 4.1): each shape of a class with enough shapes is mapped to a reference
+    // among 6 other shapes of its class picked at random, on which the forest is trained.
+    for (const auto& [klass, names] : by_class) {
+      if (names.size() < min_class) continue;
+      size_t tests = 0;
+      for (const auto& test : names) {
+        if (max_tests && tests++ >= max_tests) break;
+        std::vector<std::string> others;
+        for (const auto& n : names)
+          if (n != test) others.push_back(n);
+        Run r;
+        r.id = test;
+        r.train = choose(others, train_count, seed ^ hash_name(test));
+        r.reference = r.train.front();
+        r.tests = {test};
+        plan.runs.push_back(r);
+      }
+    }
+  } else if (protocol == "per_class") {
+    // One forest per class on its first train_count shapes; every other shape is a test.
+    for (const auto& [klass, names] : by_class) {
+      if (names.size() < min_class) continue;
+      Run r;
+      r.id = klass;
+      r.train.assign(names.begin(), names.begin() + long(train_count));
+      r.reference = r.train.front();
+      for (size_t i = train_count; i < names.size() && (!max_tests || r.tests.size() < max_tests); ++i)
+        r.tests.push_back(names[i]);
+      plan.runs.push_back(r);
+    }
+  } else if (protocol == "train_count_sweep") {
+    // Fig. 5 middle: one test shape, forests on 1..N other shapes of its class (nested random subsets).
+    std::string test = get_or<std::string>(p, "test", "", origin);
+    const Shape& t = plan.shape(test);
+    std::vector<std::string> others;
+    for (const auto& n : by_class[t.klass])
+      if (n != test) others.push_back(n);
+    auto order = choose(others, others.size(), seed);
+    for (int n : get_or<std::vector<int>>(p, "counts", {1, 2, 3, 4, 5, 6}, origin)) {
+      if (n < 1 || size_t(n) > order.size()) throw UsageError(origin + ": count " + std::to_string(n) + " is out of range 1.." + std::to_string(order.size()));
+      Run r;
+      char id[16];
+      std::snprintf(id, sizeof id, "n%02d", n);
+      r.id = id;
+      r.train.assign(order.begin(), order.begin() + n);
+      r.reference = r.train.front();
+      r.tests = {test};
+      r.group = id;
+      plan.runs.push_back(r);
+    }
+  } else if (protocol == "explicit") {
+    if (!p.contains("runs") || !p["runs"].is_array()) throw UsageError(origin + ": the explicit protocol needs 'runs'");
+    for (const auto& j : p["runs"]) {
+      Run r;
+      r.id = get_or<std::string>(j, "id", "", origin);
+      r.train = get_or<std::vector<std::string>>(j, "train", {}, origin);
+      r.tests = get_or<std::vector<std::string>>(j, "tests", {}, origin);
+      r.reference = get_or<std::string>(j, "reference", r.train.empty() ? "" : r.train.front(), origin);
+      r.group = get_or<std::string>(j, "group", "", origin);
+      r.config = j.value("config", nlohmann::json::object());
+      for (const auto& pr : j.value("pairs", nlohmann::json::array())) {
+        if (!pr.is_array() || pr.size() != 2) throw UsageError(origin + ": run '" + r.id + "': a pair is [M, N]");
+        r.pairs.emplace_back(pr[0].get<std::string>(), pr[1].get<std::string>());
+      }
+      if (r.id.empty() || r.train.empty()) throw UsageError(origin + ": every run needs an 'id' and 'train' shapes");
+      plan.runs.push_back(r);
+    }
+  } else {
+    throw UsageError(origin + ": unknown protocol '" + protocol + "' (leave_one_out, per_class, train_count_sweep, explicit)");
+  }
+  if (plan.runs.empty()) throw UsageError(origin + ": the protocol produced no runs (classes too small for min_class_size?)");
+  std::set<std::string> ids;
+  for (const auto& r : plan.runs) {
+    if (!ids.insert(r.id).second) throw UsageError(origin + ": two runs are called '" + r.id + "'");
+    for (const auto& n : r.train) plan.shape(n);
+    for (const auto& n : r.tests) plan.shape(n);
+    for (const auto& [a, b] : r.pairs) plan.shape(a), plan.shape(b);
+    plan.shape(r.reference);
+    if (std::find(r.train.begin(), r.train.end(), r.reference) == r.train.end())
+      throw UsageError(origin + ": run '" + r.id + "': the reference '" + r.reference + "' is not a training shape");
+  }
+  return plan;
+}
+
+}  // namespace rfcorr::pipeline

@@ -1,0 +1,52 @@
+#pragma once
+// Experiments described as data (pipelines/*.json) expanded into the files to make and the stage commands
+// that make them; makefile.hpp writes them as a Makefile so that make runs the stages file to file, in
+// parallel, resumes after an interruption and redoes only what a changed input or config section affects.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace rfcorr::pipeline {
+
+/// A shape of the experiment's dataset.
+struct Shape {
+  std::string name;   ///< unique within the experiment, e.g. "cat3" or "crane/mesh_0010"
+  std::string path;   ///< mesh file
+  std::string klass;  ///< class (its symmetry map and ground truth are per class)
+};
+
+/// One forest and what is matched with it.
+struct Run {
+  std::string id;                  ///< folder name of the run
+  std::vector<std::string> train;  ///< shapes the forest is trained on
+  std::string reference;           ///< shape the tests are mapped to (one of the training shapes)
+  std::vector<std::string> tests;  ///< shapes mapped to the reference
+  /// Pairs (M, N) of unseen shapes matched to each other without a reference (paper Sec. 3.2).
+  std::vector<std::pair<std::string, std::string>> pairs;
+  std::string group;               ///< curve the run's evaluations join (default: the method name)
+  nlohmann::json config;           ///< per-run config overrides (e.g. train.num_trees), on top of the pipeline's
+};
+
+/// An expanded experiment.
+struct Plan {
+  std::string name;
+  std::vector<Shape> shapes;
+  std::vector<Run> runs;
+  std::vector<std::string> methods;  ///< of "forest", "regularized", "zoomout", "wks"
+  bool symmetry = true;              ///< evaluate symmetry-aware errors too (per-class maps)
+  nlohmann::json config;             ///< the resolved config (defaults + pipeline overrides), all sections
+  nlohmann::json report;             ///< what the summary compares with (the paper's figures)
+  const Shape& shape(const std::string& name) const;
+};
+
+/// Expands a pipeline description.
+/// @param[in] pipeline  the JSON description (see pipelines/README.md)
+/// @param[in] data_dir  folder holding the dataset's meshes (searched as data_dir/<dataset>/ then data_dir/)
+/// @param[in] defaults  configs/default.json
+/// Throws UsageError for a malformed description, InputError when shapes it names are missing.
+Plan make_plan(const nlohmann::json& pipeline, const std::string& data_dir, const nlohmann::json& defaults);
+
+/// The class of a shape file name: the name without its trailing digits ("cat10" -> "cat").
+std::string class_of(const std::string& name);
+
+}  // namespace rfcorr::pipeline
