@@ -119,7 +119,7 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
   if (!p.is_object()) throw UsageError("a pipeline is a JSON object");
   static const std::set<std::string> known = {"name", "description", "dataset", "classes", "protocol", "train_count",
                                               "min_class_size", "seed", "methods", "symmetry", "config", "runs",
-                                              "counts", "test", "class", "report", "max_tests"};
+                                              "counts", "test", "class", "report", "max_tests", "symmetry_shape"};
   for (auto it = p.begin(); it != p.end(); ++it)
     if (!known.count(it.key()) && it.key()[0] != '_') throw UsageError(origin + ": unknown key '" + it.key() + "'");
 
@@ -132,6 +132,7 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
       throw UsageError(origin + ": unknown method '" + m + "' (methods: forest, regularized, zoomout, wks)");
   plan.symmetry = get_or<bool>(p, "symmetry", true, origin);
   plan.report = p.value("report", nlohmann::json::object());
+  plan.symmetry_shape = get_or<std::string>(p, "symmetry_shape", "", origin);
   plan.config = defaults;
   if (p.contains("config")) deep_merge(plan.config, p["config"]);
 
@@ -235,6 +236,7 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
     if (std::find(r.train.begin(), r.train.end(), r.reference) == r.train.end())
       throw UsageError(origin + ": run '" + r.id + "': the reference '" + r.reference + "' is not a training shape");
   }
+  if (!plan.symmetry_shape.empty()) plan.shape(plan.symmetry_shape);
   return plan;
 }
 

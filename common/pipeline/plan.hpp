@@ -34,6 +34,9 @@ struct Plan {
   std::vector<Run> runs;
   std::vector<std::string> methods;  ///< of "forest", "regularized", "zoomout", "wks"
   bool symmetry = true;              ///< evaluate symmetry-aware errors too (per-class maps)
+  /// Shape whose symmetry map serves every shape of the experiment (datasets with one connectivity, e.g.
+  /// KIDS); empty: one map per class, computed on the class's first shape (its null pose).
+  std::string symmetry_shape;
   nlohmann::json config;             ///< the resolved config (defaults + pipeline overrides), all sections
   nlohmann::json report;             ///< what the summary compares with (the paper's figures)
   const Shape& shape(const std::string& name) const;

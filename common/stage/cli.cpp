@@ -28,6 +28,12 @@ void Cli::add_value(const std::string& flag, std::string* value, const std::stri
   files_.push_back({flag, help, value, nullptr, required, false, false});
 }
 
+void Cli::add_flag(const std::string& flag, bool* value, const std::string& help) {
+  FileOption f{flag, help, nullptr, nullptr, false, false, false};
+  f.flag_value = value;
+  files_.push_back(f);
+}
+
 Cli::FileOption* Cli::find_option(const std::string& flag) {
   for (auto& f : files_)
     if (f.flag == flag) return &f;
@@ -107,7 +113,10 @@ bool Cli::parse(int argc, char** argv) {
       omp_set_num_threads(n);
     } else if (FileOption* f = find_option(a)) {
       f->seen = true;
-      if (f->value) {
+      if (f->flag_value) {
+        if (has_inline) throw UsageError(a + " takes no value");
+        *f->flag_value = true;
+      } else if (f->value) {
         *f->value = next_value(a);
       } else if (has_inline) {
         f->values->push_back(inline_value);
@@ -159,14 +168,14 @@ std::string Cli::help() const {
   std::ostringstream out;
   out << "usage: " << program_;
   for (const auto& f : files_) {
-    std::string arg = f.flag + (f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
+    std::string arg = f.flag + (f.flag_value ? "" : f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
     out << " " << (f.required ? arg : "[" + arg + "]");
   }
   out << " [options]\n\n" << summary_ << "\n\n";
   if (!files_.empty()) {
-    out << "files:\n";
+    out << "arguments:\n";
     for (const auto& f : files_) {
-      std::string lhs = "  " + f.flag + (f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
+      std::string lhs = "  " + f.flag + (f.flag_value ? "" : f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
       out << lhs << std::string(lhs.size() < 28 ? 28 - lhs.size() : 1, ' ') << f.help
           << (f.required ? "" : " (optional)") << "\n";
     }

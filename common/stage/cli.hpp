@@ -27,6 +27,9 @@ class Cli {
   /// A plain value option outside the config (e.g. `--label-file`), kept as text.
   void add_value(const std::string& flag, std::string* value, const std::string& help, bool required = false);
 
+  /// A switch `--flag` without a value.
+  void add_flag(const std::string& flag, bool* value, const std::string& help);
+
   /// Binds a config section to an Options struct with `void declare(config::OptionSet&)`.
   template <class Options>
   void add_section(const std::string& name, Options* options) {
@@ -50,6 +53,7 @@ class Cli {
     std::string* value = nullptr;
     std::vector<std::string>* values = nullptr;
     bool required = false, seen = false, is_path = true;
+    bool* flag_value = nullptr;
   };
   FileOption* find_option(const std::string& flag);
   config::OptionSet* find_section(const std::string& name);

@@ -1,0 +1,248 @@
+#include "pipeline/makefile.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "util/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace rfcorr::pipeline {
+namespace {
+
+// The config sections each stage reads (its --config file list).
+const std::map<std::string, std::vector<std::string>>& stage_sections() {
+  static const std::map<std::string, std::vector<std::string>> s = {
+      {"spectrum", {"spectrum"}},          {"wks", {"wks"}},
+      {"train", {"train"}},                {"predict", {"predict"}},
+      {"affinity", {"affinity"}},          {"fps", {"fps"}},
+      {"symmetry", {"symmetry"}},          {"gtmatch", {"gtmatch", "geodesics"}},
+      {"fmap", {"fmap", "geodesics"}},     {"refine", {"refine"}},
+      {"eval", {"eval", "geodesics"}},
+  };
+  return s;
+}
+
+std::string quote(const std::string& s) {
+  // Make and the shell both see paths; our paths never hold spaces, but reject the ones that would break.
+  if (s.find_first_of(" \t\n$#:'\"") != std::string::npos)
+    throw UsageError("path '" + s + "' contains a character the generated Makefile cannot hold (space, $, #, :, quotes)");
+  return s;
+}
+
+class Writer {
+ public:
+  Writer(const Plan& plan, const MakefileOptions& o) : plan_(plan), o_(o), work_((fs::path(o.out_dir) / "work").string()) {}
+
+  std::string work() const { return work_; }
+  std::string shape_file(const std::string& shape, const std::string& kind) const {
+    return work_ + "/shapes/" + shape + "." + kind + ".h5";
+  }
+  std::string run_file(const Run& r, const std::string& name) const { return work_ + "/runs/" + r.id + "/" + name; }
+
+  /// The config file of `section` as `run` sees it.
+  std::string config_file(const std::string& section, const Run* run) const {
+    if (run && run->config.contains(section)) return run_file(*run, "config/" + section + ".json");
+    return work_ + "/config/" + section + ".json";
+  }
+
+  /// Adds a rule once (shared shapes appear in many runs).
+  void rule(const std::string& target, std::vector<std::string> deps, const std::string& stage,
+            const std::string& args, const Run* run = nullptr) {
+    if (!done_.insert(target).second) return;
+    std::string configs;
+    for (const auto& section : stage_sections().at(stage)) {
+      deps.push_back(config_file(section, run));
+      configs += " --config " + config_file(section, run);
+    }
+    out_ << quote(target) << ":";
+    for (const auto& d : deps) out_ << " " << quote(d);
+    out_ << "\n\t@mkdir -p $(@D)\n\t$(BIN)/rfcorr-" << stage << " --quiet" << configs << " " << args << " --out $@\n\n";
+  }
+
+  void text(const std::string& t) { out_ << t; }
+  std::string str() const { return out_.str(); }
+
+ private:
+  const Plan& plan_;
+  const MakefileOptions& o_;
+  std::string work_;
+  std::set<std::string> done_;
+  std::ostringstream out_;
+};
+
+std::string join(const std::vector<std::string>& v, const std::string& sep = " ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+}  // namespace
+
+bool write_if_changed(const std::string& path, const std::string& text) {
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (in) {
+      std::stringstream ss;
+      ss << in.rdbuf();
+      if (ss.str() == text) return false;
+    }
+  }
+  fs::create_directories(fs::path(path).parent_path());
+  std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw IoError(tmp + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw IoError(path + ": cannot move into place: " + ec.message());
+  return true;
+}
+
+void write_config_files(const Plan& plan, const MakefileOptions& o) {
+  const std::string work = (fs::path(o.out_dir) / "work").string();
+  // Every section a stage reads gets its file, also one the defaults leave empty.
+  std::set<std::string> sections;
+  for (const auto& [stage, list] : stage_sections()) sections.insert(list.begin(), list.end());
+  for (auto it = plan.config.begin(); it != plan.config.end(); ++it)
+    if (it.key()[0] != '_') sections.insert(it.key());
+  for (const auto& section : sections)
+    write_if_changed(work + "/config/" + section + ".json",
+                     nlohmann::json{{section, plan.config.value(section, nlohmann::json::object())}}.dump(2) + "\n");
+  for (const auto& r : plan.runs)
+    for (auto it = r.config.begin(); it != r.config.end(); ++it) {
+      nlohmann::json section = plan.config.value(it.key(), nlohmann::json::object());
+      section.update(it.value());
+      write_if_changed(work + "/runs/" + r.id + "/config/" + it.key() + ".json",
+                       nlohmann::json{{it.key(), section}}.dump(2) + "\n");
+    }
+}
+
+std::string makefile(const Plan& plan, const MakefileOptions& o) {
+  Writer w(plan, o);
+  const std::string out = o.out_dir;
+  auto has = [&](const std::string& m) { return std::find(plan.methods.begin(), plan.methods.end(), m) != plan.methods.end(); };
+  w.text("# Generated by rfcorr-plan from " + o.pipeline + "; edit the pipeline, not this file.\n"
+         "BIN := " + quote(o.bin_dir) + "\n"
+         ".DELETE_ON_ERROR:\n.SUFFIXES:\n.PHONY: all\n"
+         "all: " + out + "/summary.md\n\n");
+
+  // Per shape: spectrum, WKS table, farthest point samples.
+  std::set<std::string> used, tested;
+  for (const auto& r : plan.runs) {
+    used.insert(r.train.begin(), r.train.end());
+    used.insert(r.tests.begin(), r.tests.end());
+    tested.insert(r.tests.begin(), r.tests.end());
+    for (const auto& [a, b] : r.pairs) {
+      used.insert({a, b});
+      tested.insert(a);
+    }
+  }
+  for (const auto& name : used) {
+    const Shape& s = plan.shape(name);
+    w.rule(w.shape_file(name, "spectrum"), {s.path}, "spectrum", "--mesh " + quote(s.path));
+    w.rule(w.shape_file(name, "wks"), {w.shape_file(name, "spectrum")}, "wks", "--spectrum " + w.shape_file(name, "spectrum"));
+    if (tested.count(name))
+      w.rule(w.shape_file(name, "fps"), {w.shape_file(name, "spectrum")}, "fps", "--mesh " + w.shape_file(name, "spectrum"));
+  }
+  // Symmetry maps: one per class on its first shape (or one for all), for symmetry-aware errors.
+  auto symmetry_of = [&](const std::string& shape) -> std::string {
+    if (!plan.symmetry) return "";
+    std::string source = plan.symmetry_shape;
+    if (source.empty())
+      for (const auto& s : plan.shapes)
+        if (s.klass == plan.shape(shape).klass) {
+          source = s.name;
+          break;
+        }
+    std::string file = w.work() + "/symmetry/" + source + ".sym.h5";
+    const Shape& s = plan.shape(source);
+    w.rule(file, {s.path}, "symmetry", "--mesh " + quote(s.path));
+    return file;
+  };
+
+  std::vector<std::pair<std::string, std::string>> evals;  // (curve, eval file)
+  auto eval = [&](const Run& r, const std::string& stem, const std::string& group, const std::string& map_file,
+                  const std::string& dataset, const std::string& target_shape) {
+    std::string file = w.run_file(r, stem + "." + group + ".eval.h5");
+    std::vector<std::string> deps = {map_file, w.shape_file(target_shape, "spectrum")};
+    std::string args = "--map " + map_file + " --map-dataset " + dataset + " --mesh " + w.shape_file(target_shape, "spectrum");
+    std::string sym = symmetry_of(target_shape);
+    if (!sym.empty()) {
+      deps.push_back(sym);
+      args += " --symmetry " + sym;
+    }
+    w.rule(file, deps, "eval", args, &r);
+    evals.emplace_back(r.group.empty() ? group : r.group + "/" + group, file);
+  };
+
+  for (const auto& r : plan.runs) {
+    std::vector<std::string> train_wks;
+    for (const auto& t : r.train) train_wks.push_back(w.shape_file(t, "wks"));
+    const std::string forest = w.run_file(r, "forest.h5");
+    w.rule(forest, train_wks, "train", "--wks " + join(train_wks), &r);
+    const std::string R = w.shape_file(r.reference, "spectrum");
+    for (const auto& m : r.tests) {
+      const std::string M = w.shape_file(m, "spectrum"), pred = w.run_file(r, m + ".pred.h5");
+      w.rule(pred, {forest, w.shape_file(m, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(m, "wks"), &r);
+      const std::string matches = w.run_file(r, m + ".matches.h5"), fmap = w.run_file(r, m + ".fmap.h5");
+      const std::string common = "--test " + M + " --reference " + R + " --prediction " + pred;
+      w.rule(matches, {M, R, pred, w.shape_file(m, "fps")}, "gtmatch", common + " --samples " + w.shape_file(m, "fps"), &r);
+      w.rule(fmap, {M, R, pred, matches}, "fmap", common + " --matches " + matches, &r);
+      if (has("forest")) eval(r, m, "forest", fmap, "map_forest", r.reference);
+      if (has("regularized")) eval(r, m, "regularized", fmap, "map", r.reference);
+      if (has("zoomout")) {
+        const std::string refined = w.run_file(r, m + ".zoomout.h5");
+        w.rule(refined, {M, R, fmap}, "refine", "--test " + M + " --reference " + R + " --map " + fmap, &r);
+        eval(r, m, "zoomout", refined, "map", r.reference);
+      }
+      if (has("wks")) {
+        const std::string aff = w.run_file(r, m + ".affinity.h5");
+        w.rule(aff, {w.shape_file(m, "wks"), w.shape_file(r.reference, "wks")}, "affinity",
+               "--test " + w.shape_file(m, "wks") + " --reference " + w.shape_file(r.reference, "wks"), &r);
+        const std::string wm = w.run_file(r, m + ".wks.matches.h5"), wf = w.run_file(r, m + ".wks.fmap.h5");
+        const std::string wc = "--test " + M + " --reference " + R + " --prediction " + aff;
+        w.rule(wm, {M, R, aff, w.shape_file(m, "fps")}, "gtmatch", wc + " --samples " + w.shape_file(m, "fps"), &r);
+        w.rule(wf, {M, R, aff, wm}, "fmap", wc + " --matches " + wm, &r);
+        eval(r, m, "wks", wf, "map", r.reference);
+      }
+    }
+    for (const auto& [a, b] : r.pairs) {
+      // Matching without a reference: both shapes are predicted, N plays the reference's part.
+      const std::string pa = w.run_file(r, a + ".pred.h5"), pb = w.run_file(r, b + ".pred.h5");
+      w.rule(pa, {forest, w.shape_file(a, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(a, "wks"), &r);
+      w.rule(pb, {forest, w.shape_file(b, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(b, "wks"), &r);
+      const std::string A = w.shape_file(a, "spectrum"), B = w.shape_file(b, "spectrum"), stem = a + "~" + b;
+      const std::string common = "--test " + A + " --reference " + B + " --prediction " + pa + " --reference-prediction " + pb;
+      const std::string matches = w.run_file(r, stem + ".matches.h5"), fmap = w.run_file(r, stem + ".fmap.h5");
+      w.rule(matches, {A, B, pa, pb, w.shape_file(a, "fps")}, "gtmatch", common + " --samples " + w.shape_file(a, "fps"), &r);
+      w.rule(fmap, {A, B, pa, pb, matches}, "fmap", common + " --matches " + matches, &r);
+      if (has("forest")) eval(r, stem, "forest", fmap, "map_forest", b);
+      if (has("regularized")) eval(r, stem, "regularized", fmap, "map", b);
+      if (has("zoomout")) {
+        const std::string refined = w.run_file(r, stem + ".zoomout.h5");
+        w.rule(refined, {A, B, fmap}, "refine", "--test " + A + " --reference " + B + " --map " + fmap, &r);
+        eval(r, stem, "zoomout", refined, "map", b);
+      }
+    }
+  }
+
+  // The curves of every method, their plot and the summary.
+  std::string manifest = w.work() + "/evaluations.txt", list;
+  for (const auto& [group, file] : evals) list += group + " " + file + "\n";
+  write_if_changed(manifest, list);
+  std::vector<std::string> files;
+  for (const auto& e : evals) files.push_back(e.second);
+  w.text(out + "/curves.csv: " + manifest + " " + join(files) + "\n\t$(BIN)/rfcorr-eval --quiet --combine " + manifest +
+         " --csv $@ --plot " + out + "/curves.png\n\n");
+  w.text(out + "/summary.md: " + out + "/curves.csv " + o.pipeline + "\n\t$(BIN)/rfcorr-plan --quiet --summary --pipeline " +
+         o.pipeline + " --curves " + out + "/curves.csv --out $@\n");
+  return w.str();
+}
+
+}  // namespace rfcorr::pipeline

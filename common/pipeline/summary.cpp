@@ -1,0 +1,73 @@
+#include "pipeline/summary.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "pipeline/makefile.hpp"
+#include "util/error.hpp"
+
+namespace rfcorr::pipeline {
+
+std::vector<CurveRow> read_curve_table(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open");
+  const std::string header = "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc";
+  std::string line;
+  if (!std::getline(in, line) || line != header)
+    throw InputError(path, "line 1", "expected the header '" + header + "'");
+  std::vector<CurveRow> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::stringstream ss(line);
+    std::vector<std::string> f;
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    if (f.size() != 8) throw InputError(path, "line " + std::to_string(n), "expected 8 fields, found " + std::to_string(f.size()));
+    try {
+      rows.push_back({f[0], f[1], std::stol(f[2]), std::stol(f[3]), std::stod(f[4]), std::stod(f[5]), std::stod(f[6]),
+                      std::stod(f[7])});
+    } catch (const std::exception&) {
+      throw InputError(path, "line " + std::to_string(n), "a number field does not parse");
+    }
+  }
+  return rows;
+}
+
+void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_file, const std::string& curves_csv,
+                   const std::string& out_path) {
+  auto rows = read_curve_table(curves_csv);
+  const nlohmann::json report = pipeline.value("report", nlohmann::json::object());
+  std::ostringstream md;
+  md << "# " << pipeline.value("name", "experiment") << "\n\n";
+  if (pipeline.contains("description")) md << pipeline["description"].get<std::string>() << "\n\n";
+  md << "Pipeline: `" << pipeline_file << "`. Errors are geodesic distances on the target shape divided by the "
+     << "square root of its area (paper Eq. 19); *symmetric* counts a match to the left/right mirror of the "
+     << "true point as correct (as the paper does), *plain* does not.\n\n";
+  md << "| curve | errors | matchings | vertices | mean error | within 0.05 | within 0.10 | area under curve |\n"
+     << "|---|---|---:|---:|---:|---:|---:|---:|\n";
+  char buf[256];
+  for (const auto& r : rows) {
+    std::snprintf(buf, sizeof buf, "| %s | %s | %ld | %ld | %.4f | %.1f%% | %.1f%% | %.4f |\n", r.curve.c_str(),
+                  r.errors.c_str(), r.evaluations, r.vertices, r.mean, 100 * r.within_005, 100 * r.within_010, r.auc);
+    md << buf;
+  }
+  if (report.contains("paper")) {
+    md << "\nThe paper's figures (" << report.value("source", std::string("Rodola et al. 2014")) << "):\n\n";
+    for (auto it = report["paper"].begin(); it != report["paper"].end(); ++it) {
+      md << "- **" << it.key() << "**: " << it.value().get<std::string>();
+      for (const auto& r : rows)
+        if (r.curve == it.key() && r.errors == "symmetric") {
+          std::snprintf(buf, sizeof buf, " — here: %.1f%% within 0.05, %.1f%% within 0.10 (symmetric)", 100 * r.within_005,
+                        100 * r.within_010);
+          md << buf;
+        }
+      md << "\n";
+    }
+  }
+  md << "\n![cumulative error curves](curves.png)\n";
+  write_if_changed(out_path, md.str());
+}
+
+}  // namespace rfcorr::pipeline

@@ -1,0 +1,26 @@
+#pragma once
+// The short Markdown summary that ends every experiment: the project's figures per curve beside the paper's.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace rfcorr::pipeline {
+
+/// One row of the table `rfcorr-eval --combine --csv` writes.
+struct CurveRow {
+  std::string curve;   ///< e.g. "regularized"
+  std::string errors;  ///< "plain" or "symmetric"
+  long evaluations = 0, vertices = 0;
+  double mean = 0, within_005 = 0, within_010 = 0, auc = 0;
+};
+
+/// Reads the table (header: curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc).
+/// Throws InputError naming the file and line for a malformed table.
+std::vector<CurveRow> read_curve_table(const std::string& path);
+
+/// Writes the summary: the pipeline's name and description, a table of every curve's figures, the paper's
+/// figures where the pipeline's "report" names them, and the plot (curves.png beside the table).
+void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_file, const std::string& curves_csv,
+                   const std::string& out_path);
+
+}  // namespace rfcorr::pipeline

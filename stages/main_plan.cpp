@@ -1,0 +1,82 @@
+// rfcorr-plan: expands an experiment described as data (pipelines/*.json) into a Makefile that runs the
+// stages file to file (Makefile.experiments calls it, then make), or writes an experiment's summary.
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/makefile.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/summary.hpp"
+#include "stage/cli.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+using namespace rfcorr;
+namespace fs = std::filesystem;
+
+namespace {
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw UsageError(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
+}
+
+bool has_meshes(const fs::path& dir) {
+  if (!fs::is_directory(dir)) return false;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    auto ext = e.path().extension().string();
+    if (ext == ".off" || ext == ".obj" || ext == ".ply") return true;
+  }
+  return false;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file = "configs/default.json", bin_dir = "build/bin";
+  std::string curves;
+  bool summary = false;
+  stage::Cli cli("rfcorr-plan",
+                 "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
+                 "stages file to file, and writes one config file per section so that make redoes only what a "
+                 "changed section affects. Where DATA holds the compressed datasets (with their `unpack` script) "
+                 "rather than meshes, they are unpacked beside the results first. With --summary it instead writes "
+                 "the experiment's summary (Markdown) from its curves.");
+  cli.add_path("--pipeline", &pipeline_file, "the experiment description (JSON)");
+  cli.add_path("--data", &data_dir, "the data folder (e.g. data/demo or ../shared/data)", false);
+  cli.add_path("--out", &out_dir, "the experiment's results folder (plan mode) or the summary file (--summary)");
+  cli.add_path("--makefile", &makefile_path, "where to write the Makefile (plan mode; default OUT/plan.mk)", false);
+  cli.add_path("--defaults", &defaults_file, "the default configuration (default configs/default.json)", false);
+  cli.add_path("--bin", &bin_dir, "folder of the rfcorr-* executables (default build/bin)", false);
+  cli.add_path("--curves", &curves, "summary mode: the curves CSV written by rfcorr-eval --combine", false);
+  cli.add_flag("--summary", &summary, "write the summary (to --out) from --curves instead of a plan");
+  return stage::run(cli, argc, argv, [&] {
+    nlohmann::json pipeline = read_json(pipeline_file);
+    if (summary) {
+      if (curves.empty()) throw UsageError("--summary needs --curves (the table rfcorr-eval --combine writes)");
+      pipeline::write_summary(pipeline, pipeline_file, curves, out_dir);
+      return;
+    }
+    if (data_dir.empty()) throw UsageError("missing --data (the data folder)");
+    std::string dataset = pipeline.value("dataset", "");
+    fs::path data = data_dir;
+    if (!dataset.empty() && !has_meshes(data / dataset) && fs::exists(data / "unpack")) {
+      fs::path dest = fs::absolute(out_dir).parent_path() / "data";
+      std::string cmd = "'" + (data / "unpack").string() + "' '" + dest.string() + "' " + dataset;
+      log::info("unpacking " + dataset + " into " + dest.string());
+      if (std::system(cmd.c_str()) != 0) throw IoError("cannot unpack " + dataset + ": " + cmd + " failed");
+      data = dest;
+    }
+    auto plan = pipeline::make_plan(pipeline, data.string(), read_json(defaults_file));
+    pipeline::MakefileOptions options{bin_dir, out_dir, pipeline_file};
+    pipeline::write_config_files(plan, options);
+    if (makefile_path.empty()) makefile_path = (fs::path(out_dir) / "plan.mk").string();
+    pipeline::write_if_changed(makefile_path, pipeline::makefile(plan, options));
+    size_t tests = 0;
+    for (const auto& r : plan.runs) tests += r.tests.size() + r.pairs.size();
+    log::info(plan.name + ": " + std::to_string(plan.runs.size()) + " forests, " + std::to_string(tests) +
+              " matchings, methods " + nlohmann::json(plan.methods).dump() + " -> " + makefile_path);
+  });
+}

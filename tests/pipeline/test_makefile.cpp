@@ -1,0 +1,115 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "pipeline/makefile.hpp"
+#include "pipeline/plan.hpp"
+#include "test_support.hpp"
+
+using namespace rfcorr;
+namespace fs = std::filesystem;
+
+namespace {
+// Stand-ins for the stages: each writes its --out (or --csv) and logs its call; rfcorr-plan is the real one.
+fs::path fake_bin(const fs::path& dir) {
+  auto bin = dir / "bin";
+  fs::create_directories(bin);
+  const char* script =
+      "#!/bin/sh\n"
+      "out=''; csv=''; prev=''\n"
+      "for a in \"$@\"; do [ \"$prev\" = --out ] && out=$a; [ \"$prev\" = --csv ] && csv=$a; prev=$a; done\n"
+      "echo \"$(basename $0) $out\" >> \"$(dirname $0)/calls.log\"\n"
+      "[ -n \"$FAIL\" ] && case \"$out\" in *$FAIL*) exit 3;; esac\n"
+      "if [ -n \"$csv\" ]; then\n"
+      "  printf 'curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\\nregularized,symmetric,2,10,0.01,0.9,1,0.2\\n' > $csv\n"
+      "  exit 0\n"
+      "fi\n"
+      "echo done > \"$out.tmp\" && mv \"$out.tmp\" \"$out\"\n";
+  for (std::string stage : {"spectrum", "wks", "train", "predict", "fps", "symmetry", "gtmatch", "fmap", "refine", "eval", "affinity"}) {
+    auto p = bin / ("rfcorr-" + stage);
+    std::ofstream(p) << script;
+    fs::permissions(p, fs::perms::owner_all);
+  }
+  fs::create_symlink(test::stage("plan"), bin / "rfcorr-plan");
+  return bin;
+}
+
+int count_calls(const fs::path& bin, const std::string& stage) {
+  std::ifstream in(bin / "calls.log");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.rfind("rfcorr-" + stage + " ", 0) == 0;
+  return n;
+}
+
+int run(const std::string& cmd) { return std::system(cmd.c_str()); }
+}  // namespace
+
+TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only what a config change affects",
+          "[pipeline]") {
+  if (!fs::exists(test::stage("plan"))) {
+    std::cout << "RFCORR-SKIP: rfcorr-plan is not built\n";
+    return;
+  }
+  auto dir = test::scratch_dir("makefile");
+  auto data = dir / "data";
+  fs::create_directories(data);
+  for (int i = 0; i < 4; ++i) std::ofstream(data / ("cat" + std::to_string(i) + ".off")) << "OFF\n";
+  auto bin = fake_bin(dir);
+  auto pipeline_file = (dir / "p.json").string();
+  nlohmann::json p = {{"name", "t"},
+                      {"protocol", "explicit"},
+                      {"runs", {{{"id", "a"}, {"train", {"cat0", "cat1"}}, {"tests", {"cat2", "cat3"}}}}},
+                      {"methods", {"forest", "regularized", "zoomout"}}};
+  std::ofstream(pipeline_file) << p.dump();
+  nlohmann::json defaults = {{"fps", {{"num_samples", 50}}}, {"spectrum", {{"k", 100}}}};
+  auto out = dir / "out";
+  auto plan_and_make = [&](const std::string& env = "") {
+    auto plan = pipeline::make_plan(nlohmann::json::parse(std::ifstream(pipeline_file)), data.string(), defaults);
+    pipeline::MakefileOptions o{bin.string(), out.string(), pipeline_file};
+    pipeline::write_config_files(plan, o);
+    pipeline::write_if_changed((out / "plan.mk").string(), pipeline::makefile(plan, o));
+    return run(env + " make -s -f '" + (out / "plan.mk").string() + "' all > /dev/null 2>&1");
+  };
+
+  REQUIRE(plan_and_make() == 0);
+  CHECK(fs::exists(out / "summary.md"));
+  CHECK(count_calls(bin, "spectrum") == 4);
+  CHECK(count_calls(bin, "train") == 1);
+  CHECK(count_calls(bin, "fps") == 2);  // tests only
+  CHECK(count_calls(bin, "eval") == 6 + 1);  // 2 tests x 3 methods, and the combine
+  CHECK(count_calls(bin, "symmetry") == 1);
+
+  // Up to date: nothing runs again.
+  fs::remove(bin / "calls.log");
+  REQUIRE(plan_and_make() == 0);
+  CHECK_FALSE(fs::exists(bin / "calls.log"));
+
+  // A changed fps section redoes the samples and what depends on them, nothing upstream.
+  defaults["fps"]["num_samples"] = 20;
+  REQUIRE(plan_and_make() == 0);
+  CHECK(count_calls(bin, "fps") == 2);
+  CHECK(count_calls(bin, "gtmatch") == 2);
+  CHECK(count_calls(bin, "fmap") == 2);
+  CHECK(count_calls(bin, "refine") == 2);
+  CHECK(count_calls(bin, "spectrum") == 0);
+  CHECK(count_calls(bin, "train") == 0);
+  CHECK(count_calls(bin, "predict") == 0);
+
+  // A failing stage leaves no artifact; the next run resumes with exactly what is missing.
+  fs::remove(bin / "calls.log");
+  defaults["fps"]["num_samples"] = 30;
+  CHECK(plan_and_make("FAIL=cat3.fmap") != 0);
+  // The previous result stays (nothing already written is lost), older than its new inputs, so make redoes it.
+  auto fmap3 = out / "work" / "runs" / "a" / "cat3.fmap.h5";
+  REQUIRE(fs::exists(fmap3));
+  CHECK(fs::last_write_time(fmap3) < fs::last_write_time(out / "work" / "runs" / "a" / "cat3.matches.h5"));
+  CHECK_FALSE(fs::exists(fmap3.string() + ".tmp"));
+  fs::remove(bin / "calls.log");
+  REQUIRE(plan_and_make() == 0);
+  CHECK(fs::exists(fmap3));
+  CHECK(count_calls(bin, "fps") == 0);   // done before the failure
+  CHECK(count_calls(bin, "fmap") >= 1);  // the failed one, and whatever make had not reached
+  CHECK(count_calls(bin, "spectrum") == 0);
+}
