@@ -1,0 +1,37 @@
+#pragma once
+// The heat method (Crane, Weischedel, Wardetzky, "Geodesics in heat", 2013) on the triangle soup itself.
+// A per-face gradient and divergence do not depend on the orientation of a face, so no repair is needed and
+// singular vertices keep their connectivity. Set-up: the cotangent stiffness L = G^T A G and the lumped mass
+// M, then two CHOLMOD factorisations, M + tL (heat flow) and L + eps M (Poisson; eps = 1e-10 of the mean
+// diagonal ratio removes the constant null space without a measurable effect). A query is two batched
+// triangular solves and one pass over the faces per source.
+#include "geodesic/solver.hpp"
+
+namespace rfcorr::geodesic {
+
+class HeatSolver : public DistanceSolver {
+ public:
+  /// Builds the operators and factorises both systems.
+  /// @param[in] mesh  any triangle soup; faces of (numerically) zero area are left out of the operators
+  /// @param[in] options  time step factor and block size
+  /// @throws NumericalError when a factorisation fails
+  explicit HeatSolver(const mesh::TriMesh& mesh, const HeatOptions& options = {});
+  ~HeatSolver() override;
+
+  int num_vertices() const override;
+  Method method() const override { return Method::kHeat; }
+  Eigen::MatrixXd distances(const std::vector<int>& sources) const override;
+
+  /// The time step t actually used.
+  double time_step() const;
+  /// Faces left out of the operators because their area is (numerically) zero.
+  int num_degenerate_faces() const;
+  /// Non-zeros of the two Cholesky factors together (memory: 12 bytes each).
+  long factor_nonzeros() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rfcorr::geodesic

@@ -1,0 +1,64 @@
+#include "geodesic/solver.hpp"
+
+#include <cmath>
+
+#include "geodesic/cgal_heat.hpp"
+#include "geodesic/exact.hpp"
+#include "geodesic/heat.hpp"
+#include "util/error.hpp"
+
+namespace rfcorr::geodesic {
+
+Method parse_method(const std::string& name, const std::string& origin) {
+  if (name == "exact") return Method::kExact;
+  if (name == "heat") return Method::kHeat;
+  if (name == "heat-cgal") return Method::kHeatCgal;
+  if (name == "heat-cgal-idt") return Method::kHeatCgalIdt;
+  throw UsageError(origin + " = '" + name + "': expected exact, heat, heat-cgal or heat-cgal-idt");
+}
+
+std::string method_name(Method method) {
+  switch (method) {
+    case Method::kExact: return "exact";
+    case Method::kHeat: return "heat";
+    case Method::kHeatCgal: return "heat-cgal";
+    case Method::kHeatCgalIdt: return "heat-cgal-idt";
+  }
+  return "?";
+}
+
+std::unique_ptr<DistanceSolver> make_solver(const mesh::TriMesh& mesh, Method method, const HeatOptions& heat) {
+  switch (method) {
+    case Method::kExact: return std::make_unique<ExactSolver>(mesh);
+    case Method::kHeat: return std::make_unique<HeatSolver>(mesh, heat);
+    case Method::kHeatCgal: return std::make_unique<CgalHeatSolver>(mesh, false);
+    case Method::kHeatCgalIdt: return std::make_unique<CgalHeatSolver>(mesh, true);
+  }
+  throw std::logic_error("make_solver: unknown method");
+}
+
+Eigen::MatrixXd distance_maps(const mesh::TriMesh& mesh, const std::vector<int>& sources, Method method,
+                              const HeatOptions& heat) {
+  return make_solver(mesh, method, heat)->distances(sources);
+}
+
+Eigen::MatrixXd pairwise_distances(const DistanceSolver& solver, const std::vector<int>& points, bool symmetrize) {
+  Eigen::MatrixXd maps = solver.distances(points);
+  const Eigen::Index S = Eigen::Index(points.size());
+  Eigen::MatrixXd d(S, S);
+  for (Eigen::Index i = 0; i < S; ++i)
+    for (Eigen::Index j = 0; j < S; ++j) d(i, j) = maps(points[size_t(j)], i);
+  if (symmetrize) d = (0.5 * (d + d.transpose())).eval();
+  for (Eigen::Index i = 0; i < S; ++i) d(i, i) = 0.0;
+  return d;
+}
+
+std::vector<long> count_unreachable(const Eigen::MatrixXd& distances) {
+  std::vector<long> counts(size_t(distances.cols()), 0);
+  for (Eigen::Index j = 0; j < distances.cols(); ++j)
+    for (Eigen::Index i = 0; i < distances.rows(); ++i)
+      if (std::isinf(distances(i, j))) ++counts[size_t(j)];
+  return counts;
+}
+
+}  // namespace rfcorr::geodesic

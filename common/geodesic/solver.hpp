@@ -1,0 +1,98 @@
+#pragma once
+// Geodesic distance maps on a triangle mesh: a solver object that does the expensive set-up once (repair and
+// half-edge mesh, or the heat method's two factorisations) and then answers any number of source queries,
+// beside one-shot functions. Sources are processed in parallel (OpenMP); results do not depend on the
+// number of threads.
+//
+// Distances are in the units of the mesh they are computed on. A vertex that cannot be reached from a source
+// (it lies on another connected component, or on no face at all) gets +infinity, never a finite stand-in;
+// count_unreachable() counts them.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/options.hpp"
+#include "mesh/mesh.hpp"
+
+namespace rfcorr::geodesic {
+
+/// How distances are computed.
+enum class Method {
+  kExact,        ///< CGAL Surface_mesh_shortest_path (exact on the polyhedral surface; seconds per source at 50K)
+  kHeat,         ///< our heat method over CHOLMOD (Crane et al. 2013; milliseconds per source)
+  kHeatCgal,     ///< CGAL Heat_method_3 on the mesh as it is (Direct)
+  kHeatCgalIdt,  ///< CGAL Heat_method_3 on an intrinsic Delaunay triangulation of the mesh
+};
+
+/// "exact", "heat", "heat-cgal", "heat-cgal-idt" -> Method; UsageError naming `origin` otherwise.
+Method parse_method(const std::string& name, const std::string& origin = "method");
+std::string method_name(Method method);
+
+/// Settings of the heat method (ours).
+struct HeatOptions {
+  /// t = time_factor * h^2, h the mean length of the face sides (Crane et al.: 1 is the choice that
+  /// converges; larger values smooth the distance, smaller ones amplify noise near the source).
+  double time_factor = 1.0;
+  /// Sources solved together: the triangular solves run on an n x block_size right-hand side (BLAS-3).
+  /// Results do not depend on it beyond rounding in the last digits.
+  int block_size = 32;
+};
+
+/// Answers distance queries on one mesh. Thread-compatible: distances() may be called from one thread at a
+/// time and parallelises internally.
+class DistanceSolver {
+ public:
+  virtual ~DistanceSolver() = default;
+  virtual int num_vertices() const = 0;
+  virtual Method method() const = 0;
+
+  /// Distance maps from each source to every vertex.
+  /// @param[in] sources  vertex indices (repeats allowed)
+  /// @return #V x S matrix, column s = d(sources[s], .); +infinity where unreachable
+  /// @throws UsageError for a source index out of range
+  virtual Eigen::MatrixXd distances(const std::vector<int>& sources) const = 0;
+
+  /// One distance map.
+  Eigen::VectorXd distance(int source) const { return distances({source}).col(0); }
+};
+
+/// Builds the solver of `method` for `mesh` (does the set-up, e.g. the factorisations, now).
+/// @param[in] mesh  any triangle soup (orientation, holes and singular vertices are handled)
+/// @param[in] method  see Method
+/// @param[in] heat  settings of the heat method (used by kHeat only)
+std::unique_ptr<DistanceSolver> make_solver(const mesh::TriMesh& mesh, Method method,
+                                            const HeatOptions& heat = {});
+
+/// One-shot distance maps: make_solver(mesh, method, heat)->distances(sources).
+Eigen::MatrixXd distance_maps(const mesh::TriMesh& mesh, const std::vector<int>& sources, Method method,
+                              const HeatOptions& heat = {});
+
+/// Distances among a set of points (e.g. farthest point samples), S x S. Approximate methods give slightly
+/// asymmetric values; with `symmetrize` each pair gets the mean of both directions (exact methods are
+/// symmetric up to rounding anyway).
+/// @param[in] solver  a solver of the mesh
+/// @param[in] points  vertex indices
+/// @param[in] symmetrize  average d(i,j) and d(j,i)
+Eigen::MatrixXd pairwise_distances(const DistanceSolver& solver, const std::vector<int>& points,
+                                   bool symmetrize = true);
+
+/// Number of +infinity entries in each column.
+std::vector<long> count_unreachable(const Eigen::MatrixXd& distances);
+
+/// The "geodesics" config section: which method and how.
+struct GeodesicsOptions {
+  std::string method = "heat";
+  double heat_time_factor = 1.0;
+  int heat_block_size = 32;
+
+  void declare(config::OptionSet& s) {
+    s.add("method", &method, "exact | heat | heat-cgal | heat-cgal-idt (docs/geodesics.md compares them)");
+    s.add("heat_time_factor", &heat_time_factor, "heat method: t = factor * (mean edge length)^2");
+    s.add("heat_block_size", &heat_block_size, "heat method: sources per batched triangular solve");
+  }
+  Method parsed_method() const { return parse_method(method, "geodesics.method"); }
+  HeatOptions heat() const { return {heat_time_factor, heat_block_size}; }
+};
+
+}  // namespace rfcorr::geodesic
