@@ -68,4 +68,24 @@ std::vector<int> compact_targets(std::vector<Candidate>& candidates) {
   return targets;
 }
 
+std::vector<int> map_from_labels(const Eigen::VectorXi& label, const std::vector<int>& label_of_R, int num_R) {
+  std::vector<int> vertex_of_label;
+  if (!label_of_R.empty()) {
+    int L = 0;
+    for (int l : label_of_R) L = std::max(L, l + 1);
+    for (Eigen::Index m = 0; m < label.size(); ++m) L = std::max(L, label[m] + 1);
+    vertex_of_label.assign(size_t(L), -1);
+    for (int r = 0; r < int(label_of_R.size()); ++r)
+      if (label_of_R[size_t(r)] >= 0 && vertex_of_label[size_t(label_of_R[size_t(r)])] < 0)
+        vertex_of_label[size_t(label_of_R[size_t(r)])] = r;
+  }
+  std::vector<int> map(static_cast<size_t>(label.size()), -1);
+  for (Eigen::Index m = 0; m < label.size(); ++m) {
+    const int l = label[m];
+    if (l < 0) continue;
+    map[size_t(m)] = label_of_R.empty() ? (l < num_R ? l : -1) : (size_t(l) < vertex_of_label.size() ? vertex_of_label[size_t(l)] : -1);
+  }
+  return map;
+}
+
 }  // namespace rfcorr::match

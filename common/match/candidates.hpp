@@ -31,4 +31,11 @@ std::vector<Candidate> candidates_at_samples(const SoftMap& X_MR, const std::vec
 /// @return the distinct vertices of R, in order of first appearance
 std::vector<int> compact_targets(std::vector<Candidate>& candidates);
 
+/// The point map of the most likely labels: vertex m of M goes to the vertex of R that carries label[m]
+/// (-1 where no vertex of R carries it).
+/// @param[in] label       most likely label of each vertex of M
+/// @param[in] label_of_R  label of each vertex of R (empty = the identity)
+/// @param[in] num_R       |R|
+std::vector<int> map_from_labels(const Eigen::VectorXi& label, const std::vector<int>& label_of_R, int num_R);
+
 }  // namespace rfcorr::match

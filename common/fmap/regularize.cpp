@@ -1,0 +1,60 @@
+#include "fmap/regularize.hpp"
+
+#include <cmath>
+
+#include "fmap/least_squares.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+namespace rfcorr::fmap {
+
+void RegularizeOptions::declare(config::OptionSet& s) {
+  s.add("num_eigenpairs", &num_eigenpairs, "size k of the functional map (0 = all eigenpairs of the spectra)");
+  s.add("match_weight", &match_weight, "weight mu of the matches' distance-map term of Eq. 16 (paper: 1)");
+  s.add("nearest", &nearest, "nearest-neighbour backend of the point-map conversion: auto, kdtree or brute");
+}
+
+namespace {
+// Phi^T A D for distance maps D (#V x P), with unreachable vertices (another component) counted as zero:
+// they carry no information about the match, and a silent large number would dominate the projection.
+Eigen::MatrixXd project(const Basis& phi, const Eigen::VectorXd& mass, Eigen::MatrixXd D, int k) {
+  for (Eigen::Index i = 0; i < D.size(); ++i)
+    if (!std::isfinite(D.data()[i])) D.data()[i] = 0;
+  return phi.leftCols(k).transpose() * (mass.asDiagonal() * D);
+}
+}  // namespace
+
+RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, const Eigen::VectorXd& mass_M,
+                          const Basis& phi_R, const Eigen::VectorXd& mass_R, const std::vector<int>& p,
+                          const std::vector<int>& q, const std::vector<double>& w,
+                          const geodesic::DistanceSolver& solver_M, const geodesic::DistanceSolver& solver_R,
+                          const RegularizeOptions& o) {
+  const int available = int(std::min({C_pred.rows(), C_pred.cols(), phi_M.cols(), phi_R.cols()}));
+  const int k = o.num_eigenpairs > 0 ? o.num_eigenpairs : available;
+  if (k > available)
+    throw InputError("fmap.num_eigenpairs = " + std::to_string(k) + " but only " + std::to_string(available) +
+                     " eigenpairs are available");
+  if (p.size() != q.size() || p.size() != w.size()) throw Error(ExitCode::kInternal, "regularize: match lists differ in length");
+  const NearestMethod nearest = parse_nearest_method(o.nearest);
+  RegularizedMap r;
+  r.C_pred = C_pred.topLeftCorner(k, k);
+  log::Timer timer;
+  if (!p.empty()) {
+    Eigen::MatrixXd D_p = project(phi_M, mass_M, solver_M.distances(p), k);
+    Eigen::MatrixXd D_q = project(phi_R, mass_R, solver_R.distances(q), k);
+    r.seconds_distance_maps = timer.seconds();
+    timer.reset();
+    r.C_reg = regularized_fmap(r.C_pred, D_p, D_q, Eigen::Map<const Eigen::VectorXd>(w.data(), Eigen::Index(w.size())),
+                               o.match_weight);
+  } else {
+    r.C_reg = r.C_pred;
+  }
+  r.seconds_solve = timer.seconds();
+  timer.reset();
+  r.map_pred = p2p_from_fmap(r.C_pred, phi_M, phi_R, nearest);
+  r.map_reg = p.empty() ? r.map_pred : p2p_from_fmap(r.C_reg, phi_M, phi_R, nearest);
+  r.seconds_conversion = timer.seconds();
+  return r;
+}
+
+}  // namespace rfcorr::fmap

@@ -1,0 +1,43 @@
+#pragma once
+// The least-squares regularisation of paper Eq. 16 from the sparse matches: the distance maps of the matched
+// points on both shapes (Eq. 13) projected on the bases (Eq. 14), one k x k solve, and the point maps of the
+// functional map before and after (Fig. 2).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "config/options.hpp"
+#include "fmap/functional_map.hpp"
+#include "geodesic/solver.hpp"
+
+namespace rfcorr::fmap {
+
+/// The "fmap" config section.
+struct RegularizeOptions {
+  int num_eigenpairs = 0;      ///< size k of the functional map (0 = every eigenpair of the spectra)
+  double match_weight = 1.0;   ///< mu of Eq. 16 (the paper: 1)
+  std::string nearest = "auto";  ///< nearest-neighbour backend of the point-map conversion: auto, kdtree, brute
+  void declare(config::OptionSet& s);
+};
+
+/// Both functional maps and their point maps.
+struct RegularizedMap {
+  Eigen::MatrixXd C_pred;     ///< k x k, from the prediction (Eq. 8)
+  Eigen::MatrixXd C_reg;      ///< k x k, Eq. 16 (equal to C_pred without matches)
+  std::vector<int> map_pred;  ///< point map M -> R of C_pred
+  std::vector<int> map_reg;   ///< point map M -> R of C_reg
+  double seconds_distance_maps = 0, seconds_solve = 0, seconds_conversion = 0;
+};
+
+/// Regularises a predicted functional map with weighted sparse matches.
+/// @param[in] C_pred    k_R x k_M predicted map (at least the size options ask for)
+/// @param[in] phi_M, mass_M, phi_R, mass_R  bases and lumped masses of both shapes
+/// @param[in] p, q, w   matched vertices of M and R with their weights
+/// @param[in] solver_M, solver_R  distances on both shapes
+RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, const Eigen::VectorXd& mass_M,
+                          const Basis& phi_R, const Eigen::VectorXd& mass_R, const std::vector<int>& p,
+                          const std::vector<int>& q, const std::vector<double>& w,
+                          const geodesic::DistanceSolver& solver_M, const geodesic::DistanceSolver& solver_R,
+                          const RegularizeOptions& options);
+
+}  // namespace rfcorr::fmap

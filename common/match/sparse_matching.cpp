@@ -1,0 +1,73 @@
+#include "match/sparse_matching.hpp"
+
+#include <cmath>
+
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+namespace rfcorr::match {
+
+void SparseMatchingOptions::declare(config::OptionSet& s) {
+  s.add("max_candidates_per_sample", &max_candidates_per_sample,
+        "most probable targets of the prediction kept per farthest point sample (0 = all)");
+  s.add("min_probability", &min_probability, "targets with a smaller predicted probability are no candidates");
+  s.add("distortion_scale", &distortion_scale,
+        "payoff exp(-|d_M - d_R| / scale); distances of unit-area shapes");
+  s.add("use_prior", &use_prior, "weight the payoff by the square root of both candidates' probabilities");
+  s.add("dynamics", &dynamics, "iid (infection-immunization) or replicator");
+  s.add("rounds", &rounds, "peel rounds: solve, keep the support, drop conflicting candidates, repeat");
+  s.add("support_threshold", &support_threshold, "a candidate is selected when x > threshold * max x");
+  s.add("max_iterations", &max_iterations, "iterations of the dynamics at most");
+  s.add("tolerance", &tolerance, "the dynamics stop when no strategy improves by more than this");
+}
+
+GameOptions SparseMatchingOptions::game() const {
+  GameOptions g;
+  g.dynamics = dynamics;
+  g.support_threshold = support_threshold;
+  g.rounds = rounds;
+  g.dynamics_options.max_iterations = max_iterations;
+  g.dynamics_options.tolerance = tolerance;
+  return g;
+}
+
+namespace {
+void require_finite(const Eigen::MatrixXd& d, const std::string& shape) {
+  for (Eigen::Index i = 0; i < d.size(); ++i)
+    if (!std::isfinite(d.data()[i]))
+      throw InputError(shape + ": two matched points lie on different connected components (no finite geodesic distance)");
+}
+}  // namespace
+
+SparseMatches sparse_matching(std::vector<Candidate> candidates, const std::vector<int>& samples,
+                              const geodesic::DistanceSolver& solver_M, const geodesic::DistanceSolver& solver_R,
+                              const SparseMatchingOptions& options) {
+  if (!(options.distortion_scale > 0)) throw UsageError("gtmatch.distortion_scale must be positive");
+  SparseMatches out;
+  out.num_candidates = int(candidates.size());
+  if (candidates.empty()) return out;
+  log::Timer timer;
+  std::vector<int> targets = compact_targets(candidates);
+  out.num_targets = int(targets.size());
+  Eigen::MatrixXd dist_M = geodesic::pairwise_distances(solver_M, samples, true);
+  Eigen::MatrixXd dist_R = geodesic::pairwise_distances(solver_R, targets, true);
+  require_finite(dist_M, "test shape");
+  out.seconds_distances = timer.seconds();
+  // Unreachable pairs on R (a candidate on a stray component) get no payoff rather than failing the stage.
+  for (Eigen::Index i = 0; i < dist_R.size(); ++i)
+    if (!std::isfinite(dist_R.data()[i])) dist_R.data()[i] = 1e30;
+  timer.reset();
+  Eigen::MatrixXd payoff = distortion_payoff(candidates, dist_M, dist_R, options.distortion_scale, options.use_prior);
+  auto matches = select_matches(candidates, payoff, options.game());
+  out.seconds_game = timer.seconds();
+  for (const auto& m : matches) {
+    const auto& c = candidates[size_t(m.candidate)];
+    out.p.push_back(samples[size_t(c.p)]);
+    out.q.push_back(targets[size_t(c.q)]);
+    out.weight.push_back(m.weight);
+    out.round.push_back(m.round);
+  }
+  return out;
+}
+
+}  // namespace rfcorr::match
