@@ -315,6 +315,7 @@ class PlyParser {
     for (int ei = 0; ei < int(elements_.size()); ++ei) {
       const Element& e = elements_[ei];
       const bool is_vertex = ei == t_.vertex_element, is_face = ei == t_.face_element;
+      if (e.properties.empty()) continue;  // nothing stored, whatever the count
       for (long long k = 0; k < e.count; ++k) {
         for (int pi = 0; pi < int(e.properties.size()); ++pi) {
           const Property& p = e.properties[pi];
