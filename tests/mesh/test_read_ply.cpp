@@ -98,6 +98,20 @@ TEST_CASE("PLY: binary little and big endian with mixed types and skipped elemen
   }
 }
 
+TEST_CASE("PLY: an element without properties costs nothing whatever its count", "[mesh][ply]") {
+  const auto dir = test::scratch_dir("ply_empty_element");
+  for (const char* format : {"ascii", "binary_little_endian"}) {
+    INFO(format);
+    const std::string text = std::string("ply\nformat ") + format +
+                             " 1.0\nelement nothing 1000000000000000000\nelement vertex 0\nproperty float x\n"
+                             "property float y\nproperty float z\nelement face 0\n"
+                             "property list uchar int vertex_indices\nend_header\n";
+    const mesh::TriMesh m = mesh::read_ply(test::write_text(dir, "e.ply", text));
+    CHECK(m.num_vertices() == 0);
+    CHECK(m.num_faces() == 0);
+  }
+}
+
 TEST_CASE("PLY: quads are triangulated or rejected", "[mesh][ply]") {
   const auto dir = test::scratch_dir("ply_quads");
   std::string header =
