@@ -65,9 +65,11 @@ std::vector<std::string> describe(const MeshReport& report);
 
 /// What a stage does with a mesh it reads: validates it, warns (log::warn) about each questionable finding
 /// prefixed with `name`, and throws InputError listing the errors when the mesh is unusable.
-/// @param[in] mesh  the mesh
-/// @param[in] name  its file name, for the messages
-/// @return the report
+/// @param[in] mesh     the mesh
+/// @param[in] name     its file name, for the messages
+/// @param[in] options  as for validate_mesh
+/// @return the report (when usable)
+/// @throws InputError "name: unusable mesh: ..." listing every error
 MeshReport check_mesh(const TriMesh& mesh, const std::string& name, const ValidateOptions& options = {});
 
 }  // namespace rfcorr::mesh
