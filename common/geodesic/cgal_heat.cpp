@@ -4,9 +4,9 @@
 
 #include <limits>
 
-#include "geodesic/components.hpp"
 #include "geodesic/internal.hpp"
 #include "geodesic/surface.hpp"
+#include "mesh/topology.hpp"
 
 namespace rfcorr::geodesic {
 
@@ -28,7 +28,7 @@ template <class Mode>
 using HeatMethod = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<SurfaceMesh, Mode>;
 
 // Components of the repaired mesh (its vertices), to tell unreachable vertices from CGAL's numbers there.
-std::vector<int> surface_components(const RepairedSurface& s) {
+Eigen::VectorXi surface_components(const RepairedSurface& s) {
   mesh::TriMesh soup;
   soup.V.setZero(Eigen::Index(s.original.size()), 3);
   soup.F.resize(Eigen::Index(s.mesh.number_of_faces()), 3);
@@ -38,7 +38,9 @@ std::vector<int> surface_components(const RepairedSurface& s) {
     for (auto v : CGAL::vertices_around_face(s.mesh.halfedge(face), s.mesh)) soup.F(f, k++) = int(v.idx());
     ++f;
   }
-  return vertex_components(soup);
+  Eigen::VectorXi component;
+  mesh::connected_components(soup, component);
+  return component;
 }
 
 }  // namespace
@@ -47,7 +49,7 @@ struct CgalHeatSolver::Impl {
   int n = 0;
   bool idt = false;
   RepairedSurface surface;
-  std::vector<int> component;  // per Surface_mesh vertex
+  Eigen::VectorXi component;  // per Surface_mesh vertex, -1 on no face
 
   template <class Mode>
   void run(const std::vector<int>& sources, Eigen::MatrixXd& out) const;
@@ -87,9 +89,9 @@ void CgalHeatSolver::Impl::run(const std::vector<int>& sources, Eigen::MatrixXd&
         if (!failure) failure = std::current_exception();
         continue;
       }
-      const int comp = component[size_t(starts.front())];
+      const int comp = component[starts.front()];
       for (size_t v = 0; v < nv; ++v) {
-        if (component[v] != comp) continue;
+        if (component[Eigen::Index(v)] != comp) continue;
         double& o = column[s.original[v]];
         o = std::min(o, std::max(0.0, values[v]));
       }

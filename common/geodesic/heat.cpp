@@ -2,80 +2,143 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "geodesic/cholmod.hpp"
-#include "geodesic/components.hpp"
-#include "geodesic/surface.hpp"
 #include "geodesic/internal.hpp"
+#include "geodesic/intrinsic.hpp"
+#include "geodesic/surface.hpp"
+#include "mesh/topology.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::geodesic {
 
+namespace {
+
+// One triangle of the operators, laid out in its own plane from its side lengths: corner 0 at the origin,
+// corner 1 on the x axis, corner 2 above it.
+struct Face {
+  Eigen::Vector3i corner;
+  double area;
+  Eigen::Matrix<double, 2, 3> gradient;  // column k: gradient of the hat function of corner k
+};
+
+// lengths: l01, l12, l20. Returns false for a triangle without area.
+bool layout_face(const Eigen::Vector3i& corner, double l01, double l12, double l20, Face& face) {
+  if (!(l01 > 0)) return false;
+  double x = (l01 * l01 + l20 * l20 - l12 * l12) / (2 * l01);
+  double y2 = l20 * l20 - x * x;
+  if (!(y2 > 0)) return false;
+  const Eigen::Vector2d p[3] = {{0, 0}, {l01, 0}, {x, std::sqrt(y2)}};
+  const double twice_area = l01 * p[2].y();
+  // A needle or cap whose angles cannot be computed reliably carries no area worth keeping.
+  if (!(twice_area > 1e-12 * std::max({l01 * l01, l12 * l12, l20 * l20}))) return false;
+  face.corner = corner;
+  face.area = 0.5 * twice_area;
+  for (int k = 0; k < 3; ++k) {
+    // The side opposite corner k, counter-clockwise, turned a quarter inwards: it points to corner k.
+    Eigen::Vector2d side = p[(k + 2) % 3] - p[(k + 1) % 3];
+    face.gradient.col(k) = Eigen::Vector2d(-side.y(), side.x()) / twice_area;
+  }
+  return true;
+}
+
+}  // namespace
+
 struct HeatSolver::Impl {
-  int n = 0;
-  std::vector<Eigen::Vector3i> faces;          // faces kept (non-degenerate)
-  std::vector<double> area;                    // per kept face
-  std::vector<Eigen::Matrix3d> gradient;       // per kept face: column k = gradient of the hat function of corner k
-  std::vector<int> component;                  // per vertex
+  int n = 0;                            // vertices of the input
+  int nv = 0;                           // vertices of the operators (split copies included)
+  std::vector<int> original;            // operator vertex -> input vertex
+  std::vector<std::vector<int>> copies; // input vertex -> operator vertices (empty: on no face)
+  std::vector<Face> faces;
+  Eigen::VectorXi component;            // per operator vertex, -1 on no face
   double t = 0;
   int degenerate = 0;
+  long flips = 0;
   int block = 32;
   std::unique_ptr<CholmodFactor> heat_flow, poisson;
 
   void build(const mesh::TriMesh& mesh, const HeatOptions& options);
+  void factorise(double mean_side, const HeatOptions& options);
   void solve_block(const int* sources, int count, Eigen::Ref<Eigen::MatrixXd> out) const;
 };
 
 void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& options) {
   n = mesh.num_vertices();
   block = std::max(1, options.block_size);
-  component = vertex_components(mesh);
-  Eigen::VectorXd mass = Eigen::VectorXd::Zero(n);
-  std::vector<Eigen::Triplet<double>> stiffness;
-  stiffness.reserve(size_t(mesh.num_faces()) * 9);
   double side_sum = 0;
   long sides = 0;
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    Eigen::Vector3i v = mesh.F.row(f).transpose();
-    Eigen::Vector3d p[3] = {mesh.V.row(v[0]).transpose(), mesh.V.row(v[1]).transpose(),
-                            mesh.V.row(v[2]).transpose()};
-    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] || is_degenerate_triangle(p[0], p[1], p[2])) {
-      ++degenerate;
-      continue;
-    }
-    Eigen::Vector3d normal = (p[1] - p[0]).cross(p[2] - p[0]);
-    double twice_area = normal.norm();
-    normal /= twice_area;
-    Eigen::Matrix3d g;
+  for (int f = 0; f < mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) {
-      // The side opposite corner k, in the face's own winding: its normal rotated into the plane points
-      // towards corner k. Flipping the winding flips both the side and the normal, so g does not change.
-      Eigen::Vector3d side = p[(k + 2) % 3] - p[(k + 1) % 3];
-      g.col(k) = normal.cross(side) / twice_area;
-      side_sum += side.norm();
+      side_sum += (mesh.V.row(mesh.F(f, k)) - mesh.V.row(mesh.F(f, (k + 1) % 3))).norm();
       ++sides;
     }
-    double a = 0.5 * twice_area;
-    faces.push_back(v);
-    area.push_back(a);
-    gradient.push_back(g);
-    for (int i = 0; i < 3; ++i) {
-      mass[v[i]] += a / 3.0;
-      for (int j = 0; j < 3; ++j) stiffness.emplace_back(v[i], v[j], a * g.col(i).dot(g.col(j)));
+  Face face;
+  if (!options.intrinsic_delaunay) {
+    // The soup as it is: per-face operators do not depend on the orientation, nothing to repair.
+    nv = n;
+    original.resize(size_t(n));
+    copies.assign(size_t(n), {});
+    for (int i = 0; i < n; ++i) original[size_t(i)] = i;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      Eigen::Vector3i c = mesh.F.row(f).transpose();
+      auto len = [&](int a, int b) { return (mesh.V.row(c[a]) - mesh.V.row(c[b])).norm(); };
+      if (c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && layout_face(c, len(0, 1), len(1, 2), len(2, 0), face))
+        faces.push_back(face);
+      else
+        ++degenerate;
+    }
+    mesh::TriMesh kept;
+    kept.V = mesh.V;
+    kept.F.resize(Eigen::Index(faces.size()), 3);
+    for (size_t f = 0; f < faces.size(); ++f) kept.F.row(Eigen::Index(f)) = faces[f].corner.transpose();
+    mesh::connected_components(kept, component);
+    for (int i = 0; i < n; ++i)
+      if (component[i] >= 0) copies[size_t(i)].push_back(i);
+  } else {
+    // Edge flips need a manifold, consistently oriented triangulation: repair first, keep the copies.
+    RepairedSurface surface = repair_surface(mesh, true);
+    degenerate = surface.num_dropped_faces;
+    nv = int(surface.original.size());
+    original = surface.original;
+    copies = surface.copies;
+    mesh::connected_components(surface.oriented, component);
+    IntrinsicTriangulation tri = intrinsic_from_mesh(surface.oriented);
+    flips = flip_to_delaunay(tri, 100L * long(tri.tail.size()) + 1000);
+    for (int f = 0; f < tri.num_faces(); ++f) {
+      Eigen::Vector3i c(tri.tail[size_t(3 * f)], tri.tail[size_t(3 * f + 1)], tri.tail[size_t(3 * f + 2)]);
+      if (layout_face(c, tri.length[size_t(3 * f)], tri.length[size_t(3 * f + 1)], tri.length[size_t(3 * f + 2)], face))
+        faces.push_back(face);
+      else
+        ++degenerate;
     }
   }
-  Eigen::SparseMatrix<double> L(n, n);
-  L.setFromTriplets(stiffness.begin(), stiffness.end());
-  double h = sides ? side_sum / double(sides) : 0.0;
-  t = options.time_factor * h * h;
+  factorise(sides ? side_sum / double(sides) : 0.0, options);
+}
 
-  // A vertex on no face has no equation; pin it so that both systems stay definite (it is unreachable from
-  // every other vertex anyway).
+void HeatSolver::Impl::factorise(double mean_side, const HeatOptions& options) {
+  t = options.time_factor * mean_side * mean_side;
+  // Stiffness L = G^T A G (the cotangent Laplacian, positive semi-definite) and lumped mass M.
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(nv);
+  std::vector<Eigen::Triplet<double>> stiffness;
+  stiffness.reserve(faces.size() * 9);
+  for (const Face& f : faces)
+    for (int i = 0; i < 3; ++i) {
+      mass[f.corner[i]] += f.area / 3.0;
+      for (int j = 0; j < 3; ++j)
+        stiffness.emplace_back(f.corner[i], f.corner[j], f.area * f.gradient.col(i).dot(f.gradient.col(j)));
+    }
+  Eigen::SparseMatrix<double> L(nv, nv);
+  L.setFromTriplets(stiffness.begin(), stiffness.end());
+
+  // L is singular (constants on each component): L + eps M with eps = 1e-10 of the typical ratio of
+  // stiffness to mass removes that without a measurable effect (the right-hand side has no constant part).
+  // A vertex on no face has no equation; it is pinned so that both systems stay definite.
   double mean_mass = 0, mean_diag = 0;
   int on_faces = 0;
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < nv; ++i)
     if (mass[i] > 0) {
       mean_mass += mass[i];
       mean_diag += L.coeff(i, i);
@@ -86,41 +149,39 @@ void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& optio
     mean_diag /= on_faces;
   }
   const double eps = on_faces ? 1e-10 * mean_diag / mean_mass : 1.0;
-  std::vector<Eigen::Triplet<double>> flow, poiss;
-  for (int k = 0; k < L.outerSize(); ++k)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(L, k); it; ++it) {
-      flow.emplace_back(int(it.row()), int(it.col()), t * it.value());
-      poiss.emplace_back(int(it.row()), int(it.col()), it.value());
+  Eigen::SparseMatrix<double> Mdiag(nv, nv), Pin(nv, nv);
+  std::vector<Eigen::Triplet<double>> m_entries, pin_entries;
+  for (int i = 0; i < nv; ++i) {
+    if (mass[i] > 0) {
+      m_entries.emplace_back(i, i, mass[i]);
+    } else {
+      pin_entries.emplace_back(i, i, 1.0);
     }
-  for (int i = 0; i < n; ++i) {
-    double m = mass[i] > 0 ? mass[i] : mean_mass > 0 ? mean_mass : 1.0;
-    flow.emplace_back(i, i, m);
-    poiss.emplace_back(i, i, mass[i] > 0 ? eps * mass[i] : 1.0);
   }
-  Eigen::SparseMatrix<double> A(n, n), B(n, n);
-  A.setFromTriplets(flow.begin(), flow.end());
-  B.setFromTriplets(poiss.begin(), poiss.end());
-  heat_flow = std::make_unique<CholmodFactor>(A, "heat method (M + tL)");
-  poisson = std::make_unique<CholmodFactor>(B, "heat method (L + eps M)");
+  Mdiag.setFromTriplets(m_entries.begin(), m_entries.end());
+  Pin.setFromTriplets(pin_entries.begin(), pin_entries.end());
+  Eigen::SparseMatrix<double> flow = Mdiag + t * L + Pin;
+  Eigen::SparseMatrix<double> poiss = L + eps * Mdiag + Pin;
+  heat_flow = std::make_unique<CholmodFactor>(flow, "heat method (M + tL)");
+  poisson = std::make_unique<CholmodFactor>(poiss, "heat method (L + eps M)");
 }
 
 void HeatSolver::Impl::solve_block(const int* sources, int count, Eigen::Ref<Eigen::MatrixXd> out) const {
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, count), u;
-  for (int j = 0; j < count; ++j) rhs(sources[j], j) = 1.0;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nv, count), u;
+  for (int j = 0; j < count; ++j)
+    for (int c : copies[size_t(sources[j])]) rhs(c, j) = 1.0;
   heat_flow->solve(rhs, u);
   // Normalised negative gradient of the heat per face, integrated against each hat function's gradient:
   // the right-hand side of the Poisson problem min |grad phi - X|^2, i.e. L phi = G^T A X.
   rhs.setZero();
-  for (size_t f = 0; f < faces.size(); ++f) {
-    const Eigen::Vector3i& v = faces[f];
-    const Eigen::Matrix3d& g = gradient[f];
+  for (const Face& f : faces) {
     for (int j = 0; j < count; ++j) {
-      Eigen::Vector3d grad = g.col(0) * u(v[0], j) + g.col(1) * u(v[1], j) + g.col(2) * u(v[2], j);
+      Eigen::Vector2d grad = f.gradient.col(0) * u(f.corner[0], j) + f.gradient.col(1) * u(f.corner[1], j) +
+                             f.gradient.col(2) * u(f.corner[2], j);
       double norm = grad.norm();
-      // Where the heat underflowed to zero there is no direction; such faces lie on another component.
-      if (!(norm > 0)) continue;
-      Eigen::Vector3d x = grad * (-area[f] / norm);
-      for (int k = 0; k < 3; ++k) rhs(v[k], j) += g.col(k).dot(x);
+      if (!(norm > 0)) continue;  // no heat arrived (another component): no direction
+      Eigen::Vector2d x = grad * (-f.area / norm);
+      for (int k = 0; k < 3; ++k) rhs(f.corner[k], j) += f.gradient.col(k).dot(x);
     }
   }
   Eigen::MatrixXd phi;
@@ -128,11 +189,22 @@ void HeatSolver::Impl::solve_block(const int* sources, int count, Eigen::Ref<Eig
   const double inf = std::numeric_limits<double>::infinity();
   for (int j = 0; j < count; ++j) {
     const int s = sources[j];
-    const double base = phi(s, j);
-    const int c = component[size_t(s)];
-    for (int i = 0; i < n; ++i)
-      out(i, j) = component[size_t(i)] != c ? inf : std::max(0.0, phi(i, j) - base);
-    out(s, j) = 0.0;
+    auto column = out.col(j);
+    column.setConstant(inf);
+    column[s] = 0.0;
+    const auto& starts = copies[size_t(s)];
+    if (starts.empty()) continue;
+    double base = inf;
+    for (int c : starts) base = std::min(base, phi(c, j));
+    // A split vertex may join pieces that are separate components of the repaired mesh.
+    std::vector<int> reached;
+    for (int c : starts) reached.push_back(component[c]);
+    for (int v = 0; v < nv; ++v) {
+      if (std::find(reached.begin(), reached.end(), component[v]) == reached.end()) continue;
+      double& o = column[original[size_t(v)]];
+      o = std::min(o, std::max(0.0, phi(v, j) - base));
+    }
+    column[s] = 0.0;
   }
 }
 
@@ -145,6 +217,7 @@ HeatSolver::~HeatSolver() = default;
 int HeatSolver::num_vertices() const { return impl_->n; }
 double HeatSolver::time_step() const { return impl_->t; }
 int HeatSolver::num_degenerate_faces() const { return impl_->degenerate; }
+long HeatSolver::num_flips() const { return impl_->flips; }
 long HeatSolver::factor_nonzeros() const {
   return impl_->heat_flow->factor_nonzeros() + impl_->poisson->factor_nonzeros();
 }

@@ -1,10 +1,13 @@
 #pragma once
-// The heat method (Crane, Weischedel, Wardetzky, "Geodesics in heat", 2013) on the triangle soup itself.
-// A per-face gradient and divergence do not depend on the orientation of a face, so no repair is needed and
-// singular vertices keep their connectivity. Set-up: the cotangent stiffness L = G^T A G and the lumped mass
-// M, then two CHOLMOD factorisations, M + tL (heat flow) and L + eps M (Poisson; eps = 1e-10 of the mean
-// diagonal ratio removes the constant null space without a measurable effect). A query is two batched
-// triangular solves and one pass over the faces per source.
+// The heat method (Crane, Weischedel, Wardetzky, "Geodesics in heat", 2013), with every operator built from
+// edge lengths (each triangle laid out in its own plane), so that it runs unchanged on the intrinsic Delaunay
+// triangulation (geodesic/intrinsic.hpp; the default) or on the soup as it is. Set-up: the cotangent
+// stiffness L = G^T A G and the lumped mass M, then two CHOLMOD factorisations, M + tL (heat flow) and
+// L + eps M (Poisson; eps = 1e-10 of the mean diagonal ratio removes the constant null space without a
+// measurable effect). A query is two batched triangular solves and one pass over the faces per source.
+// On the soup as it is no repair is needed (per-face operators ignore orientation); the intrinsic
+// triangulation needs the repaired half-edge mesh, whose split vertices are mapped back like the exact
+// solver's.
 #include "geodesic/solver.hpp"
 
 namespace rfcorr::geodesic {
@@ -26,6 +29,8 @@ class HeatSolver : public DistanceSolver {
   double time_step() const;
   /// Faces left out of the operators because their area is (numerically) zero.
   int num_degenerate_faces() const;
+  /// Edge flips done to reach the intrinsic Delaunay triangulation (0 without it).
+  long num_flips() const;
   /// Non-zeros of the two Cholesky factors together (memory: 12 bytes each).
   long factor_nonzeros() const;
 

@@ -37,6 +37,9 @@ struct HeatOptions {
   /// Sources solved together: the triangular solves run on an n x block_size right-hand side (BLAS-3).
   /// Results do not depend on it beyond rounding in the last digits.
   int block_size = 32;
+  /// Work on the intrinsic Delaunay triangulation (geodesic/intrinsic.hpp): non-negative cotangent weights,
+  /// accurate on meshes with obtuse triangles (all of TOSCA). Off: the cotangent Laplacian of the mesh as it is.
+  bool intrinsic_delaunay = true;
 };
 
 /// Answers distance queries on one mesh. Thread-compatible: distances() may be called from one thread at a
@@ -85,14 +88,17 @@ struct GeodesicsOptions {
   std::string method = "heat";
   double heat_time_factor = 1.0;
   int heat_block_size = 32;
+  bool heat_intrinsic_delaunay = true;
 
   void declare(config::OptionSet& s) {
     s.add("method", &method, "exact | heat | heat-cgal | heat-cgal-idt (docs/geodesics.md compares them)");
     s.add("heat_time_factor", &heat_time_factor, "heat method: t = factor * (mean edge length)^2");
     s.add("heat_block_size", &heat_block_size, "heat method: sources per batched triangular solve");
+    s.add("heat_intrinsic_delaunay", &heat_intrinsic_delaunay,
+          "heat method: work on the intrinsic Delaunay triangulation (robust on obtuse triangles)");
   }
   Method parsed_method() const { return parse_method(method, "geodesics.method"); }
-  HeatOptions heat() const { return {heat_time_factor, heat_block_size}; }
+  HeatOptions heat() const { return {heat_time_factor, heat_block_size, heat_intrinsic_delaunay}; }
 };
 
 }  // namespace rfcorr::geodesic

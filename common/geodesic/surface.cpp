@@ -77,6 +77,13 @@ RepairedSurface repair_surface(const mesh::TriMesh& soup, bool drop_zero_area) {
   if (out.mesh.number_of_vertices() != points.size() || out.mesh.number_of_faces() != polygons.size())
     throw std::logic_error("repair_surface: the half-edge mesh lost vertices or faces");
 
+  out.oriented.V.resize(Eigen::Index(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i)
+    out.oriented.V.row(Eigen::Index(i)) << points[i].x(), points[i].y(), points[i].z();
+  out.oriented.F.resize(Eigen::Index(polygons.size()), 3);
+  for (size_t f = 0; f < polygons.size(); ++f)
+    for (int k = 0; k < 3; ++k) out.oriented.F(Eigen::Index(f), k) = int(polygons[f][size_t(k)]);
+
   out.original.resize(points.size());
   out.copies.assign(size_t(n), {});
   for (size_t i = 0; i < points.size(); ++i) {

@@ -29,6 +29,9 @@ struct RepairedSurface {
   /// For every soup vertex, its Surface_mesh vertices (one, several when split, none when no kept face uses
   /// it).
   std::vector<std::vector<int>> copies;
+  /// The same mesh as a soup: V holds every Surface_mesh vertex (copies included), F the kept faces in order,
+  /// consistently oriented.
+  mesh::TriMesh oriented;
   /// For every face of `mesh` (in order), the soup face it came from.
   std::vector<int> face_original;
   int num_reversed_faces = 0;     ///< faces whose orientation was flipped

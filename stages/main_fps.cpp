@@ -1,0 +1,46 @@
+// rfcorr-fps: farthest point samples of a mesh (paper Sec. 3.1), in the order they were taken.
+#include "geodesic/mesh_input.hpp"
+#include "geodesic/solver.hpp"
+#include "io/artifact.hpp"
+#include "sampling/fps.hpp"
+#include "stage/cli.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+using namespace rfcorr;
+
+int main(int argc, char** argv) {
+  stage::Cli cli("rfcorr-fps",
+                 "Farthest point sampling of a mesh's vertices: Euclidean (the paper's choice) or geodesic.\n"
+                 "Writes an 'fps' artifact: /samples int32 [S] in the order taken, /radius float64 [S].");
+  std::string mesh_path, out_path;
+  sampling::FpsOptions options;
+  cli.add_path("--mesh", &mesh_path, "mesh file (OFF, PLY, OBJ, MAT) or spectrum artifact (.h5)");
+  cli.add_path("--out", &out_path, "output artifact (.h5)");
+  cli.add_section("fps", &options);
+  return stage::run(cli, argc, argv, [&] {
+    mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
+    log::Timer timer;
+    sampling::FpsResult fps;
+    if (options.metric == "euclidean") {
+      fps = sampling::farthest_points_euclidean(mesh, options.num_samples, options.seed);
+    } else if (options.metric == "geodesic") {
+      auto method = geodesic::parse_method(options.geodesic_method, "fps.geodesic_method");
+      auto solver = geodesic::make_solver(mesh, method);
+      fps = sampling::farthest_points_geodesic(*solver, options.num_samples, options.seed);
+    } else {
+      throw UsageError("fps.metric = '" + options.metric + "': expected euclidean or geodesic");
+    }
+    log::info(std::to_string(fps.samples.size()) + " samples (" + options.metric + ") in " +
+              std::to_string(timer.seconds()) + " s; covering radius " +
+              std::to_string(fps.samples.size() > 1 ? fps.radius.back() : 0.0));
+    io::ArtifactWriter writer(out_path, cli.provenance("fps", {mesh_path}));
+    Eigen::VectorXi samples = Eigen::Map<const Eigen::VectorXi>(fps.samples.data(), Eigen::Index(fps.samples.size()));
+    Eigen::VectorXd radius = Eigen::Map<const Eigen::VectorXd>(fps.radius.data(), Eigen::Index(fps.radius.size()));
+    io::write_vector(writer.root(), "samples", samples);
+    io::write_vector(writer.root(), "radius", radius);
+    io::write_attr(writer.root(), "metric", options.metric);
+    io::write_attr(writer.root(), "num_vertices", int64_t(mesh.num_vertices()));
+    writer.commit();
+  });
+}
