@@ -94,6 +94,16 @@ void times_in_place(Eigen::MatrixXd& V, const Eigen::MatrixXd& Q, Eigen::Index c
     V.block(lo, 0, len, cols) = block;
   }
 }
+Eigen::MatrixXd times(const Eigen::MatrixXd& V, const Eigen::MatrixXd& Y) {
+  const Eigen::Index n = V.rows(), nb = num_blocks(n);
+  Eigen::MatrixXd result(n, Y.cols());
+#pragma omp parallel for schedule(static) if (worth_threads(V))
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+    result.middleRows(lo, len).noalias() = V.middleRows(lo, len) * Y;
+  }
+  return result;
+}
 }  // namespace detail
 
 // ---- factorisations of K = W - sigma A ------------------------------------------------------------------
@@ -221,6 +231,35 @@ class ShiftSolveOp {
   EigenSolverStats* stats_;
 };
 
+/// Spectra's shift-invert solver with access to its Lanczos basis V and projected matrix H, so that the
+/// eigenvectors V Y can be formed with the threaded, thread-count independent product (Spectra's own
+/// eigenvectors() is Eigen's threaded product, whose blocking depends on the number of threads).
+class LanczosSolver
+    : public Spectra::SymGEigsShiftSolver<ShiftSolveOp, detail::DiagonalMass, Spectra::GEigsMode::ShiftInvert> {
+  using Base = Spectra::SymGEigsShiftSolver<ShiftSolveOp, detail::DiagonalMass, Spectra::GEigsMode::ShiftInvert>;
+
+ public:
+  using Base::Base;
+
+  /// The k Ritz pairs of smallest eigenvalue, ascending, exactly as Spectra's eigenvalues() and eigenvectors()
+  /// select and sort them once every wanted pair has converged.
+  void ritz_pairs(Eigen::Index k, double shift, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const {
+    const Spectra::TridiagEigen<double> decomp(this->m_fac.matrix_H());
+    const Eigen::VectorXd& theta = decomp.eigenvalues();
+    const std::vector<Eigen::Index> wanted = Spectra::argsort(Spectra::SortRule::LargestMagn, theta, theta.size());
+    Eigen::VectorXd lambda(k);
+    for (Eigen::Index j = 0; j < k; ++j) lambda(j) = 1 / theta(wanted[size_t(j)]) + shift;
+    const std::vector<Eigen::Index> order = Spectra::argsort(Spectra::SortRule::SmallestAlge, lambda, k);
+    Eigen::MatrixXd Y(theta.size(), k);
+    values.resize(k);
+    for (Eigen::Index j = 0; j < k; ++j) {
+      values(j) = lambda(order[size_t(j)]);
+      Y.col(j) = decomp.eigenvectors().col(wanted[size_t(order[size_t(j)])]);
+    }
+    vectors = detail::times(this->m_fac.matrix_V(), Y);
+  }
+};
+
 /// Makes the largest-magnitude entry of each column positive (the first one on ties).
 void normalise_signs(Eigen::MatrixXd& vectors) {
   for (Eigen::Index j = 0; j < vectors.cols(); ++j) {
@@ -290,8 +329,7 @@ EigenDecomposition ShiftInvertEigenSolver::solve(int k, const EigenSolverOptions
   detail::DiagonalMass mass(impl_->mass, &counters);
 
   log::Timer timer;
-  Spectra::SymGEigsShiftSolver<ShiftSolveOp, detail::DiagonalMass, Spectra::GEigsMode::ShiftInvert> eigs(
-      op, mass, k, ncv, impl_->shift);
+  LanczosSolver eigs(op, mass, k, ncv, impl_->shift);
   eigs.init();  // Spectra's fixed pseudo-random start vector: deterministic
   const Eigen::Index converged =
       eigs.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance, Spectra::SortRule::SmallestAlge);
@@ -309,15 +347,7 @@ EigenDecomposition ShiftInvertEigenSolver::solve(int k, const EigenSolverOptions
   }
 
   timer.reset();
-  result.values = eigs.eigenvalues();
-  {
-    // Eigen's threaded matrix product chooses its blocking from the thread count; one thread keeps the
-    // eigenvectors bit-identical whatever the number of threads.
-    const int threads = Eigen::nbThreads();
-    Eigen::setNbThreads(1);
-    result.vectors = eigs.eigenvectors();
-    Eigen::setNbThreads(threads);
-  }
+  eigs.ritz_pairs(k, impl_->shift, result.values, result.vectors);
   normalise_signs(result.vectors);
   stats.eigenvector_seconds = timer.seconds();
   if (!result.values.allFinite() || !result.vectors.allFinite())

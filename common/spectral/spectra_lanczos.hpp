@@ -68,6 +68,9 @@ void subtract_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ref
 /// V(:, 0:cols) <- V * Q(:, 0:cols), in place, over fixed row blocks on all threads.
 void times_in_place(Eigen::MatrixXd& V, const Eigen::MatrixXd& Q, Eigen::Index cols);
 
+/// V * Y, over fixed row blocks on all threads.
+Eigen::MatrixXd times(const Eigen::MatrixXd& V, const Eigen::MatrixXd& Y);
+
 }  // namespace rfcorr::spectral::detail
 
 namespace Spectra {
