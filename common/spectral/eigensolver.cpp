@@ -4,6 +4,7 @@
 #include <Spectra/SymGEigsShiftSolver.h>
 
 #include "spectral/spectra_lanczos.hpp"
+#include "spectral/subtree_solve.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <cholmod.h>
@@ -140,7 +141,7 @@ class EigenLdltFactor : public Factor {
 
 class CholmodFactor : public Factor {
  public:
-  explicit CholmodFactor(bool supernodal) {
+  explicit CholmodFactor(bool supernodal) : supernodal_(supernodal) {
     cholmod_start(&common_);
     common_.print = 0;  // failures are reported through the status below
     common_.nmethods = 1;
@@ -178,8 +179,17 @@ class CholmodFactor : public Factor {
     if (common_.status < CHOLMOD_OK)
       throw NumericalError("CHOLMOD could not factorise W - shift A (status " + std::to_string(common_.status) + ")");
     nonzeros_ = (long long)common_.lnz;
+    if (!supernodal_) {
+      // The simplicial LDL^T factor goes to the threaded subtree solver; CHOLMOD's copy is no longer needed.
+      subtree_ = std::make_unique<SubtreeLdlSolver>(subtree_solver(*factor_));
+      cholmod_free_factor(&factor_, &common_);
+    }
   }
   void solve(const double* b, double* x) const override {
+    if (subtree_) {
+      subtree_->solve(b, x);
+      return;
+    }
     cholmod_dense rhs{};
     rhs.nrow = rhs.nzmax = rhs.d = factor_->n;
     rhs.ncol = 1;
@@ -194,8 +204,33 @@ class CholmodFactor : public Factor {
   long long nonzeros() const override { return nonzeros_; }
 
  private:
+  /// The strictly lower part of L, D and the permutation of a simplicial LDL^T factor.
+  static SubtreeLdlSolver subtree_solver(const cholmod_factor& L) {
+    const int n = int(L.n);
+    const int* p = static_cast<const int*>(L.p);
+    const int* nz = static_cast<const int*>(L.nz);
+    const int* rows = static_cast<const int*>(L.i);
+    const double* values = static_cast<const double*>(L.x);
+    std::vector<int> col_ptr(size_t(n) + 1, 0), r;
+    std::vector<double> v;
+    Eigen::VectorXd d(n);
+    for (int j = 0; j < n; ++j) {
+      d(j) = values[p[j]];  // the first entry of each column is D_jj
+      for (int q = p[j] + 1; q < p[j] + nz[j]; ++q) {
+        r.push_back(rows[q]);
+        v.push_back(values[q]);
+      }
+      col_ptr[size_t(j) + 1] = int(r.size());
+    }
+    const int* perm = static_cast<const int*>(L.Perm);
+    return SubtreeLdlSolver(n, std::move(col_ptr), std::move(r), std::move(v), std::move(d),
+                            std::vector<int>(perm, perm + n));
+  }
+
+  bool supernodal_;
   mutable cholmod_common common_;
   cholmod_factor* factor_ = nullptr;
+  std::unique_ptr<SubtreeLdlSolver> subtree_;
   mutable cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
   long long nonzeros_ = 0;
 };
