@@ -1,8 +1,10 @@
 #include "stage/cli.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -210,6 +212,13 @@ int run(Cli& cli, int argc, char** argv, const std::function<void()>& body) {
     log::error(std::string("internal error: ") + e.what());
     return int(ExitCode::kInternal);
   }
+}
+
+void prefer_passive_openmp_wait(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Only reached when the exec failed: carry on as we are (the variable is set for any child).
 }
 
 }  // namespace rfcorr::stage

@@ -69,4 +69,13 @@ class Cli {
 /// @return the process exit code
 int run(Cli& cli, int argc, char** argv, const std::function<void()>& body);
 
+/// Makes OpenMP worker threads sleep, not spin, while they wait for work (OMP_WAIT_POLICY=passive), unless
+/// the user set OMP_WAIT_POLICY. libgomp reads its environment before main(), so this re-executes the
+/// program once with the variable set; call it first thing in main(). Why: a stage whose threaded parts
+/// alternate with sequential ones (the eigensolver: hundreds of short parallel regions per second) runs up to
+/// six times slower on a loaded machine when idle workers spin for the cores the busy thread needs; on an
+/// idle machine sleeping costs a few microseconds per region (bench/spectrum/README.md).
+/// If the re-execution fails the program simply continues with the default policy.
+void prefer_passive_openmp_wait(char** argv);
+
 }  // namespace rfcorr::stage
