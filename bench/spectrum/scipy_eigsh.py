@@ -27,15 +27,16 @@ def main():
         W = sp.csr_matrix((g["data"][()], g["indices"][()], g["indptr"][()]), shape=(n, n))
         a = f["mass"][()]
     A = sp.diags(a).tocsr()
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     values, vectors = sla.eigsh(W, k=args.k, M=A, sigma=args.sigma, which="LM")
-    seconds = time.perf_counter() - t
+    seconds, cpu = time.perf_counter() - t, time.process_time() - c
     order = np.argsort(values)
     values, vectors = values[order], vectors[:, order]
     with h5py.File(args.spectrum, "r") as f:
         ours = f["eigenvalues"][()]
     rel = np.abs(values[1:] - ours[1:]) / np.abs(values[1:])
     print("scipy_seconds: %.3f" % seconds)
+    print("scipy_cpu_seconds: %.3f" % cpu)
     print("vertices: %d" % n)
     print("max_relative_difference: %.3e" % rel.max())
     print("lambda0_scipy: %.3e" % values[0])
