@@ -308,6 +308,8 @@ void normalise_signs(Eigen::MatrixXd& vectors) {
 
 // ---- the solver -----------------------------------------------------------------------------------------
 
+constexpr double kResidualWarning = 1e-8;
+
 struct ShiftInvertEigenSolver::Impl {
   SparseMatrix W;  // a copy (a few MB), so that the solver does not depend on the caller's matrix living on
   Eigen::VectorXd mass;
@@ -392,6 +394,14 @@ EigenDecomposition ShiftInvertEigenSolver::solve(int k, const EigenSolverOptions
   const Eigen::MatrixXd R = impl_->W * result.vectors - impl_->mass.asDiagonal() * result.vectors * result.values.asDiagonal();
   const Eigen::VectorXd residual = (impl_->mass.cwiseInverse().asDiagonal() * R.cwiseAbs2()).colwise().sum().cwiseSqrt().transpose();
   stats.max_residual = residual.maxCoeff() / std::max(std::abs(result.values(k - 1)), 1e-300);
+  // Converged Ritz pairs have residuals of ~1e-11 here; far more means W - shift A was too ill-conditioned
+  // for the solves (near-degenerate triangles), and the eigenpairs deserve suspicion.
+  if (stats.max_residual > kResidualWarning) {
+    std::ostringstream m;
+    m << "eigenpair residual " << stats.max_residual << " (relative to lambda_max) exceeds " << kResidualWarning
+      << ": W - shift A may be ill-conditioned (nearly degenerate triangles?)";
+    log::warn(m.str());
+  }
   return result;
 }
 

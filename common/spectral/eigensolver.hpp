@@ -44,7 +44,8 @@ struct EigenSolverStats {
   long long restarts = 0;          ///< Spectra's iterations (1 = no restart needed)
   long long factor_nonzeros = 0;   ///< entries of the Cholesky factor L
   int ncv = 0;                     ///< subspace dimension used
-  double max_residual = 0;         ///< max_i ||W phi_i - lambda_i A phi_i||_{A^-1} / lambda_max
+  double max_residual = 0;         ///< max_i ||W phi_i - lambda_i A phi_i||_{A^-1} / lambda_max (a warning
+                                   ///< is logged above 1e-8; converged pairs give ~1e-11)
   nlohmann::json to_json() const;
 };
 
@@ -57,6 +58,7 @@ struct EigenDecomposition {
 };
 
 /// Factorises W - sigma A once; then computes eigenpairs as often as asked (for example more of them later).
+/// One solve() at a time per object (the factorisation keeps its workspace); the threads are used inside.
 class ShiftInvertEigenSolver {
  public:
   /// @param[in] W      #V x #V symmetric positive semi-definite (both triangles stored)
