@@ -215,7 +215,7 @@ int run(Cli& cli, int argc, char** argv, const std::function<void()>& body) {
 }
 
 void prefer_passive_openmp_wait(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
   if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
   execv("/proc/self/exe", argv);
   // Only reached when the exec failed: carry on as we are (the variable is set for any child).

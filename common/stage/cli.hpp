@@ -69,13 +69,13 @@ class Cli {
 /// @return the process exit code
 int run(Cli& cli, int argc, char** argv, const std::function<void()>& body);
 
-/// Makes OpenMP worker threads sleep, not spin, while they wait for work (OMP_WAIT_POLICY=passive), unless
-/// the user set OMP_WAIT_POLICY. libgomp reads its environment before main(), so this re-executes the
-/// program once with the variable set; call it first thing in main(). Why: a stage whose threaded parts
-/// alternate with sequential ones (the eigensolver: hundreds of short parallel regions per second) runs up to
-/// six times slower on a loaded machine when idle workers spin for the cores the busy thread needs; on an
-/// idle machine sleeping costs a few microseconds per region (bench/spectrum/README.md).
-/// If the re-execution fails the program simply continues with the default policy.
+/// Makes idle OpenMP worker threads sleep at once instead of spinning (OMP_WAIT_POLICY=passive), unless the
+/// user set OMP_WAIT_POLICY or GOMP_SPINCOUNT. libgomp reads its environment before main(), so this
+/// re-executes the program once with the variable set; call it first thing in main(). Why (measured on the
+/// eigensolver, about a thousand short parallel regions per run; bench/spectrum/README.md): on a loaded
+/// machine spinning workers take the cores the busy thread needs (5x slower with libgomp's default spin,
+/// 1.4x with a spin 10x shorter), while sleeping keeps two threads as fast as one; on an idle machine it costs
+/// about 12% (waking a thread is slow on this VM). If the re-execution fails the program carries on.
 void prefer_passive_openmp_wait(char** argv);
 
 }  // namespace rfcorr::stage
