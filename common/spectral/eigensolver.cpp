@@ -87,11 +87,19 @@ void subtract_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ref
 }
 
 void times_in_place(Eigen::MatrixXd& V, const Eigen::MatrixXd& Q, Eigen::Index cols) {
-  const Eigen::Index n = V.rows(), nb = num_blocks(n);
+  const Eigen::Index n = V.rows(), m = Q.rows(), nb = num_blocks(n);
+  // After the implicit shifts, column j < cols - 1 of Q is zero below row m - (cols - 1) + j (Spectra's
+  // compress_V relies on the same structure): multiply chunks of columns by the rows they use only.
+  constexpr Eigen::Index kChunk = 16;
 #pragma omp parallel for schedule(static) if (worth_threads(V))
   for (Eigen::Index b = 0; b < nb; ++b) {
     const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
-    Eigen::MatrixXd block = V.middleRows(lo, len) * Q.leftCols(cols);
+    Eigen::MatrixXd block(len, cols);
+    for (Eigen::Index c0 = 0; c0 < cols; c0 += kChunk) {
+      const Eigen::Index c1 = std::min(cols, c0 + kChunk);
+      const Eigen::Index rows = c1 == cols ? m : std::min(m, m - (cols - 1) + c1);
+      block.middleCols(c0, c1 - c0).noalias() = V.block(lo, 0, len, rows) * Q.block(0, c0, rows, c1 - c0);
+    }
     V.block(lo, 0, len, cols) = block;
   }
 }
@@ -213,6 +221,8 @@ class CholmodFactor : public Factor {
     const double* values = static_cast<const double*>(L.x);
     std::vector<int> col_ptr(size_t(n) + 1, 0), r;
     std::vector<double> v;
+    r.reserve(L.nzmax);
+    v.reserve(L.nzmax);
     Eigen::VectorXd d(n);
     for (int j = 0; j < n; ++j) {
       d(j) = values[p[j]];  // the first entry of each column is D_jj

@@ -97,6 +97,24 @@ SubtreeLdlSolver::SubtreeLdlSolver(int n, std::vector<int> col_ptr, std::vector<
       if (top_slot_[size_t(q)] < 0) throw std::logic_error("SubtreeLdlSolver: an ancestor is in another bin");
     }
   }
+  // Pairs of consecutive columns (j, j + 1) where j + 1 is j's parent and the rest of j's pattern is exactly
+  // j + 1's (a supernode of two): one sweep over the shared rows serves both, which reads the row indices and
+  // the vector once for two columns (CHOLMOD's simplicial solve does the same).
+  paired_.assign(size_t(n), 0);
+  auto pair_up = [&](const std::vector<int>& sequence, bool in_bin) {
+    for (size_t p = 0; p + 1 < sequence.size(); ++p) {
+      const int j = sequence[p];
+      if (sequence[p + 1] != j + 1) continue;
+      const int q0 = col_ptr_[size_t(j)], q1 = col_ptr_[size_t(j) + 1], q2 = col_ptr_[size_t(j) + 2];
+      if (q1 == q0 || rows_[size_t(q0)] != j + 1 || q1 - q0 != q2 - q1 + 1) continue;
+      if (!std::equal(rows_.begin() + q0 + 1, rows_.begin() + q1, rows_.begin() + q1)) continue;
+      if (in_bin && split_[size_t(j)] - q0 - 1 != split_[size_t(j) + 1] - q1) continue;
+      paired_[size_t(j)] = 1;
+      ++p;  // j + 1 is taken
+    }
+  };
+  for (const auto& bin : bins_) pair_up(bin, true);
+  pair_up(top_, false);
   threaded_ = rows_.size() >= kThreadedEntries;
   work_.resize(n);
   accumulators_.resize(Eigen::Index(top_.size()), kBins);
@@ -105,21 +123,52 @@ SubtreeLdlSolver::SubtreeLdlSolver(int n, std::vector<int> col_ptr, std::vector<
 void SubtreeLdlSolver::forward_bin(int b) const {
   double* y = work_.data();
   double* acc = accumulators_.col(b).data();
-  for (int j : bins_[size_t(b)]) {
+  const int* rows = rows_.data();
+  const int* slots = top_slot_.data();
+  const double* v = values_.data();
+  const auto& bin = bins_[size_t(b)];
+  for (size_t p = 0; p < bin.size(); ++p) {
+    const int j = bin[p];
+    const int q0 = col_ptr_[size_t(j)];
+    if (paired_[size_t(j)]) {
+      const int q1 = col_ptr_[size_t(j) + 1], e = col_ptr_[size_t(j) + 2], s = split_[size_t(j) + 1];
+      const double y0 = y[j], y1 = y[j + 1] - v[q0] * y0;
+      y[j + 1] = y1;
+      int a = q0 + 1, q = q1;
+      for (; q < s; ++a, ++q) y[rows[q]] -= v[a] * y0 + v[q] * y1;
+      for (; q < e; ++a, ++q) acc[slots[q]] += v[a] * y0 + v[q] * y1;
+      ++p;
+      continue;
+    }
     const double yj = y[j];
-    int q = col_ptr_[size_t(j)];
-    for (const int s = split_[size_t(j)]; q < s; ++q) y[rows_[size_t(q)]] -= values_[size_t(q)] * yj;
-    for (const int e = col_ptr_[size_t(j) + 1]; q < e; ++q) acc[top_slot_[size_t(q)]] += values_[size_t(q)] * yj;
+    int q = q0;
+    for (const int s = split_[size_t(j)]; q < s; ++q) y[rows[q]] -= v[q] * yj;
+    for (const int e = col_ptr_[size_t(j) + 1]; q < e; ++q) acc[slots[q]] += v[q] * yj;
   }
 }
 
-void SubtreeLdlSolver::backward_bin(int b) const {
+void SubtreeLdlSolver::backward_sequence(const std::vector<int>& sequence) const {
   double* x = work_.data();
-  const auto& bin = bins_[size_t(b)];
-  for (auto it = bin.rbegin(); it != bin.rend(); ++it) {
-    const int j = *it;
+  const int* rows = rows_.data();
+  const double* v = values_.data();
+  for (size_t p = sequence.size(); p-- > 0;) {
+    const int j = sequence[p];
+    if (p > 0 && sequence[p - 1] == j - 1 && paired_[size_t(j) - 1]) {
+      // the pair (j - 1, j): both sums in one sweep over j's rows
+      const int q0 = col_ptr_[size_t(j) - 1], q1 = col_ptr_[size_t(j)], e = col_ptr_[size_t(j) + 1];
+      double s0 = x[j - 1], s1 = x[j];
+      for (int a = q0 + 1, q = q1; q < e; ++a, ++q) {
+        const double xi = x[rows[q]];
+        s1 -= v[q] * xi;
+        s0 -= v[a] * xi;
+      }
+      x[j] = s1;
+      x[j - 1] = s0 - v[q0] * s1;
+      --p;
+      continue;
+    }
     double s = x[j];
-    for (int q = col_ptr_[size_t(j)]; q < col_ptr_[size_t(j) + 1]; ++q) s -= values_[size_t(q)] * x[rows_[size_t(q)]];
+    for (int q = col_ptr_[size_t(j)]; q < col_ptr_[size_t(j) + 1]; ++q) s -= v[q] * x[rows[q]];
     x[j] = s;
   }
 }
@@ -131,24 +180,33 @@ void SubtreeLdlSolver::solve(const double* b, double* x) const {
   // L y = P b
 #pragma omp parallel for schedule(dynamic, 1) if (threaded_)
   for (int bin = 0; bin < kBins; ++bin) forward_bin(bin);
+  auto bins_sum = [&](size_t t) {
+    double sum = 0;
+    for (int bin = 0; bin < kBins; ++bin) sum += accumulators_(Eigen::Index(t), bin);
+    return sum;
+  };
   for (size_t t = 0; t < top_.size(); ++t) {
     const int j = top_[t];
-    double yj = y[j];
-    for (int bin = 0; bin < kBins; ++bin) yj -= accumulators_(Eigen::Index(t), bin);
+    const int q0 = col_ptr_[size_t(j)];
+    if (paired_[size_t(j)]) {
+      const int q1 = col_ptr_[size_t(j) + 1], e = col_ptr_[size_t(j) + 2];
+      const double y0 = y[j] - bins_sum(t), y1 = y[j + 1] - bins_sum(t + 1) - values_[size_t(q0)] * y0;
+      y[j] = y0;
+      y[j + 1] = y1;
+      for (int a = q0 + 1, q = q1; q < e; ++a, ++q) y[rows_[size_t(q)]] -= values_[size_t(a)] * y0 + values_[size_t(q)] * y1;
+      ++t;
+      continue;
+    }
+    const double yj = y[j] - bins_sum(t);
     y[j] = yj;
-    for (int q = col_ptr_[size_t(j)]; q < col_ptr_[size_t(j) + 1]; ++q) y[rows_[size_t(q)]] -= values_[size_t(q)] * yj;
+    for (int q = q0; q < col_ptr_[size_t(j) + 1]; ++q) y[rows_[size_t(q)]] -= values_[size_t(q)] * yj;
   }
   // D z = y
   for (int k = 0; k < n_; ++k) y[k] /= diagonal_(k);
   // L^T w = z, top part first
-  for (auto it = top_.rbegin(); it != top_.rend(); ++it) {
-    const int j = *it;
-    double s = y[j];
-    for (int q = col_ptr_[size_t(j)]; q < col_ptr_[size_t(j) + 1]; ++q) s -= values_[size_t(q)] * y[rows_[size_t(q)]];
-    y[j] = s;
-  }
+  backward_sequence(top_);
 #pragma omp parallel for schedule(dynamic, 1) if (threaded_)
-  for (int bin = 0; bin < kBins; ++bin) backward_bin(bin);
+  for (int bin = 0; bin < kBins; ++bin) backward_sequence(bins_[size_t(bin)]);
   // x = P^T w
   for (int k = 0; k < n_; ++k) x[perm_[size_t(k)]] = y[k];
 }

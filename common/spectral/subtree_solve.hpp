@@ -33,7 +33,7 @@ class SubtreeLdlSolver {
 
  private:
   void forward_bin(int bin) const;
-  void backward_bin(int bin) const;
+  void backward_sequence(const std::vector<int>& columns) const;
 
   int n_;
   std::vector<int> col_ptr_, rows_;
@@ -45,6 +45,7 @@ class SubtreeLdlSolver {
   std::vector<int> split_, top_slot_;
   std::vector<std::vector<int>> bins_;  // columns of each bin, ascending
   std::vector<int> top_;                // columns of the top part, ascending
+  std::vector<char> paired_;            // column j is solved together with j + 1
   bool threaded_ = false;
   mutable Eigen::VectorXd work_;
   mutable Eigen::MatrixXd accumulators_;  // top_.size() x bins
