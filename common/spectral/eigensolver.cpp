@@ -318,7 +318,7 @@ void normalise_signs(Eigen::MatrixXd& vectors) {
 
 // ---- the solver -----------------------------------------------------------------------------------------
 
-constexpr double kResidualWarning = 1e-8;
+constexpr double kResidualWarning = 1e-6;
 
 struct ShiftInvertEigenSolver::Impl {
   SparseMatrix W;  // a copy (a few MB), so that the solver does not depend on the caller's matrix living on
@@ -404,8 +404,8 @@ EigenDecomposition ShiftInvertEigenSolver::solve(int k, const EigenSolverOptions
   const Eigen::MatrixXd R = impl_->W * result.vectors - impl_->mass.asDiagonal() * result.vectors * result.values.asDiagonal();
   const Eigen::VectorXd residual = (impl_->mass.cwiseInverse().asDiagonal() * R.cwiseAbs2()).colwise().sum().cwiseSqrt().transpose();
   stats.max_residual = residual.maxCoeff() / std::max(std::abs(result.values(k - 1)), 1e-300);
-  // Converged Ritz pairs have residuals of ~1e-11 here; far more means W - shift A was too ill-conditioned
-  // for the solves (near-degenerate triangles), and the eigenpairs deserve suspicion.
+  // Converged Ritz pairs have residuals of 1e-12 to 3e-8 here (TOSCA, KIDS); far more means W - shift A was
+  // too ill-conditioned for the solves (near-degenerate triangles), and the eigenpairs deserve suspicion.
   if (stats.max_residual > kResidualWarning) {
     std::ostringstream m;
     m << "eigenpair residual " << stats.max_residual << " (relative to lambda_max) exceeds " << kResidualWarning
