@@ -12,6 +12,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+# The dense kernels (Lanczos re-orthogonalisation, blocked nearest-neighbour search, GEMM-based distance
+# tiles) run about 3x faster with AVX2 and FMA (bench/README.md); x86-64-v3 (Haswell, 2013, and later) has
+# both. Set -DRFCORR_ARCH= (empty) for an older processor.
+set(RFCORR_ARCH "x86-64-v3" CACHE STRING "Target instruction set for -march (empty: the compiler's default)")
+if(RFCORR_ARCH)
+  add_compile_options(-march=${RFCORR_ARCH})
+endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RFCORR_BUILD_TESTS "Build the test suite" ON)
@@ -34,7 +41,11 @@ file(GLOB_RECURSE RFCORR_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/co
 add_library(rfcorr_common STATIC ${RFCORR_COMMON_SOURCES})
 target_include_directories(rfcorr_common PUBLIC ${CMAKE_SOURCE_DIR}/common ${SPECTRA_INCLUDE_DIR}
                            ${CHOLMOD_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(rfcorr_common PUBLIC RFCORR_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
+# Eigen's own OpenMP GEMM is off: on small-by-tall products (k x n times n x k, every functional map) it
+# was 150x slower than one thread on a loaded 2-core machine (1.4 s against 9 ms, TOSCA cat, k = 20); the
+# library parallelises its own loops where the work is large enough.
+target_compile_definitions(rfcorr_common PUBLIC RFCORR_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS}
+                           EIGEN_DONT_PARALLELIZE)
 target_link_libraries(rfcorr_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
                       ${HDF5_C_LIBRARIES} CGAL::CGAL PkgConfig::MATIO ${CHOLMOD_LIBRARY}
                       ${SUITESPARSE_CONFIG_LIBRARY})

@@ -1,5 +1,6 @@
 #include "fmap/functional_map.hpp"
 
+#include "fmap/surface_nearest.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::fmap {
@@ -13,13 +14,21 @@ Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi
   return phi_R.transpose() * (mass_R.asDiagonal() * X_phi);
 }
 
+std::vector<int> nearest_on_surface(const RowMatrixXf& queries, RowMatrixXf targets, NearestMethod method,
+                                    const mesh::Faces* faces) {
+  const bool surface = faces && (method == NearestMethod::kSurface ||
+                                 (method == NearestMethod::kAuto && targets.cols() > NearestNeighbors::kKdTreeMaxDimension));
+  if (surface) return SurfaceNearest(std::move(targets), *faces).query(queries);
+  return NearestNeighbors(std::move(targets), method).query(queries);
+}
+
 std::vector<int> p2p_from_fmap(const Eigen::MatrixXd& C_MR, const Basis& phi_M, const Basis& phi_R,
-                               NearestMethod method) {
+                               NearestMethod method, const mesh::Faces* faces_R) {
   const Eigen::Index kR = C_MR.rows(), kM = C_MR.cols();
   if (phi_M.cols() < kM || phi_R.cols() < kR) throw Error(ExitCode::kInternal, "p2p_from_fmap: basis too small");
   RowMatrixXf targets = (phi_R.leftCols(kR) * C_MR).cast<float>();
   RowMatrixXf queries = phi_M.leftCols(kM).cast<float>();
-  return NearestNeighbors(std::move(targets), method).query(queries);
+  return nearest_on_surface(queries, std::move(targets), method, faces_R);
 }
 
 Eigen::MatrixXd pullback_fmap_from_p2p(const std::vector<int>& T, const Basis& phi_M, const Eigen::VectorXd& mass_M,
@@ -37,12 +46,12 @@ Eigen::MatrixXd pullback_fmap_from_p2p(const std::vector<int>& T, const Basis& p
 }
 
 std::vector<int> p2p_from_pullback_fmap(const Eigen::MatrixXd& C_RM, const Basis& phi_M, const Basis& phi_R,
-                                        NearestMethod method) {
+                                        NearestMethod method, const mesh::Faces* faces_R) {
   const Eigen::Index kM = C_RM.rows(), kR = C_RM.cols();
   if (phi_M.cols() < kM || phi_R.cols() < kR) throw Error(ExitCode::kInternal, "p2p_from_pullback_fmap: basis too small");
   RowMatrixXf targets = phi_R.leftCols(kR).cast<float>();
   RowMatrixXf queries = (phi_M.leftCols(kM) * C_RM).cast<float>();
-  return NearestNeighbors(std::move(targets), method).query(queries);
+  return nearest_on_surface(queries, std::move(targets), method, faces_R);
 }
 
 }  // namespace rfcorr::fmap

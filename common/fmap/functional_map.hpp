@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fmap/nearest.hpp"
+#include "mesh/mesh.hpp"
 
 namespace rfcorr::fmap {
 
@@ -31,12 +32,20 @@ using SparseColumnMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor>;
 Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi_R, const Eigen::VectorXd& mass_R,
                                    const Basis& phi_M);
 
+/// Nearest target row of every query row, where the targets embed the vertices of a mesh: kSurface (and
+/// kAuto above NearestNeighbors::kKdTreeMaxDimension dimensions, when `faces` is given) uses the mesh
+/// (surface_nearest.hpp); the other methods are exact.
+/// @param[in] faces  faces of the targets' mesh, or null
+std::vector<int> nearest_on_surface(const RowMatrixXf& queries, RowMatrixXf targets, NearestMethod method,
+                                    const mesh::Faces* faces);
+
 /// The point map M -> R encoded by C_MR: T(m) = the r whose row Phi_R(r,:) C_MR is nearest to Phi_M(m,:).
 /// @param[in] C_MR   k_R x k_M (uses its full size; pass a block for fewer eigenpairs)
 /// @param[in] phi_M  |M| x >= k_M
 /// @param[in] phi_R  |R| x >= k_R
+/// @param[in] faces_R  R's faces, for the surface search (see nearest_on_surface)
 std::vector<int> p2p_from_fmap(const Eigen::MatrixXd& C_MR, const Basis& phi_M, const Basis& phi_R,
-                               NearestMethod method = NearestMethod::kAuto);
+                               NearestMethod method = NearestMethod::kAuto, const mesh::Faces* faces_R = nullptr);
 
 /// The pull-back C_RM = Phi_M^T A_M Pi Phi_R of a point map T: M -> R, on the first k_M, k_R eigenpairs.
 /// @return k_M x k_R
@@ -46,6 +55,7 @@ Eigen::MatrixXd pullback_fmap_from_p2p(const std::vector<int>& T, const Basis& p
 /// The point map M -> R encoded by a pull-back C_RM: T(m) = the r whose row Phi_R(r, :k_R) is nearest to
 /// Phi_M(m, :k_M) C_RM.
 std::vector<int> p2p_from_pullback_fmap(const Eigen::MatrixXd& C_RM, const Basis& phi_M, const Basis& phi_R,
-                                        NearestMethod method = NearestMethod::kAuto);
+                                        NearestMethod method = NearestMethod::kAuto,
+                                        const mesh::Faces* faces_R = nullptr);
 
 }  // namespace rfcorr::fmap

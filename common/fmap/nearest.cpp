@@ -19,18 +19,28 @@ NearestMethod parse_nearest_method(const std::string& name) {
   if (name == "auto") return NearestMethod::kAuto;
   if (name == "kdtree") return NearestMethod::kKdTree;
   if (name == "brute") return NearestMethod::kBruteForce;
-  throw UsageError("unknown nearest-neighbour method '" + name + "' (use auto, kdtree or brute)");
+  if (name == "prefix") return NearestMethod::kPrefixKdTree;
+  if (name == "approx") return NearestMethod::kApproximate;
+  if (name == "surface") return NearestMethod::kSurface;
+  throw UsageError("unknown nearest-neighbour method '" + name + "' (use auto, kdtree, brute, prefix, approx or surface)");
 }
 
 NearestNeighbors::NearestNeighbors(RowMatrixXf targets, NearestMethod method)
     : targets_(std::move(targets)), method_(method) {
   if (targets_.rows() == 0) throw InputError("nearest neighbours: no target points");
+  if (method_ == NearestMethod::kSurface) method_ = NearestMethod::kAuto;  // no mesh here: the exact default
   if (method_ == NearestMethod::kAuto)
-    method_ = targets_.cols() <= kKdTreeMaxDimension ? NearestMethod::kKdTree : NearestMethod::kBruteForce;
-  if (method_ == NearestMethod::kKdTree)
+    method_ = targets_.cols() <= kKdTreeMaxDimension ? NearestMethod::kKdTree : NearestMethod::kPrefixKdTree;
+  if ((method_ == NearestMethod::kPrefixKdTree || method_ == NearestMethod::kApproximate) &&
+      targets_.cols() <= kPrefixDimension)
+    method_ = NearestMethod::kKdTree;
+  if (method_ == NearestMethod::kKdTree) {
     tree_ = std::make_unique<KdTree>(int(targets_.cols()), targets_);
-  else
-    target_norms_ = targets_.rowwise().squaredNorm();
+  } else if (method_ == NearestMethod::kPrefixKdTree || method_ == NearestMethod::kApproximate) {
+    prefix_ = targets_.leftCols(kPrefixDimension);
+    tree_ = std::make_unique<KdTree>(kPrefixDimension, prefix_);
+  }
+  target_norms_ = targets_.rowwise().squaredNorm();
 }
 
 NearestNeighbors::~NearestNeighbors() = default;
@@ -42,6 +52,7 @@ std::vector<int> NearestNeighbors::query(const RowMatrixXf& queries) const {
     throw Error(ExitCode::kInternal, "nearest neighbours: queries have " + std::to_string(queries.cols()) +
                                          " dimensions, targets " + std::to_string(targets_.cols()));
   if (method_ == NearestMethod::kBruteForce) return query_brute_force(queries);
+  if (method_ == NearestMethod::kPrefixKdTree || method_ == NearestMethod::kApproximate) return query_prefix(queries);
   std::vector<int> result(static_cast<size_t>(queries.rows()));
 #pragma omp parallel for schedule(dynamic, 256)
   for (Eigen::Index i = 0; i < queries.rows(); ++i) {
@@ -52,6 +63,49 @@ std::vector<int> NearestNeighbors::query(const RowMatrixXf& queries) const {
     tree_->index.index->findNeighbors(rs, queries.row(i).data(), nanoflann::SearchParams(32, 0.0f, false));
     result[size_t(i)] = int(index);
   }
+  return result;
+}
+
+std::vector<int> NearestNeighbors::query_prefix(const RowMatrixXf& queries) const {
+  const bool exact = method_ == NearestMethod::kPrefixKdTree;
+  const int kSeeds = exact ? 8 : kApproximateCandidates;
+  const int P = kPrefixDimension;
+  std::vector<int> result(static_cast<size_t>(queries.rows()));
+#pragma omp parallel
+  {
+    std::vector<std::pair<Eigen::Index, float>> within;
+    std::vector<Eigen::Index> seed_index(static_cast<size_t>(kSeeds));
+    std::vector<float> seed_dist(static_cast<size_t>(kSeeds));
+#pragma omp for schedule(dynamic, 256)
+    for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+      const float* q = queries.row(i).data();
+      nanoflann::KNNResultSet<float, Eigen::Index> rs(static_cast<size_t>(kSeeds));
+      rs.init(seed_index.data(), seed_dist.data());
+      tree_->index.index->findNeighbors(rs, q, nanoflann::SearchParams(32, 0.0f, true));
+      // The best full distance among the seeds bounds the answer; prefix distances are lower bounds.
+      auto full = [&](Eigen::Index t) { return (targets_.row(t) - queries.row(i)).squaredNorm(); };
+      Eigen::Index best = seed_index[0];
+      float best_d = full(best);
+      const size_t found = rs.size();
+      for (size_t s = 1; s < found; ++s) {
+        float d = full(seed_index[s]);
+        if (d < best_d || (d == best_d && seed_index[s] < best)) best = seed_index[s], best_d = d;
+      }
+      if (exact && found == size_t(kSeeds) && seed_dist[size_t(kSeeds - 1)] <= best_d) {
+        // Some point outside the seeds may still be closer: every such point has prefix distance <= best_d.
+        within.clear();
+        nanoflann::SearchParams params(32, 0.0f, false);
+        tree_->index.index->radiusSearch(q, best_d * (1 + 1e-6f) + 1e-30f, within, params);
+        for (const auto& item : within) {
+          if (item.second > best_d) continue;
+          float d = full(item.first);
+          if (d < best_d || (d == best_d && item.first < best)) best = item.first, best_d = d;
+        }
+      }
+      result[size_t(i)] = int(best);
+    }
+  }
+  (void)P;
   return result;
 }
 

@@ -10,8 +10,10 @@ namespace rfcorr::fmap {
 
 void RegularizeOptions::declare(config::OptionSet& s) {
   s.add("num_eigenpairs", &num_eigenpairs, "size k of the functional map (0 = all eigenpairs of the spectra)");
-  s.add("match_weight", &match_weight, "weight mu of the matches' distance-map term of Eq. 16 (paper: 1)");
-  s.add("nearest", &nearest, "nearest-neighbour backend of the point-map conversion: auto, kdtree or brute");
+  s.add("match_weight", &match_weight,
+        "weight mu of the matches' distance-map term of Eq. 16 on unit-area shapes (the paper's 1 in its units)");
+  s.add("nearest", &nearest,
+        "point-map conversion: auto (surface search above 24 dimensions), kdtree, brute (exact), surface");
 }
 
 namespace {
@@ -27,8 +29,8 @@ Eigen::MatrixXd project(const Basis& phi, const Eigen::VectorXd& mass, Eigen::Ma
 RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                           const Basis& phi_R, const Eigen::VectorXd& mass_R, const std::vector<int>& p,
                           const std::vector<int>& q, const std::vector<double>& w,
-                          const geodesic::DistanceSolver& solver_M, const geodesic::DistanceSolver& solver_R,
-                          const RegularizeOptions& o) {
+                          const geodesic::DistanceSolver* solver_M, const geodesic::DistanceSolver* solver_R,
+                          const RegularizeOptions& o, const mesh::Faces* faces_R) {
   const int available = int(std::min({C_pred.rows(), C_pred.cols(), phi_M.cols(), phi_R.cols()}));
   const int k = o.num_eigenpairs > 0 ? o.num_eigenpairs : available;
   if (k > available)
@@ -40,8 +42,9 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
   r.C_pred = C_pred.topLeftCorner(k, k);
   log::Timer timer;
   if (!p.empty()) {
-    Eigen::MatrixXd D_p = project(phi_M, mass_M, solver_M.distances(p), k);
-    Eigen::MatrixXd D_q = project(phi_R, mass_R, solver_R.distances(q), k);
+    if (!solver_M || !solver_R) throw Error(ExitCode::kInternal, "regularize: matches but no distance solvers");
+    Eigen::MatrixXd D_p = project(phi_M, mass_M, solver_M->distances(p), k);
+    Eigen::MatrixXd D_q = project(phi_R, mass_R, solver_R->distances(q), k);
     r.seconds_distance_maps = timer.seconds();
     timer.reset();
     r.C_reg = regularized_fmap(r.C_pred, D_p, D_q, Eigen::Map<const Eigen::VectorXd>(w.data(), Eigen::Index(w.size())),
@@ -51,8 +54,8 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
   }
   r.seconds_solve = timer.seconds();
   timer.reset();
-  r.map_pred = p2p_from_fmap(r.C_pred, phi_M, phi_R, nearest);
-  r.map_reg = p.empty() ? r.map_pred : p2p_from_fmap(r.C_reg, phi_M, phi_R, nearest);
+  r.map_pred = p2p_from_fmap(r.C_pred, phi_M, phi_R, nearest, faces_R);
+  r.map_reg = p.empty() ? r.map_pred : p2p_from_fmap(r.C_reg, phi_M, phi_R, nearest, faces_R);
   r.seconds_conversion = timer.seconds();
   return r;
 }

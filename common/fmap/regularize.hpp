@@ -15,8 +15,10 @@ namespace rfcorr::fmap {
 /// The "fmap" config section.
 struct RegularizeOptions {
   int num_eigenpairs = 0;      ///< size k of the functional map (0 = every eigenpair of the spectra)
-  double match_weight = 1.0;   ///< mu of Eq. 16 (the paper: 1)
-  std::string nearest = "auto";  ///< nearest-neighbour backend of the point-map conversion: auto, kdtree, brute
+  /// mu of Eq. 16. The paper's mu = 1 acts on distances in its shapes' own units (TOSCA: sqrt(area) of a few
+  /// hundred); on unit-area shapes the same balance needs a mu of that order (measured: docs/regularisation.md).
+  double match_weight = 100.0;
+  std::string nearest = "auto";  ///< point-map conversion: auto (surface search), kdtree, brute (exact), surface
   void declare(config::OptionSet& s);
 };
 
@@ -33,11 +35,11 @@ struct RegularizedMap {
 /// @param[in] C_pred    k_R x k_M predicted map (at least the size options ask for)
 /// @param[in] phi_M, mass_M, phi_R, mass_R  bases and lumped masses of both shapes
 /// @param[in] p, q, w   matched vertices of M and R with their weights
-/// @param[in] solver_M, solver_R  distances on both shapes
+/// @param[in] solver_M, solver_R  distances on both shapes (may be null when there are no matches)
 RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                           const Basis& phi_R, const Eigen::VectorXd& mass_R, const std::vector<int>& p,
                           const std::vector<int>& q, const std::vector<double>& w,
-                          const geodesic::DistanceSolver& solver_M, const geodesic::DistanceSolver& solver_R,
-                          const RegularizeOptions& options);
+                          const geodesic::DistanceSolver* solver_M, const geodesic::DistanceSolver* solver_R,
+                          const RegularizeOptions& options, const mesh::Faces* faces_R = nullptr);
 
 }  // namespace rfcorr::fmap

@@ -14,7 +14,7 @@ struct ZoomOutOptions {
   int k_start = 20;  ///< first spectral size
   int k_end = 100;   ///< last spectral size (at most the number of eigenpairs)
   int step = 5;      ///< increase of k per iteration
-  std::string nearest = "auto";  ///< nearest-neighbour backend: auto, kdtree or brute
+  std::string nearest = "auto";  ///< nearest-neighbour backend: auto, kdtree, brute or surface
   void declare(config::OptionSet& s);
 };
 
@@ -24,8 +24,10 @@ struct ZoomOutOptions {
 /// @param[in] mass_M  |M| lumped mass
 /// @param[in] phi_R   |R| x K basis of R
 /// @param[out] C_RM   the last pull-back functional map (k_end x k_end), if not null
+/// @param[in] faces_R  R's faces for the surface nearest-neighbour search (null: exact search only)
 /// @return the refined point map
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
-                         const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr);
+                         const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr,
+                         const mesh::Faces* faces_R = nullptr);
 
 }  // namespace rfcorr::fmap

@@ -1,13 +1,37 @@
 #include "match/descriptor_affinity.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "util/error.hpp"
 
 namespace rfcorr::match {
 
-PredictionMatrix descriptor_affinity(const fmap::RowMatrixXf& descriptors_M, const fmap::RowMatrixXf& descriptors_R,
-                                     int neighbours) {
+namespace {
+// Projects both descriptor sets on the leading principal axes of R's (centred at R's mean).
+void principal_components(const fmap::RowMatrixXf& M, const fmap::RowMatrixXf& R, int dimensions,
+                          fmap::RowMatrixXf& M_out, fmap::RowMatrixXf& R_out, double* explained) {
+  Eigen::RowVectorXd mean = R.cast<double>().colwise().mean();
+  Eigen::MatrixXd centred = R.cast<double>().rowwise() - mean;
+  Eigen::MatrixXd cov = centred.transpose() * centred / double(std::max<Eigen::Index>(1, R.rows() - 1));
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov);  // ascending eigenvalues
+  const int d = int(cov.rows()), keep = std::min(dimensions, d);
+  Eigen::MatrixXd axes = es.eigenvectors().rightCols(keep);
+  if (explained) {
+    double total = es.eigenvalues().sum();
+    *explained = total > 0 ? es.eigenvalues().tail(keep).sum() / total : 1.0;
+  }
+  R_out = (centred * axes).cast<float>();
+  M_out = ((M.cast<double>().rowwise() - mean) * axes).cast<float>();
+}
+}  // namespace
+
+PredictionMatrix descriptor_affinity(const fmap::RowMatrixXf& descriptors_M_in, const fmap::RowMatrixXf& descriptors_R_in,
+                                     int neighbours, int dimensions, double* explained) {
+  fmap::RowMatrixXf descriptors_M = descriptors_M_in, descriptors_R = descriptors_R_in;
+  if (explained) *explained = 1.0;
+  if (dimensions > 0 && dimensions < descriptors_R_in.cols() && descriptors_M_in.cols() == descriptors_R_in.cols())
+    principal_components(descriptors_M_in, descriptors_R_in, dimensions, descriptors_M, descriptors_R, explained);
   if (descriptors_M.cols() != descriptors_R.cols())
     throw InputError("descriptor affinity: the descriptors have " + std::to_string(descriptors_M.cols()) + " and " +
                      std::to_string(descriptors_R.cols()) + " dimensions");

@@ -16,8 +16,12 @@ namespace rfcorr::match {
 /// @param[in] descriptors_M  |M| x d descriptors of M (e.g. the standard WKS, rows L2-normalised)
 /// @param[in] descriptors_R  |R| x d descriptors of R
 /// @param[in] neighbours     support size per vertex of M
+/// @param[in] dimensions     > 0: search in the first `dimensions` principal components of R's descriptors
+///                           (smooth descriptors such as the WKS have few effective dimensions, and a kd-tree
+///                           is exact and fast there); 0: in the full descriptor space
+/// @param[out] explained     if not null: the fraction of R's descriptor variance the kept components hold
 /// @return |R| x |M|, columns sum to 1
 PredictionMatrix descriptor_affinity(const fmap::RowMatrixXf& descriptors_M, const fmap::RowMatrixXf& descriptors_R,
-                                     int neighbours);
+                                     int neighbours, int dimensions = 0, double* explained = nullptr);
 
 }  // namespace rfcorr::match

@@ -43,6 +43,7 @@ TEST_CASE("both nearest-neighbour backends agree with a naive search", "[fmap]")
     INFO("dimension " << d);
     CHECK(nearest_rows(q, t, NearestMethod::kKdTree) == expected);
     CHECK(nearest_rows(q, t, NearestMethod::kBruteForce) == expected);
+    CHECK(nearest_rows(q, t, NearestMethod::kPrefixKdTree) == expected);
   }
 }
 
@@ -65,6 +66,7 @@ TEST_CASE("a shape against a permuted copy of itself: C is a signed identity and
   Eigen::MatrixXd C = fmap_from_soft_map(X, phi_R, mass, phi_M);
   CHECK(C.isApprox(Eigen::MatrixXd(signs.asDiagonal()), 1e-9));
   CHECK(p2p_from_fmap(C, phi_M, phi_R, NearestMethod::kBruteForce) == perm);
+  CHECK(p2p_from_fmap(C, phi_M, phi_R, NearestMethod::kPrefixKdTree) == perm);
   CHECK(p2p_from_fmap(C.topLeftCorner(12, 12), phi_M, phi_R, NearestMethod::kKdTree) == perm);
 
   Eigen::MatrixXd C_RM = pullback_fmap_from_p2p(perm, phi_M, mass, phi_R, k, k);

@@ -30,3 +30,19 @@ TEST_CASE("descriptor affinity: columns are distributions peaked at the nearest 
     CHECK(best == perm[size_t(m)]);
   }
 }
+
+TEST_CASE("descriptor affinity in principal components equals the full search on low-rank descriptors", "[match]") {
+  // descriptors in a 5-dimensional subspace of R^30: 5 components hold all the variance
+  std::mt19937 rng(12);
+  std::normal_distribution<float> g;
+  const int n = 600, d = 30, r = 5;
+  Eigen::MatrixXf basis(r, d), coef_R(n, r), coef_M(n, r);
+  for (Eigen::Index i = 0; i < basis.size(); ++i) basis.data()[i] = g(rng);
+  for (Eigen::Index i = 0; i < coef_R.size(); ++i) coef_R.data()[i] = g(rng), coef_M.data()[i] = g(rng);
+  fmap::RowMatrixXf R = coef_R * basis, M = coef_M * basis;
+  double explained = 0;
+  Eigen::MatrixXf full = match::descriptor_affinity(M, R, 4, 0);
+  Eigen::MatrixXf reduced = match::descriptor_affinity(M, R, 4, r, &explained);
+  CHECK(explained == Approx(1.0).margin(1e-6));
+  CHECK(reduced.isApprox(full, 1e-3));
+}

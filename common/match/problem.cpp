@@ -1,0 +1,106 @@
+#include "match/problem.hpp"
+
+#include "fmap/functional_map.hpp"
+#include "fmap/reference_free.hpp"
+#include "util/error.hpp"
+
+namespace rfcorr::match {
+
+MatchingProblem load_problem(const std::string& test, const std::string& reference, const std::string& prediction,
+                             const std::string& reference_prediction) {
+  MatchingProblem p;
+  p.M = spectral::read_spectrum(test);
+  p.R = spectral::read_spectrum(reference);
+  p.prediction_M = read_prediction(prediction);
+  if (p.prediction_M.num_vertices() != p.M.num_vertices())
+    throw InputError(prediction, "", "predicts " + std::to_string(p.prediction_M.num_vertices()) +
+                                         " vertices but the test shape " + test + " has " + std::to_string(p.M.num_vertices()));
+  if (p.M.num_eigenpairs() != p.R.num_eigenpairs())
+    throw InputError(reference, "", "has " + std::to_string(p.R.num_eigenpairs()) + " eigenpairs, the test shape " +
+                                        std::to_string(p.M.num_eigenpairs()) + " (compute both spectra alike)");
+  if (!reference_prediction.empty()) {
+    p.prediction_R = read_prediction(reference_prediction);
+    if (p.prediction_R->num_vertices() != p.R.num_vertices())
+      throw InputError(reference_prediction, "", "predicts " + std::to_string(p.prediction_R->num_vertices()) +
+                                                     " vertices but " + reference + " has " + std::to_string(p.R.num_vertices()));
+    if (p.prediction_R->num_labels() != p.prediction_M.num_labels())
+      throw InputError(reference_prediction, "", "has " + std::to_string(p.prediction_R->num_labels()) + " labels, " +
+                                                     prediction + " " + std::to_string(p.prediction_M.num_labels()) +
+                                                     " (predictions of different forests?)");
+  } else if (p.prediction_M.num_labels() != p.R.num_vertices()) {
+    throw InputError(prediction, "", "has " + std::to_string(p.prediction_M.num_labels()) + " labels but the reference " +
+                                         reference + " has " + std::to_string(p.R.num_vertices()) +
+                                         " vertices: the reference must carry the forest's labels (a training shape of the class)");
+  }
+  return p;
+}
+
+namespace {
+fmap::SparseRowMatrix as_double(const PredictionMatrix& X) { return X.cast<double>(); }
+}  // namespace
+
+Eigen::MatrixXd predicted_fmap(const MatchingProblem& p) {
+  if (p.reference_free())
+    return fmap::reference_free_fmap(as_double(p.prediction_M.X), as_double(p.prediction_R->X), p.M.eigenvectors,
+                                     p.R.eigenvectors, p.R.mass);
+  SoftMap X_MR = soft_map_to_reference(p.prediction_M.X, p.label_of_R, p.R.num_vertices());
+  return fmap::fmap_from_soft_map(X_MR, p.R.eigenvectors, p.R.mass, p.M.eigenvectors);
+}
+
+std::vector<Candidate> predicted_candidates(const MatchingProblem& p, const Eigen::MatrixXd& C_MR,
+                                            const std::vector<int>& samples, int max_per_sample,
+                                            double min_probability) {
+  if (!p.reference_free())
+    return candidates_at_samples(soft_map_to_reference(p.prediction_M.X, p.label_of_R, p.R.num_vertices()), samples,
+                                 max_per_sample, min_probability);
+  Eigen::MatrixXd scores;
+  Eigen::MatrixXi best = fmap::reference_free_candidates(C_MR, p.M.eigenvectors, p.R.eigenvectors, samples,
+                                                         max_per_sample > 0 ? max_per_sample : 20, &scores);
+  std::vector<Candidate> out;
+  for (Eigen::Index s = 0; s < best.rows(); ++s) {
+    const double top = scores(s, 0);
+    for (Eigen::Index j = 0; j < best.cols(); ++j) {
+      double prior = top > 0 ? std::max(scores(s, j), 0.0) / top : 1.0;
+      if (prior <= 0 || prior < min_probability) continue;
+      out.push_back({int(s), best(s, j), prior});
+    }
+  }
+  return out;
+}
+
+std::vector<int> forest_point_map(const MatchingProblem& p) {
+  if (!p.reference_free()) return map_from_labels(p.prediction_M.label, p.label_of_R, p.R.num_vertices());
+  // argmax_n sum_l X_M(l, m) Xn_N(l, n), accumulated per m over the labels of its column.
+  const PredictionMatrix& XM = p.prediction_M.X;
+  PredictionMatrix XN = p.prediction_R->X;
+  for (Eigen::Index l = 0; l < XN.outerSize(); ++l) {
+    double sum = 0;
+    for (PredictionMatrix::InnerIterator it(XN, l); it; ++it) sum += it.value();
+    if (sum > 0)
+      for (PredictionMatrix::InnerIterator it(XN, l); it; ++it) it.valueRef() = float(it.value() / sum);
+  }
+  Eigen::SparseMatrix<float, Eigen::ColMajor, int> XMc = XM;  // columns = vertices of M
+  std::vector<int> map(static_cast<size_t>(XM.cols()), -1);
+#pragma omp parallel
+  {
+    std::vector<double> acc(static_cast<size_t>(XN.cols()), 0.0);
+    std::vector<int> touched;
+#pragma omp for schedule(dynamic, 256)
+    for (Eigen::Index m = 0; m < XM.cols(); ++m) {
+      for (Eigen::SparseMatrix<float, Eigen::ColMajor, int>::InnerIterator it(XMc, m); it; ++it)
+        for (PredictionMatrix::InnerIterator jt(XN, it.row()); jt; ++jt) {
+          if (acc[size_t(jt.col())] == 0) touched.push_back(int(jt.col()));
+          acc[size_t(jt.col())] += double(it.value()) * jt.value();
+        }
+      int best = -1;
+      for (int n : touched)
+        if (best < 0 || acc[size_t(n)] > acc[size_t(best)] || (acc[size_t(n)] == acc[size_t(best)] && n < best)) best = n;
+      map[size_t(m)] = best;
+      for (int n : touched) acc[size_t(n)] = 0;
+      touched.clear();
+    }
+  }
+  return map;
+}
+
+}  // namespace rfcorr::match

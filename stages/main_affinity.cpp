@@ -1,0 +1,65 @@
+// rfcorr-affinity: the paper's WKS-affinity baseline (Sec. 4.2, Fig. 4): a soft correspondence from
+// descriptor affinity, in the layout of a prediction, so that the same regularisation runs on it.
+#include "io/artifact.hpp"
+#include "match/descriptor_affinity.hpp"
+#include "match/prediction_file.hpp"
+#include "stage/cli.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+#include "wks/wks_io.hpp"
+
+using namespace rfcorr;
+
+namespace {
+struct AffinityOptions {
+  int neighbours = 15;   ///< support per vertex, comparable with a 15-tree forest's
+  int dimensions = 20;   ///< principal components of the WKS searched (0 = all 100 energies)
+  void declare(config::OptionSet& s) {
+    s.add("neighbours", &neighbours, "nearest reference vertices in WKS space that share each vertex's probability");
+    s.add("dimensions", &dimensions,
+          "search the nearest neighbours in this many principal components of the reference's WKS (0 = all)");
+  }
+};
+
+// The standard WKS (all eigenpairs: the table's largest k), one L2-normalised descriptor per vertex.
+fmap::RowMatrixXf standard_wks(const wks::WksTable& t) {
+  const int ik = t.num_k() - 1;
+  fmap::RowMatrixXf d(t.num_vertices(), t.num_energies());
+  for (int e = 0; e < t.num_energies(); ++e) d.col(e) = t.values.row(t.feature_index(ik, e)).transpose();
+  for (Eigen::Index v = 0; v < d.rows(); ++v) {
+    float n = d.row(v).norm();
+    if (n > 0) d.row(v) /= n;
+  }
+  return d;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  AffinityOptions options;
+  std::string test, reference, out;
+  stage::Cli cli("rfcorr-affinity",
+                 "The WKS-affinity baseline of the paper: for each vertex of M, its nearest vertices of R in "
+                 "standard-WKS space (all eigenpairs, L2-normalised) share its probability by Gaussian affinity. "
+                 "Writes a 'prediction' artifact whose labels are the vertices of R, so rfcorr-gtmatch and "
+                 "rfcorr-fmap regularise it as they do the forest's.");
+  cli.add_path("--test", &test, "WKS artifact of the test shape M");
+  cli.add_path("--reference", &reference, "WKS artifact of the reference R");
+  cli.add_path("--out", &out, "output prediction artifact (.h5)");
+  cli.add_section("affinity", &options);
+  return stage::run(cli, argc, argv, [&] {
+    log::Timer total;
+    auto tm = wks::read_wks_table(test), tr = wks::read_wks_table(reference);
+    if (tm.num_energies() != tr.num_energies() || !tm.energies.isApprox(tr.energies, 1e-9))
+      throw InputError(reference, "", "its WKS energies differ from " + test + "'s (compute both tables alike)");
+    double explained = 1;
+    auto X = match::descriptor_affinity(standard_wks(tm), standard_wks(tr), options.neighbours, options.dimensions,
+                                        &explained);
+    io::ArtifactWriter w(out, cli.provenance("prediction", {test, reference}));
+    match::write_prediction(w.root(), X);
+    io::write_attr(w.root(), "source", std::string("wks-affinity"));
+    w.commit();
+    log::info(std::to_string(X.cols()) + " vertices, " + std::to_string(options.neighbours) + " neighbours each (" +
+              std::to_string(options.dimensions) + " principal components, " + std::to_string(100 * explained) +
+              "% of the variance), in " + std::to_string(total.seconds()) + " s");
+  });
+}

@@ -1,0 +1,69 @@
+// rfcorr-gtmatch: sparse, weighted matches between a test shape and a reference by game-theoretic matching
+// of the prediction's candidates at the test shape's farthest point samples (paper Sec. 3.1, Eq. 15).
+#include "geodesic/solver.hpp"
+#include "io/artifact.hpp"
+#include "match/problem.hpp"
+#include "match/sparse_matching.hpp"
+#include "sampling/index_list.hpp"
+#include "stage/cli.hpp"
+#include "util/log.hpp"
+
+using namespace rfcorr;
+
+int main(int argc, char** argv) {
+  match::SparseMatchingOptions options;
+  geodesic::GeodesicsOptions geodesics;
+  std::string test, reference, prediction, samples_file, reference_prediction, out;
+  stage::Cli cli("rfcorr-gtmatch",
+                 "Selects sparse, weighted matches between the test shape M and the reference R: the candidates are "
+                 "the predicted targets of M's farthest point samples (Eq. 15), the payoff rewards pairs of matches "
+                 "that preserve geodesic distances, and the support of the game's equilibrium are the matches. "
+                 "Only the distances among the samples on M and among the candidate targets on R are computed. "
+                 "With --reference-prediction, R is a second unseen shape N and the candidates are the 20 most "
+                 "likely points of N from the reference-free functional map (Sec. 3.2).");
+  cli.add_path("--test", &test, "spectrum artifact of the test shape M");
+  cli.add_path("--reference", &reference, "spectrum artifact of the reference R (or of N)");
+  cli.add_path("--prediction", &prediction, "prediction artifact of M (rfcorr-predict or rfcorr-affinity)");
+  cli.add_path("--samples", &samples_file, "farthest point samples of M (rfcorr-fps artifact or text)");
+  cli.add_path("--reference-prediction", &reference_prediction, "prediction of N: match without a reference", false);
+  cli.add_path("--out", &out, "output matches artifact (.h5)");
+  cli.add_section("gtmatch", &options);
+  cli.add_section("geodesics", &geodesics);
+  return stage::run(cli, argc, argv, [&] {
+    log::Timer total;
+    auto problem = match::load_problem(test, reference, prediction, reference_prediction);
+    auto samples = sampling::read_samples(samples_file, problem.M.num_vertices());
+    Eigen::MatrixXd C;
+    if (problem.reference_free()) C = match::predicted_fmap(problem);
+    auto candidates = match::predicted_candidates(problem, C, samples, options.max_candidates_per_sample,
+                                                  options.min_probability);
+    log::Timer setup;
+    auto solver_M = geodesic::make_solver(problem.M.mesh, geodesics.parsed_method(), geodesics.heat());
+    auto solver_R = geodesic::make_solver(problem.R.mesh, geodesics.parsed_method(), geodesics.heat());
+    const double seconds_setup = setup.seconds();
+    auto result = match::sparse_matching(candidates, samples, *solver_M, *solver_R, options);
+    log::info(std::to_string(result.p.size()) + " matches from " + std::to_string(result.num_candidates) +
+              " candidates at " + std::to_string(samples.size()) + " samples (" + std::to_string(result.num_targets) +
+              " targets on R) in " + std::to_string(total.seconds()) + " s");
+
+    std::vector<std::string> inputs = {test, reference, prediction, samples_file};
+    if (!reference_prediction.empty()) inputs.push_back(reference_prediction);
+    io::ArtifactWriter w(out, cli.provenance("matches", inputs));
+    auto root = w.root();
+    auto as_vector = [](const std::vector<int>& v) { return Eigen::Map<const Eigen::VectorXi>(v.data(), Eigen::Index(v.size())); };
+    io::write_vector(root, "p", as_vector(result.p));
+    io::write_vector(root, "q", as_vector(result.q));
+    io::write_vector(root, "weight", Eigen::Map<const Eigen::VectorXd>(result.weight.data(), Eigen::Index(result.weight.size())));
+    io::write_vector(root, "round", as_vector(result.round));
+    io::write_attr(root, "num_candidates", int64_t(result.num_candidates));
+    io::write_attr(root, "num_targets", int64_t(result.num_targets));
+    io::write_attr(root, "num_samples", int64_t(samples.size()));
+    io::write_attr(root, "reference_free", int64_t(problem.reference_free()));
+    io::write_attr(root, "geodesic_method", geodesic::method_name(geodesics.parsed_method()));
+    io::write_attr(root, "seconds_solver_setup", seconds_setup);
+    io::write_attr(root, "seconds_distances", result.seconds_distances);
+    io::write_attr(root, "seconds_game", result.seconds_game);
+    io::write_attr(root, "seconds_total", total.seconds());
+    w.commit();
+  });
+}

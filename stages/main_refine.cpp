@@ -1,0 +1,44 @@
+// rfcorr-refine: ZoomOut refinement of a point map (Melzi et al. 2019), beyond the paper.
+#include "fmap/zoomout.hpp"
+#include "io/artifact.hpp"
+#include "spectral/spectrum.hpp"
+#include "stage/cli.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+using namespace rfcorr;
+
+int main(int argc, char** argv) {
+  fmap::ZoomOutOptions options;
+  std::string test, reference, map_file, dataset = "map", out;
+  stage::Cli cli("rfcorr-refine",
+                 "Refines a point map M -> R with ZoomOut: alternately the pull-back functional map of the current "
+                 "map on the first k eigenpairs and the point map it encodes, k growing from refine.k_start to "
+                 "refine.k_end. Writes /map (int32 [|M|]) and /C (the last pull-back map, float64 [k, k]).");
+  cli.add_path("--test", &test, "spectrum artifact of the test shape M");
+  cli.add_path("--reference", &reference, "spectrum artifact of the reference R");
+  cli.add_path("--map", &map_file, "the map to refine: an HDF5 artifact with an int32 dataset (rfcorr-fmap's /map)");
+  cli.add_value("--map-dataset", &dataset, "dataset of --map holding the point map (default map)");
+  cli.add_path("--out", &out, "output artifact (.h5)");
+  cli.add_section("refine", &options);
+  return stage::run(cli, argc, argv, [&] {
+    log::Timer total;
+    auto M = spectral::read_spectrum(test);
+    auto R = spectral::read_spectrum(reference);
+    io::ArtifactReader in(map_file, "");
+    Eigen::VectorXi start = io::read_vector<int32_t>(in.root(), dataset, M.num_vertices());
+    std::vector<int> T(start.data(), start.data() + start.size());
+    for (size_t m = 0; m < T.size(); ++m)
+      if (T[m] < 0 || T[m] >= R.num_vertices())
+        throw InputError(map_file, "/" + dataset + " entry " + std::to_string(m), "target " + std::to_string(T[m]) + " is not a vertex of the reference");
+    Eigen::MatrixXd C;
+    auto refined = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &C, &R.mesh.F);
+    log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
+              std::to_string(total.seconds()) + " s");
+    io::ArtifactWriter w(out, cli.provenance("map", {test, reference, map_file}));
+    io::write_vector(w.root(), "map", Eigen::Map<const Eigen::VectorXi>(refined.data(), Eigen::Index(refined.size())));
+    io::write_matrix(w.root(), "C", C);
+    io::write_attr(w.root(), "seconds_total", total.seconds());
+    w.commit();
+  });
+}
