@@ -110,35 +110,10 @@ std::vector<int> NearestNeighbors::query_prefix(const RowMatrixXf& queries) cons
 }
 
 std::vector<int> NearestNeighbors::query_brute_force(const RowMatrixXf& queries) const {
-  // ||q - t||^2 = ||q||^2 - 2 q.t + ||t||^2; ||q||^2 does not change the argmin. Blocks keep the distance
-  // tile in cache and let Eigen's GEMM kernel do the work.
-  constexpr Eigen::Index kQueryBlock = 256, kTargetBlock = 2048;
-  const Eigen::Index m = queries.rows(), n = targets_.rows();
-  std::vector<int> result(static_cast<size_t>(m));
-  const Eigen::Index blocks = (m + kQueryBlock - 1) / kQueryBlock;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    const Eigen::Index q0 = b * kQueryBlock, qn = std::min(kQueryBlock, m - q0);
-    Eigen::VectorXf best = Eigen::VectorXf::Constant(qn, std::numeric_limits<float>::infinity());
-    Eigen::VectorXi best_index = Eigen::VectorXi::Zero(qn);
-    Eigen::MatrixXf tile(qn, kTargetBlock);
-    for (Eigen::Index t0 = 0; t0 < n; t0 += kTargetBlock) {
-      const Eigen::Index tn = std::min(kTargetBlock, n - t0);
-      tile.leftCols(tn).noalias() = queries.middleRows(q0, qn) * targets_.middleRows(t0, tn).transpose();
-      for (Eigen::Index j = 0; j < tn; ++j) {
-        const float tj = target_norms_[t0 + j];
-        for (Eigen::Index i = 0; i < qn; ++i) {
-          float d = tj - 2.0f * tile(i, j);
-          if (d < best[i]) {
-            best[i] = d;
-            best_index[i] = int(t0 + j);
-          }
-        }
-      }
-    }
-    for (Eigen::Index i = 0; i < qn; ++i) result[size_t(q0 + i)] = best_index[i];
-  }
-  return result;
+  Eigen::MatrixXi idx;
+  Eigen::MatrixXf dist;
+  knn_brute_force(queries, 1, idx, dist);
+  return std::vector<int>(idx.data(), idx.data() + idx.size());
 }
 
 void NearestNeighbors::query_knn(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices,
@@ -162,8 +137,15 @@ void NearestNeighbors::query_knn(const RowMatrixXf& queries, int k, Eigen::Matri
   }
 }
 
-void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices,
+void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k_out, Eigen::MatrixXi& indices,
                                        Eigen::MatrixXf& distances) const {
+  // ||q - t||^2 = ||q||^2 - 2 q.t + ||t||^2 on GEMM tiles selects candidates fast but loses digits to
+  // cancellation; a few more candidates than asked are kept and re-ranked by the exact distance.
+  constexpr int kSpare = 4;
+  k_out = std::min<int>(k_out, int(targets_.rows()));
+  const int k = std::min<int>(k_out + kSpare, int(targets_.rows()));
+  indices.resize(queries.rows(), k_out);
+  distances.resize(queries.rows(), k_out);
   constexpr Eigen::Index kQueryBlock = 256, kTargetBlock = 2048;
   const Eigen::Index m = queries.rows(), n = targets_.rows();
   const Eigen::Index blocks = (m + kQueryBlock - 1) / kQueryBlock;
@@ -194,8 +176,9 @@ void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k, Eigen:
     }
     for (Eigen::Index i = 0; i < qn; ++i) {
       auto& h = heaps[size_t(i)];
-      std::sort_heap(h.begin(), h.end());
-      for (int j = 0; j < k; ++j) {
+      for (auto& c : h) c.first = (targets_.row(c.second) - queries.row(q0 + i)).squaredNorm();
+      std::sort(h.begin(), h.end());
+      for (int j = 0; j < k_out; ++j) {
         indices(q0 + i, j) = h[size_t(j)].second;
         distances(q0 + i, j) = h[size_t(j)].first;
       }
