@@ -122,7 +122,8 @@ void NearestNeighbors::query_knn(const RowMatrixXf& queries, int k, Eigen::Matri
   k = std::min<int>(k, int(targets_.rows()));
   indices.resize(queries.rows(), k);
   distances.resize(queries.rows(), k);
-  if (method_ == NearestMethod::kBruteForce) return knn_brute_force(queries, k, indices, distances);
+  // The prefix trees answer single nearest neighbours only.
+  if (method_ != NearestMethod::kKdTree) return knn_brute_force(queries, k, indices, distances);
 #pragma omp parallel for schedule(dynamic, 256)
   for (Eigen::Index i = 0; i < queries.rows(); ++i) {
     std::vector<Eigen::Index> idx(static_cast<size_t>(k));

@@ -109,7 +109,7 @@ TEST_CASE("k nearest neighbours agree between backends and with a sort of all di
     RowMatrixXf t(1500, d), q(200, d);
     for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
     for (Eigen::Index i = 0; i < q.size(); ++i) q.data()[i] = g(rng);
-    for (auto method : {NearestMethod::kKdTree, NearestMethod::kBruteForce}) {
+    for (auto method : {NearestMethod::kKdTree, NearestMethod::kBruteForce, NearestMethod::kAuto, NearestMethod::kPrefixKdTree}) {
       Eigen::MatrixXi idx;
       Eigen::MatrixXf dist;
       NearestNeighbors(t, method).query_knn(q, k, idx, dist);

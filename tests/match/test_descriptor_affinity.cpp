@@ -44,5 +44,6 @@ TEST_CASE("descriptor affinity in principal components equals the full search on
   Eigen::MatrixXf full = match::descriptor_affinity(M, R, 4, 0);
   Eigen::MatrixXf reduced = match::descriptor_affinity(M, R, 4, r, &explained);
   CHECK(explained == Approx(1.0).margin(1e-6));
+  INFO("max difference " << (reduced - full).cwiseAbs().maxCoeff() << ", differing columns " << ((reduced - full).cwiseAbs().colwise().maxCoeff().array() > 1e-3).count());
   CHECK(reduced.isApprox(full, 1e-3));
 }
