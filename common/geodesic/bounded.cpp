@@ -1,0 +1,209 @@
+#include "geodesic/bounded.hpp"
+
+#include <CGAL/Surface_mesh_shortest_path.h>
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+
+#include "geodesic/internal.hpp"
+#include "geodesic/point_index.hpp"
+#include "geodesic/surface.hpp"
+#include "mesh/topology.hpp"
+
+namespace rfcorr::geodesic {
+
+namespace {
+using ShortestPathTraits = CGAL::Surface_mesh_shortest_path_traits<Kernel, SurfaceMesh>;
+using ShortestPath = CGAL::Surface_mesh_shortest_path<ShortestPathTraits>;
+}  // namespace
+
+struct BoundedExact::Impl {
+  const mesh::TriMesh* mesh = nullptr;
+  mesh::TriMesh copy;
+  std::unique_ptr<PointIndex> points;
+  mesh::VertexFaceAdjacency around;
+  std::vector<int> edge_offsets, edge_target;  // undirected edge graph, both directions
+  std::vector<double> edge_length;
+  std::vector<double> face_longest_side;
+  double longest_side = 0;
+
+  // Dijkstra along edges from `source` until every target is settled or the frontier passes `limit`;
+  // +inf for targets beyond.
+  std::vector<double> graph_distances(int source, const std::vector<int>& targets, double limit) const;
+};
+
+BoundedExact::BoundedExact(const mesh::TriMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.copy = mesh;
+  s.mesh = &s.copy;
+  const int n = mesh.num_vertices();
+  s.points = std::make_unique<PointIndex>(PointIndex::Points(mesh.V));
+  s.around = mesh::vertex_face_adjacency(mesh);
+  std::vector<std::vector<std::pair<int, double>>> adjacent(static_cast<size_t>(n));
+  s.face_longest_side.resize(size_t(mesh.num_faces()));
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    double longest = 0;
+    for (int k = 0; k < 3; ++k) {
+      int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+      double l = (mesh.V.row(a) - mesh.V.row(b)).norm();
+      longest = std::max(longest, l);
+      if (a == b) continue;
+      adjacent[size_t(a)].emplace_back(b, l);
+      adjacent[size_t(b)].emplace_back(a, l);
+    }
+    s.face_longest_side[size_t(f)] = longest;
+    s.longest_side = std::max(s.longest_side, longest);
+  }
+  s.edge_offsets.assign(size_t(n) + 1, 0);
+  for (int v = 0; v < n; ++v) {
+    auto& list = adjacent[size_t(v)];
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end(),
+                           [](const auto& x, const auto& y) { return x.first == y.first; }),
+               list.end());
+    s.edge_offsets[size_t(v) + 1] = s.edge_offsets[size_t(v)] + int(list.size());
+  }
+  for (int v = 0; v < n; ++v)
+    for (const auto& [w, l] : adjacent[size_t(v)]) {
+      s.edge_target.push_back(w);
+      s.edge_length.push_back(l);
+    }
+}
+
+BoundedExact::~BoundedExact() = default;
+
+std::vector<double> BoundedExact::Impl::graph_distances(int source, const std::vector<int>& targets,
+                                                        double limit) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> result(targets.size(), inf);
+  // Sparse bookkeeping: only the vertices reached are touched.
+  std::vector<std::pair<int, double>> touched;
+  std::unordered_map<int, double> best;
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  best[source] = 0;
+  queue.push({0.0, source});
+  size_t remaining = 0;
+  std::unordered_map<int, std::vector<size_t>> wanted;
+  for (size_t k = 0; k < targets.size(); ++k) {
+    if (wanted[targets[k]].empty()) ++remaining;
+    wanted[targets[k]].push_back(k);
+  }
+  while (!queue.empty() && remaining > 0) {
+    auto [d, v] = queue.top();
+    queue.pop();
+    if (d > best[v]) continue;
+    if (d > limit) break;
+    auto it = wanted.find(v);
+    if (it != wanted.end() && !it->second.empty()) {
+      for (size_t k : it->second) result[k] = d;
+      it->second.clear();
+      --remaining;
+    }
+    for (int e = edge_offsets[size_t(v)]; e < edge_offsets[size_t(v) + 1]; ++e) {
+      int w = edge_target[size_t(e)];
+      double nd = d + edge_length[size_t(e)];
+      auto b = best.find(w);
+      if (b == best.end() || nd < b->second) {
+        best[w] = nd;
+        queue.push({nd, w});
+      }
+    }
+  }
+  return result;
+}
+
+std::vector<BoundedExact::Result> BoundedExact::distances(int source, const std::vector<int>& targets, double bound,
+                                                          int* piece_vertices) const {
+  const Impl& s = *impl_;
+  const mesh::TriMesh& m = *s.mesh;
+  internal::check_sources({source}, m.num_vertices());
+  internal::check_sources(targets, m.num_vertices());
+  if (piece_vertices) *piece_vertices = 0;
+  std::vector<Result> out(targets.size());
+  const Eigen::RowVector3d a = m.V.row(source);
+  std::vector<int> open;  // targets still to solve exactly
+  for (size_t k = 0; k < targets.size(); ++k) {
+    if (targets[k] == source) {
+      out[k] = {0.0, true};
+    } else if ((m.V.row(targets[k]) - a).norm() <= bound) {
+      open.push_back(int(k));
+    }
+  }
+  if (open.empty()) return out;
+  std::vector<int> open_targets;
+  for (int k : open) open_targets.push_back(targets[size_t(k)]);
+  std::vector<double> upper = s.graph_distances(source, open_targets, bound);
+  std::vector<double> reach(open.size());
+  for (size_t q = 0; q < open.size(); ++q) reach[q] = std::min(upper[q], bound);
+
+  // The piece: a shortest path of length <= r from a to b lies in the ellipsoid |x - a| + |x - b| <= r, so a
+  // face that can meet it has all corners within r + 2 (its longest side) in that sum. Candidates come from
+  // the ball around the midpoint that holds the ellipsoid.
+  std::vector<int> faces;
+  for (size_t q = 0; q < open.size(); ++q) {
+    const Eigen::RowVector3d b = m.V.row(open_targets[q]);
+    const Eigen::RowVector3d mid = 0.5 * (a + b);
+    for (int v : s.points->within(mid.data(), 0.5 * reach[q] + s.longest_side))
+      for (int k = s.around.offsets[size_t(v)]; k < s.around.offsets[size_t(v) + 1]; ++k)
+        faces.push_back(s.around.faces[size_t(k)]);
+  }
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  std::unordered_map<int, int> local;
+  std::vector<int> global;
+  mesh::TriMesh piece;
+  std::vector<Eigen::Vector3i> kept;
+  for (int f : faces) {
+    const double margin = 2 * s.face_longest_side[size_t(f)];
+    bool inside = false;
+    for (size_t q = 0; q < open.size() && !inside; ++q) {
+      const Eigen::RowVector3d b = m.V.row(open_targets[q]);
+      inside = true;
+      for (int k = 0; k < 3 && inside; ++k) {
+        const Eigen::RowVector3d p = m.V.row(m.F(f, k));
+        inside = (p - a).norm() + (p - b).norm() <= reach[q] + margin;
+      }
+    }
+    if (!inside) continue;
+    Eigen::Vector3i c;
+    for (int k = 0; k < 3; ++k) {
+      auto [it, added] = local.emplace(m.F(f, k), int(global.size()));
+      if (added) global.push_back(m.F(f, k));
+      c[k] = it->second;
+    }
+    kept.push_back(c);
+  }
+  piece.V.resize(Eigen::Index(global.size()), 3);
+  for (size_t i = 0; i < global.size(); ++i) piece.V.row(Eigen::Index(i)) = m.V.row(global[i]);
+  piece.F.resize(Eigen::Index(kept.size()), 3);
+  for (size_t f = 0; f < kept.size(); ++f) piece.F.row(Eigen::Index(f)) = kept[f].transpose();
+  if (piece_vertices) *piece_vertices = int(global.size());
+  auto source_it = local.find(source);
+  if (source_it == local.end()) return out;  // the source is on no face
+
+  RepairedSurface surface = repair_surface(piece, true);
+  const auto& starts = surface.copies[size_t(source_it->second)];
+  if (starts.empty()) return out;
+  ShortestPath path(surface.mesh);
+  for (int c : starts) path.add_source_point(SurfaceMesh::Vertex_index(uint32_t(c)));
+  path.build_sequence_tree();
+  for (size_t q = 0; q < open.size(); ++q) {
+    const int k = open[q];
+    auto lt = local.find(targets[size_t(k)]);
+    if (lt == local.end()) continue;  // outside the piece: farther than its reach
+    double best = std::numeric_limits<double>::infinity();
+    for (int c : surface.copies[size_t(lt->second)]) {
+      double d = CGAL::to_double(path.shortest_distance_to_source_points(SurfaceMesh::Vertex_index(uint32_t(c))).first);
+      if (d >= 0) best = std::min(best, d);
+    }
+    // A piece distance within this target's reach is the true one (the shortest path lies in its ellipsoid);
+    // one beyond it proves the true distance is beyond it too, and then reach = bound (U exceeded it).
+    if (best <= reach[q] * (1 + 1e-12)) out[size_t(k)] = {best, true};
+  }
+  return out;
+}
+
+}  // namespace rfcorr::geodesic
