@@ -3,6 +3,8 @@
 #include <CGAL/Surface_mesh_shortest_path.h>
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <limits>
 #include <queue>
 #include <unordered_map>
@@ -28,10 +30,13 @@ struct BoundedExact::Impl {
   std::vector<double> edge_length;
   std::vector<double> face_longest_side;
   double longest_side = 0;
+  double mean_side = 0;
 
   // Dijkstra along edges from `source` until every target is settled or the frontier passes `limit`;
   // +inf for targets beyond.
   std::vector<double> graph_distances(int source, const std::vector<int>& targets, double limit) const;
+  bool solve_on_piece(int source, const std::vector<int>& targets, const std::vector<double>& reach, int max_piece,
+                      std::vector<double>& best, int* piece_vertices) const;
 };
 
 BoundedExact::BoundedExact(const mesh::TriMesh& mesh) : impl_(std::make_unique<Impl>()) {
@@ -54,8 +59,10 @@ BoundedExact::BoundedExact(const mesh::TriMesh& mesh) : impl_(std::make_unique<I
       adjacent[size_t(b)].emplace_back(a, l);
     }
     s.face_longest_side[size_t(f)] = longest;
+    for (int k = 0; k < 3; ++k) s.mean_side += (mesh.V.row(mesh.F(f, k)) - mesh.V.row(mesh.F(f, (k + 1) % 3))).norm();
     s.longest_side = std::max(s.longest_side, longest);
   }
+  if (mesh.num_faces() > 0) s.mean_side /= 3.0 * mesh.num_faces();
   s.edge_offsets.assign(size_t(n) + 1, 0);
   for (int v = 0; v < n; ++v) {
     auto& list = adjacent[size_t(v)];
@@ -115,52 +122,34 @@ std::vector<double> BoundedExact::Impl::graph_distances(int source, const std::v
   return result;
 }
 
-std::vector<BoundedExact::Result> BoundedExact::distances(int source, const std::vector<int>& targets, double bound,
-                                                          int* piece_vertices) const {
-  const Impl& s = *impl_;
-  const mesh::TriMesh& m = *s.mesh;
-  internal::check_sources({source}, m.num_vertices());
-  internal::check_sources(targets, m.num_vertices());
-  if (piece_vertices) *piece_vertices = 0;
-  std::vector<Result> out(targets.size());
+// Exact distances from `source` to `targets` on the piece made of the focal ellipsoids |x-a| + |x-b_q| <=
+// reach[q]. best[q] gets the piece distance (+inf when unreachable on the piece); it is the true distance
+// whenever it is <= reach[q]. Returns false, solving nothing, when the piece would exceed max_piece vertices.
+bool BoundedExact::Impl::solve_on_piece(int source, const std::vector<int>& targets, const std::vector<double>& reach,
+                                        int max_piece, std::vector<double>& best, int* piece_vertices) const {
+  const mesh::TriMesh& m = *mesh;
   const Eigen::RowVector3d a = m.V.row(source);
-  std::vector<int> open;  // targets still to solve exactly
-  for (size_t k = 0; k < targets.size(); ++k) {
-    if (targets[k] == source) {
-      out[k] = {0.0, true};
-    } else if ((m.V.row(targets[k]) - a).norm() <= bound) {
-      open.push_back(int(k));
-    }
-  }
-  if (open.empty()) return out;
-  std::vector<int> open_targets;
-  for (int k : open) open_targets.push_back(targets[size_t(k)]);
-  std::vector<double> upper = s.graph_distances(source, open_targets, bound);
-  std::vector<double> reach(open.size());
-  for (size_t q = 0; q < open.size(); ++q) reach[q] = std::min(upper[q], bound);
-
-  // The piece: a shortest path of length <= r from a to b lies in the ellipsoid |x - a| + |x - b| <= r, so a
-  // face that can meet it has all corners within r + 2 (its longest side) in that sum. Candidates come from
-  // the ball around the midpoint that holds the ellipsoid.
+  best.assign(targets.size(), std::numeric_limits<double>::infinity());
+  // A face that can meet an ellipsoid has all corners within r + 2 (its longest side) in the focal sum.
+  // Candidates come from the ball around the midpoint that holds the ellipsoid.
   std::vector<int> faces;
-  for (size_t q = 0; q < open.size(); ++q) {
-    const Eigen::RowVector3d b = m.V.row(open_targets[q]);
+  for (size_t q = 0; q < targets.size(); ++q) {
+    const Eigen::RowVector3d b = m.V.row(targets[q]);
     const Eigen::RowVector3d mid = 0.5 * (a + b);
-    for (int v : s.points->within(mid.data(), 0.5 * reach[q] + s.longest_side))
-      for (int k = s.around.offsets[size_t(v)]; k < s.around.offsets[size_t(v) + 1]; ++k)
-        faces.push_back(s.around.faces[size_t(k)]);
+    for (int v : points->within(mid.data(), 0.5 * reach[q] + longest_side))
+      for (int k = around.offsets[size_t(v)]; k < around.offsets[size_t(v) + 1]; ++k)
+        faces.push_back(around.faces[size_t(k)]);
   }
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   std::unordered_map<int, int> local;
   std::vector<int> global;
-  mesh::TriMesh piece;
   std::vector<Eigen::Vector3i> kept;
   for (int f : faces) {
-    const double margin = 2 * s.face_longest_side[size_t(f)];
+    const double margin = 2 * face_longest_side[size_t(f)];
     bool inside = false;
-    for (size_t q = 0; q < open.size() && !inside; ++q) {
-      const Eigen::RowVector3d b = m.V.row(open_targets[q]);
+    for (size_t q = 0; q < targets.size() && !inside; ++q) {
+      const Eigen::RowVector3d b = m.V.row(targets[q]);
       inside = true;
       for (int k = 0; k < 3 && inside; ++k) {
         const Eigen::RowVector3d p = m.V.row(m.F(f, k));
@@ -176,32 +165,99 @@ std::vector<BoundedExact::Result> BoundedExact::distances(int source, const std:
     }
     kept.push_back(c);
   }
+  if (piece_vertices) *piece_vertices = std::max(*piece_vertices, int(global.size()));
+  if (max_piece > 0 && int(global.size()) > max_piece) return false;
+  auto source_it = local.find(source);
+  if (source_it == local.end()) return true;  // the source is on no face of the piece
+
+  mesh::TriMesh piece;
   piece.V.resize(Eigen::Index(global.size()), 3);
   for (size_t i = 0; i < global.size(); ++i) piece.V.row(Eigen::Index(i)) = m.V.row(global[i]);
   piece.F.resize(Eigen::Index(kept.size()), 3);
   for (size_t f = 0; f < kept.size(); ++f) piece.F.row(Eigen::Index(f)) = kept[f].transpose();
-  if (piece_vertices) *piece_vertices = int(global.size());
-  auto source_it = local.find(source);
-  if (source_it == local.end()) return out;  // the source is on no face
-
   RepairedSurface surface = repair_surface(piece, true);
   const auto& starts = surface.copies[size_t(source_it->second)];
-  if (starts.empty()) return out;
+  if (starts.empty()) return true;
   ShortestPath path(surface.mesh);
   for (int c : starts) path.add_source_point(SurfaceMesh::Vertex_index(uint32_t(c)));
   path.build_sequence_tree();
-  for (size_t q = 0; q < open.size(); ++q) {
-    const int k = open[q];
-    auto lt = local.find(targets[size_t(k)]);
+  for (size_t q = 0; q < targets.size(); ++q) {
+    auto lt = local.find(targets[q]);
     if (lt == local.end()) continue;  // outside the piece: farther than its reach
-    double best = std::numeric_limits<double>::infinity();
     for (int c : surface.copies[size_t(lt->second)]) {
       double d = CGAL::to_double(path.shortest_distance_to_source_points(SurfaceMesh::Vertex_index(uint32_t(c))).first);
-      if (d >= 0) best = std::min(best, d);
+      if (d >= 0) best[q] = std::min(best[q], d);
     }
-    // A piece distance within this target's reach is the true one (the shortest path lies in its ellipsoid);
-    // one beyond it proves the true distance is beyond it too, and then reach = bound (U exceeded it).
-    if (best <= reach[q] * (1 + 1e-12)) out[size_t(k)] = {best, true};
+  }
+  return true;
+}
+
+std::vector<BoundedExact::Result> BoundedExact::distances(int source, const std::vector<int>& targets, double bound,
+                                                          int max_piece_vertices, int* piece_vertices,
+                                                          const std::vector<double>& hints) const {
+  const Impl& s = *impl_;
+  const mesh::TriMesh& m = *s.mesh;
+  internal::check_sources({source}, m.num_vertices());
+  internal::check_sources(targets, m.num_vertices());
+  if (!hints.empty() && hints.size() != targets.size())
+    throw std::invalid_argument("BoundedExact::distances: one hint per target");
+  if (piece_vertices) *piece_vertices = 0;
+  std::vector<Result> out(targets.size());
+  const Eigen::RowVector3d a = m.V.row(source);
+  std::vector<int> open;  // targets still to solve: within the bound by the Euclidean lower bound
+  for (size_t k = 0; k < targets.size(); ++k) {
+    if (targets[k] == source) {
+      out[k] = {0.0, true};
+    } else if ((m.V.row(targets[k]) - a).norm() <= bound) {
+      open.push_back(int(k));
+    }
+  }
+  if (open.empty()) return out;
+  std::vector<int> open_targets;
+  for (int k : open) open_targets.push_back(targets[size_t(k)]);
+  // Dijkstra along edges: an upper bound, so reach = min(U, bound) always suffices for a target within it.
+  std::vector<double> upper = s.graph_distances(source, open_targets, bound);
+  std::vector<double> reach(open.size());
+  for (size_t q = 0; q < open.size(); ++q) reach[q] = std::min(upper[q], bound);
+
+  // With hints (approximate distances), first try the thinner ellipsoids they suggest; any piece distance
+  // within the reach it was cut for is exact, so a wrong hint only costs the second attempt.
+  std::vector<double> best;
+  std::vector<char> done(open.size(), 0);
+  if (!hints.empty()) {
+    std::vector<double> tight(open.size());
+    bool tighter = false;
+    for (size_t q = 0; q < open.size(); ++q) {
+      const double h = hints[size_t(open[q])];
+      tight[q] = std::isfinite(h) && h > 0 ? std::min(reach[q], 1.02 * h + 2 * s.mean_side) : reach[q];
+      tighter = tighter || tight[q] < reach[q];
+    }
+    if (tighter && s.solve_on_piece(source, open_targets, tight, max_piece_vertices, best, piece_vertices)) {
+      for (size_t q = 0; q < open.size(); ++q)
+        if (best[q] <= tight[q] * (1 + 1e-12)) {
+          out[size_t(open[q])] = {best[q], true};
+          done[q] = 1;
+        }
+    }
+  }
+  std::vector<int> rest_targets;
+  std::vector<double> rest_reach;
+  std::vector<size_t> rest;
+  for (size_t q = 0; q < open.size(); ++q)
+    if (!done[q]) {
+      rest.push_back(q);
+      rest_targets.push_back(open_targets[q]);
+      rest_reach.push_back(reach[q]);
+    }
+  if (rest.empty()) return out;
+  if (!s.solve_on_piece(source, rest_targets, rest_reach, max_piece_vertices, best, piece_vertices)) {
+    for (size_t q : rest) out[size_t(open[q])].too_large = true;
+    return out;
+  }
+  for (size_t r = 0; r < rest.size(); ++r) {
+    // A piece distance within the reach is the true one (the shortest path lies in its ellipsoid); one beyond
+    // it proves the true distance is beyond it too, and then reach = bound (U exceeded it).
+    if (best[r] <= rest_reach[r] * (1 + 1e-12)) out[size_t(open[rest[r]])] = {best[r], true};
   }
   return out;
 }

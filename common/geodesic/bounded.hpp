@@ -26,15 +26,21 @@ class BoundedExact {
   struct Result {
     double distance = 0;   ///< the exact distance when `within`, otherwise meaningless
     bool within = false;   ///< distance <= bound (and exact)
+    bool too_large = false;  ///< not solved: the piece would have had more than max_piece_vertices vertices
   };
 
   /// Exact distances from `source` to `targets` that are at most `bound`. Thread-safe.
   /// @param[in] source  vertex index
   /// @param[in] targets  vertex indices
   /// @param[in] bound  largest distance of interest, in mesh units
-  /// @param[out] piece_vertices  vertices of the piece solved on (0 when no exact solve was needed); may be null
+  /// @param[in] max_piece_vertices  do not solve on a piece larger than this (0: no limit); the targets that
+  ///            needed it are marked too_large (CGAL's cost grows about quadratically with the piece)
+  /// @param[out] piece_vertices  vertices of the largest piece cut (0 when no exact solve was needed); may be null
+  /// @param[in] hints  approximate distances (e.g. the heat method's), one per target, or empty: a first
+  ///            attempt on the thinner piece they suggest; results stay exact whatever the hints
   std::vector<Result> distances(int source, const std::vector<int>& targets, double bound,
-                                int* piece_vertices = nullptr) const;
+                                int max_piece_vertices = 0, int* piece_vertices = nullptr,
+                                const std::vector<double>& hints = {}) const;
 
  private:
   struct Impl;

@@ -1,0 +1,113 @@
+#pragma once
+// The evaluation protocol (paper Sec. 4.1, Eq. 19; Kim, Lipman, Funkhouser 2011): the per-vertex error
+// e(m) = d_N(f(m), g(m)) / sqrt(Area(N)) of a map f against the ground truth g, plain and symmetry-aware
+// (the smaller of the errors against g(m) and against sym(g(m))), its cumulative curve on [0, 0.25], the mean,
+// the fractions within 0.05 and 0.1 and the area under the curve.
+//
+// Geodesics (docs/geodesics.md): never an n x n matrix. With method "exact", every error up to the curve's end
+// is exact (geodesic::BoundedExact: CGAL on the piece of N that can hold the path) and larger ones, which are
+// off the curve, come from the heat method; with "heat", all come from the heat method. Vertices of M are
+// evaluated all, or a seeded sample of them; the output states which.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "config/options.hpp"
+#include "eval/inputs.hpp"
+#include "mesh/mesh.hpp"
+
+namespace rfcorr::eval {
+
+/// The "eval" config section.
+struct EvalOptions {
+  std::string method = "exact";
+  int num_samples = 1000;
+  uint64_t seed = 0;
+  double curve_max = 0.25;
+  int curve_points = 251;
+  int max_piece_vertices = 10000;
+  double heat_skip_margin = 0.03;
+  int map_base = 0;
+  int truth_base = 1;
+  int sym_base = 1;
+  std::string label = "";
+
+  void declare(config::OptionSet& s) {
+    s.add("method", &method, "exact (exact up to curve_max, heat beyond) | heat");
+    s.add("num_samples", &num_samples, "vertices of M evaluated (a seeded sample); 0 or >= #V_M: all of them");
+    s.add("seed", &seed, "chooses the sample");
+    s.add("curve_max", &curve_max, "end of the cumulative curve (normalised error); exact geodesics up to it");
+    s.add("curve_points", &curve_points, "points of the curve on [0, curve_max]");
+    s.add("max_piece_vertices", &max_piece_vertices,
+          "exact: a pair whose piece of N would exceed this many vertices gets the heat distance (counted)");
+    s.add("heat_skip_margin", &heat_skip_margin,
+          "exact: pairs whose heat distance exceeds curve_max + this margin are not solved exactly");
+    s.add("map_base", &map_base, "index base of a text map (0 or 1)");
+    s.add("truth_base", &truth_base, "index base of a text ground truth (the datasets use 1)");
+    s.add("sym_base", &sym_base, "index base of a text symmetry map (the datasets use 1; base - 1 = none)");
+    s.add("label", &label, "name of the method evaluated, used when curves are combined (default: the map's name)");
+  }
+};
+
+/// How each error was obtained.
+enum class Source : uint8_t {
+  kExact = 0,          ///< exact geodesic (CGAL), within curve_max
+  kHeatBeyond = 1,     ///< beyond curve_max (proved by the bounded exact solve, or heat above the skip margin)
+  kHeatLargePiece = 2, ///< heat, because the exact piece was larger than max_piece_vertices
+  kHeat = 3,           ///< method "heat"
+  kSame = 4,           ///< f(m) = g(m): zero without any solve
+};
+
+/// Summary figures of one set of errors (normalised by sqrt(Area(N))).
+struct Summary {
+  long count = 0;        ///< errors summarised
+  long unreachable = 0;  ///< errors that are +inf (f(m) on another component than g(m)); not in the mean
+  double mean = 0;       ///< mean of the finite errors
+  double within_005 = 0; ///< fraction <= 0.05
+  double within_010 = 0; ///< fraction <= 0.1
+  double auc = 0;        ///< area under the cumulative curve on [0, curve_max], divided by curve_max (1 = perfect)
+};
+
+/// The cumulative curve: fraction of errors <= x for each x.
+struct Curve {
+  std::vector<double> x, fraction;
+};
+
+/// Everything an evaluation produces.
+struct EvalResult {
+  std::vector<int> vertices;      ///< evaluated vertices of M, increasing
+  std::vector<int> mapped;        ///< f(m)
+  std::vector<int> truth;         ///< g(m)
+  std::vector<double> error;      ///< plain error per evaluated vertex
+  std::vector<double> error_sym;  ///< symmetry-aware error (empty without a symmetry map)
+  std::vector<Source> source;     ///< how the plain error was obtained
+  std::vector<Source> source_sym; ///< how the distance to sym(g(m)) was obtained (empty without symmetry)
+  double sqrt_area = 0;           ///< sqrt(Area(N)) in the mesh's units
+  bool sampled = false;           ///< a sample, not all vertices with ground truth
+  long candidates = 0;            ///< vertices of M with ground truth (the population sampled from)
+  Curve curve, curve_sym;
+  Summary summary, summary_sym;
+  double seconds = 0;
+};
+
+/// Evaluates a map.
+/// @param[in] target  the mesh N (distances in its units, normalised by sqrt of its area)
+/// @param[in] map  f: M -> N, one vertex of N per vertex of M
+/// @param[in] truth  g: M -> N, -1 where unknown (those vertices are not evaluated)
+/// @param[in] symmetry  sym: N -> N (-1 = none: the plain error is used there), or empty
+/// @param[in] options  method, sample, curve
+/// @throws UsageError for bad options; InputError when the lengths do not fit
+EvalResult evaluate(const mesh::TriMesh& target, const VertexMap& map, const VertexMap& truth,
+                    const VertexMap& symmetry, const EvalOptions& options);
+
+/// The cumulative curve of `errors` on [0, curve_max] at `points` evenly spaced points (x_0 = 0).
+Curve cumulative_curve(const std::vector<double>& errors, double curve_max, int points);
+
+/// Mean, fractions and area under the curve of `errors`.
+Summary summarise(const std::vector<double>& errors, const Curve& curve);
+
+/// The vertices evaluated: all candidates (vertices with ground truth) when count is 0 or at least their
+/// number, otherwise `count` of them drawn without replacement by a seeded shuffle; increasing.
+std::vector<int> sample_vertices(const VertexMap& truth, int count, uint64_t seed);
+
+}  // namespace rfcorr::eval

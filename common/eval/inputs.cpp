@@ -1,0 +1,83 @@
+#include "eval/inputs.hpp"
+
+#include "geodesic/mesh_input.hpp"
+#include "io/artifact.hpp"
+#include "io/hdf5.hpp"
+#include "sampling/index_list.hpp"
+#include "util/error.hpp"
+
+namespace rfcorr::eval {
+
+namespace {
+
+VertexMap read_map_dataset(const std::string& path, const char* dataset, int num_target, bool allow_none) {
+  io::ArtifactReader reader(path, "");
+  if (!reader.root().has(dataset))
+    throw InputError(path, "", std::string("has no dataset '") + dataset + "'");
+  Eigen::VectorXi m = io::read_vector<int32_t>(reader.root(), dataset);
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+    if ((m[i] < 0 && !(allow_none && m[i] == -1)) || m[i] >= num_target)
+      throw InputError(path, std::string("/") + dataset + "[" + std::to_string(i) + "]",
+                       "vertex index " + std::to_string(m[i]) + " is outside 0.." + std::to_string(num_target - 1));
+  return VertexMap(m.data(), m.data() + m.size());
+}
+
+}  // namespace
+
+VertexMap read_map(const std::string& path, int num_target, int base) {
+  if (geodesic::is_hdf5_path(path)) return read_map_dataset(path, "map", num_target, false);
+  return sampling::read_vertex_list(path, base, num_target);
+}
+
+VertexMap identity_truth(int num_source, int num_target) {
+  if (num_source != num_target)
+    throw InputError("ground truth", "", "the identity needs equal vertex counts, but the map has " +
+                                             std::to_string(num_source) + " entries and the target " +
+                                             std::to_string(num_target) + " vertices (give --truth)");
+  VertexMap g(static_cast<size_t>(num_source));
+  for (int i = 0; i < num_source; ++i) g[size_t(i)] = i;
+  return g;
+}
+
+VertexMap read_truth(const std::string& path, int num_source, int num_target, int base) {
+  VertexMap g;
+  if (geodesic::is_hdf5_path(path)) {
+    g = read_map_dataset(path, "map", num_target, true);
+  } else {
+    sampling::IndexTable table = sampling::read_index_table(path);
+    bool pairs = !table.rows.empty();
+    for (const auto& r : table.rows) pairs = pairs && r.size() == 2;
+    if (pairs && table.rows.size() > 1) {
+      g.assign(size_t(num_source), -1);
+      for (size_t r = 0; r < table.rows.size(); ++r) {
+        long long m = table.rows[r][0] - base, n = table.rows[r][1] - base;
+        std::string where = "line " + std::to_string(table.line[r]);
+        if (m < 0 || m >= num_source)
+          throw InputError(path, where, "source vertex " + std::to_string(table.rows[r][0]) + " is outside " +
+                                            std::to_string(base) + ".." + std::to_string(num_source - 1 + base));
+        if (n < 0 || n >= num_target)
+          throw InputError(path, where, "target vertex " + std::to_string(table.rows[r][1]) + " is outside " +
+                                            std::to_string(base) + ".." + std::to_string(num_target - 1 + base));
+        if (g[size_t(m)] >= 0) throw InputError(path, where, "source vertex " + std::to_string(table.rows[r][0]) + " is listed twice");
+        g[size_t(m)] = int(n);
+      }
+      return g;
+    }
+    g = sampling::read_vertex_list(path, base, num_target, true);
+  }
+  if (int(g.size()) != num_source)
+    throw InputError(path, "", "has " + std::to_string(g.size()) + " entries, but the map has " +
+                                   std::to_string(num_source) + " (one per source vertex)");
+  return g;
+}
+
+VertexMap read_symmetry(const std::string& path, int num_vertices, int base) {
+  VertexMap s = geodesic::is_hdf5_path(path) ? read_map_dataset(path, "symmetry", num_vertices, true)
+                                             : sampling::read_vertex_list(path, base, num_vertices, true);
+  if (int(s.size()) != num_vertices)
+    throw InputError(path, "", "has " + std::to_string(s.size()) + " entries, but the target has " +
+                                   std::to_string(num_vertices) + " vertices");
+  return s;
+}
+
+}  // namespace rfcorr::eval

@@ -1,0 +1,36 @@
+#pragma once
+// The inputs of an evaluation: a map M -> N (one vertex of N per vertex of M), the ground truth M -> N and
+// optionally the left/right symmetry map of N, in the forms the pipeline writes and the datasets ship.
+#include <string>
+#include <vector>
+
+namespace rfcorr::eval {
+
+/// A vertex map: entry m is a vertex of the target, or -1 where there is none.
+using VertexMap = std::vector<int>;
+
+/// Reads a map M -> N: an HDF5 file with a dataset `map` (int32 [#V_M], 0-based; any artifact kind), or a
+/// text file with one index per line (`base` 0 or 1).
+/// @param[in] num_target  #V_N, for the range check
+/// @throws InputError naming the file and the entry for an index out of range
+VertexMap read_map(const std::string& path, int num_target, int base);
+
+/// Reads a ground-truth correspondence M -> N of a source with `num_source` vertices:
+///  - text with two columns "m n" per line (TOPKIDS kidNN_ref.txt: this kid, then kid00; `base` 1): the map is
+///    defined on the listed m only (-1 elsewhere);
+///  - text with one index per line or all on one line: g(m) for every m;
+///  - HDF5 with a dataset `map`, as read_map.
+/// @throws InputError for an index out of range or an m listed twice
+VertexMap read_truth(const std::string& path, int num_source, int num_target, int base);
+
+/// The identity M -> N, for shapes in vertex correspondence (TOSCA within a class, KIDS).
+/// @throws InputError when the vertex counts differ
+VertexMap identity_truth(int num_source, int num_target);
+
+/// Reads a symmetry map of N: an HDF5 "symmetry" artifact (dataset `symmetry`, int32 [#V_N], 0-based, -1 =
+/// none) or text with one index per entry (`base`; an entry of base - 1, e.g. 0 in TOPKIDS kidNN_sym.txt,
+/// means none). KIDS sym.txt (one line of 1-based floats) reads as text with base 1.
+/// @throws InputError when the length is not #V_N or an index is out of range
+VertexMap read_symmetry(const std::string& path, int num_vertices, int base);
+
+}  // namespace rfcorr::eval

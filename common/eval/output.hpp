@@ -1,0 +1,67 @@
+#pragma once
+// Writing and reading evaluations (docs/artifacts.md, kind "eval"), their CSV forms, and combining many
+// evaluations into one curve per method, plotted with gnuplot.
+#include <string>
+#include <vector>
+
+#include "eval/evaluate.hpp"
+#include "io/artifact.hpp"
+
+namespace rfcorr::eval {
+
+/// What was evaluated, recorded beside the numbers.
+struct EvalInfo {
+  std::string label;     ///< the method evaluated
+  std::string truth;     ///< ground-truth file, or "identity"
+  std::string symmetry;  ///< symmetry map file, or "" (no symmetry-aware error)
+  std::string method;    ///< eval method: exact or heat
+};
+
+/// One line naming the geodesics behind the numbers, e.g. "exact (CGAL Surface_mesh_shortest_path) up to
+/// 0.25, heat method beyond".
+std::string geodesics_description(const EvalOptions& options);
+
+/// Writes an "eval" artifact.
+void write_eval(const std::string& path, const io::Provenance& provenance, const EvalResult& result,
+                const EvalOptions& options, const EvalInfo& info);
+
+/// Writes PREFIX.errors.csv (one row per evaluated vertex), PREFIX.curve.csv (x, plain, symmetric) and
+/// PREFIX.summary.csv (figure, plain, symmetric).
+void write_eval_csv(const std::string& prefix, const EvalResult& result);
+
+/// The per-vertex errors of an "eval" artifact, with its label.
+struct StoredEval {
+  std::string path, label;
+  std::vector<double> error, error_sym;  ///< error_sym empty when the evaluation had no symmetry map
+};
+
+/// Reads what combining needs from an "eval" artifact.
+StoredEval read_eval(const std::string& path);
+
+/// One curve per label: the errors of all evaluations with that label pooled.
+struct CombinedCurve {
+  std::string label;
+  int evaluations = 0;
+  bool has_sym = false;  ///< every pooled evaluation had a symmetry map
+  std::vector<double> error, error_sym;
+  Curve curve, curve_sym;
+  Summary summary, summary_sym;
+};
+
+/// Groups evaluations by label (in order of first appearance) and computes the pooled curves.
+std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double curve_max, int points);
+
+/// Writes an "eval-combined" artifact: per label a group /curves/<i> with attribute label and datasets x,
+/// plain (and symmetric), plus the summary figures as attributes.
+void write_combined(const std::string& path, const io::Provenance& provenance,
+                    const std::vector<CombinedCurve>& curves);
+
+/// CSV of the curves: column x, then "<label> plain" and "<label> symmetric" per label.
+void write_combined_csv(const std::string& path, const std::vector<CombinedCurve>& curves);
+
+/// Plots the curves (symmetry-aware where available, plain dashed) with gnuplot into a PNG, with the paper's
+/// reference point (90% of the matches within 0.05) marked.
+/// @throws IoError when gnuplot is missing or fails
+void plot_curves(const std::string& png, const std::vector<CombinedCurve>& curves, const std::string& title);
+
+}  // namespace rfcorr::eval
