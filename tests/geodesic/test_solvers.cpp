@@ -6,8 +6,10 @@
 
 #include "geodesic/exact.hpp"
 #include "geodesic/heat.hpp"
+#include "geodesic/mesh_input.hpp"
 #include "geodesic/shapes.hpp"
 #include "geodesic/solver.hpp"
+#include "test_support.hpp"
 #include "util/error.hpp"
 
 using namespace rfcorr;
@@ -151,4 +153,28 @@ TEST_CASE("results do not depend on the number of threads", "[geodesic]") {
     omp_set_num_threads(before);
     CHECK((one.array() == two.array()).all());
   }
+}
+
+TEST_CASE("heat against exact on a TOSCA shape", "[geodesic][data]") {
+  // wolf0 (4,344 vertices, holes, obtuse triangles). Measured over 6 farthest-point sources
+  // (docs/geodesics.md): mean error 1.1% and max 6.1% of each source's eccentricity with the intrinsic Delaunay
+  // triangulation; the tolerance leaves room for other sources: mean <= 2%, max <= 10%. Without intrinsic
+  // Delaunay the cotangent Laplacian loses its maximum principle on TOSCA meshes and the error is several times
+  // larger (wolf0: 5.8% mean; david0: 14%), which the last check keeps visible.
+  RFCORR_REQUIRE_DATA("tosca/wolf0.off");
+  auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
+  std::vector<int> sources = {0, 1500, 3000};
+  Eigen::MatrixXd exact = geodesic::distance_maps(wolf, sources, Method::kExact);
+  Eigen::MatrixXd heat = geodesic::distance_maps(wolf, sources, Method::kHeat);
+  for (size_t s = 0; s < sources.size(); ++s) {
+    double eccentricity = exact.col(Eigen::Index(s)).maxCoeff();
+    Eigen::VectorXd error = (heat.col(Eigen::Index(s)) - exact.col(Eigen::Index(s))).cwiseAbs();
+    INFO("source " << sources[s] << ": mean " << error.mean() / eccentricity << ", max " << error.maxCoeff() / eccentricity);
+    CHECK(error.mean() <= 0.02 * eccentricity);
+    CHECK(error.maxCoeff() <= 0.10 * eccentricity);
+  }
+  geodesic::HeatOptions direct;
+  direct.intrinsic_delaunay = false;
+  Eigen::MatrixXd raw = geodesic::distance_maps(wolf, sources, Method::kHeat, direct);
+  CHECK((raw - exact).cwiseAbs().mean() > 2 * (heat - exact).cwiseAbs().mean());
 }
