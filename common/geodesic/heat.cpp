@@ -9,7 +9,6 @@
 #include "geodesic/cholmod.hpp"
 #include "geodesic/internal.hpp"
 #include "geodesic/intrinsic.hpp"
-#include "geodesic/surface.hpp"
 #include "mesh/topology.hpp"
 #include "util/error.hpp"
 
@@ -75,13 +74,14 @@ void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& optio
       side_sum += (mesh.V.row(mesh.F(f, k)) - mesh.V.row(mesh.F(f, (k + 1) % 3))).norm();
       ++sides;
     }
+  // Both ways work on the soup's own vertices: per-face operators ignore orientation, and the intrinsic
+  // triangulation only needs faces reoriented (no vertex is split, see intrinsic_from_soup).
+  nv = n;
+  original.resize(size_t(n));
+  copies.assign(size_t(n), {});
+  for (int i = 0; i < n; ++i) original[size_t(i)] = i;
   Face face;
   if (!options.intrinsic_delaunay) {
-    // The soup as it is: per-face operators do not depend on the orientation, nothing to repair.
-    nv = n;
-    original.resize(size_t(n));
-    copies.assign(size_t(n), {});
-    for (int i = 0; i < n; ++i) original[size_t(i)] = i;
     for (int f = 0; f < mesh.num_faces(); ++f) {
       Eigen::Vector3i c = mesh.F.row(f).transpose();
       auto len = [&](int a, int b) { return (mesh.V.row(c[a]) - mesh.V.row(c[b])).norm(); };
@@ -90,22 +90,10 @@ void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& optio
       else
         ++degenerate;
     }
-    mesh::TriMesh kept;
-    kept.V = mesh.V;
-    kept.F.resize(Eigen::Index(faces.size()), 3);
-    for (size_t f = 0; f < faces.size(); ++f) kept.F.row(Eigen::Index(f)) = faces[f].corner.transpose();
-    mesh::connected_components(kept, component);
-    for (int i = 0; i < n; ++i)
-      if (component[i] >= 0) copies[size_t(i)].push_back(i);
   } else {
-    // Edge flips need a manifold, consistently oriented triangulation: repair first, keep the copies.
-    RepairedSurface surface = repair_surface(mesh, true);
-    degenerate = surface.num_dropped_faces;
-    nv = int(surface.original.size());
-    original = surface.original;
-    copies = surface.copies;
-    mesh::connected_components(surface.oriented, component);
-    IntrinsicTriangulation tri = intrinsic_from_mesh(surface.oriented);
+    SoupOrientation report;
+    IntrinsicTriangulation tri = intrinsic_from_soup(mesh, &report);
+    degenerate = report.dropped_faces;
     flips = flip_to_delaunay(tri, 100L * long(tri.tail.size()) + 1000);
     for (int f = 0; f < tri.num_faces(); ++f) {
       Eigen::Vector3i c(tri.tail[size_t(3 * f)], tri.tail[size_t(3 * f + 1)], tri.tail[size_t(3 * f + 2)]);
@@ -115,6 +103,14 @@ void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& optio
         ++degenerate;
     }
   }
+  // Components of what the operators connect (flips keep them: a flip stays inside two faces).
+  mesh::TriMesh kept;
+  kept.V = mesh.V;
+  kept.F.resize(Eigen::Index(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) kept.F.row(Eigen::Index(f)) = faces[f].corner.transpose();
+  mesh::connected_components(kept, component);
+  for (int i = 0; i < n; ++i)
+    if (component[i] >= 0) copies[size_t(i)].push_back(i);
   factorise(sides ? side_sum / double(sides) : 0.0, options);
 }
 
@@ -172,18 +168,31 @@ void HeatSolver::Impl::solve_block(const int* sources, int count, Eigen::Ref<Eig
     for (int c : copies[size_t(sources[j])]) rhs(c, j) = 1.0;
   heat_flow->solve(rhs, u);
   // Normalised negative gradient of the heat per face, integrated against each hat function's gradient:
-  // the right-hand side of the Poisson problem min |grad phi - X|^2, i.e. L phi = G^T A X.
-  rhs.setZero();
+  // the right-hand side of the Poisson problem min |grad phi - X|^2, i.e. L phi = G^T A X. Row-major copies
+  // keep a vertex's values for all sources of the block together.
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMajor ur = u;
+  RowMajor div = RowMajor::Zero(nv, count);
   for (const Face& f : faces) {
+    const double* u0 = ur.row(f.corner[0]).data();
+    const double* u1 = ur.row(f.corner[1]).data();
+    const double* u2 = ur.row(f.corner[2]).data();
+    double* d0 = div.row(f.corner[0]).data();
+    double* d1 = div.row(f.corner[1]).data();
+    double* d2 = div.row(f.corner[2]).data();
+    const Eigen::Matrix<double, 2, 3>& g = f.gradient;
     for (int j = 0; j < count; ++j) {
-      Eigen::Vector2d grad = f.gradient.col(0) * u(f.corner[0], j) + f.gradient.col(1) * u(f.corner[1], j) +
-                             f.gradient.col(2) * u(f.corner[2], j);
-      double norm = grad.norm();
+      const double gx = g(0, 0) * u0[j] + g(0, 1) * u1[j] + g(0, 2) * u2[j];
+      const double gy = g(1, 0) * u0[j] + g(1, 1) * u1[j] + g(1, 2) * u2[j];
+      const double norm = std::sqrt(gx * gx + gy * gy);
       if (!(norm > 0)) continue;  // no heat arrived (another component): no direction
-      Eigen::Vector2d x = grad * (-f.area / norm);
-      for (int k = 0; k < 3; ++k) rhs(f.corner[k], j) += f.gradient.col(k).dot(x);
+      const double xs = -f.area / norm, x = gx * xs, y = gy * xs;
+      d0[j] += g(0, 0) * x + g(1, 0) * y;
+      d1[j] += g(0, 1) * x + g(1, 1) * y;
+      d2[j] += g(0, 2) * x + g(1, 2) * y;
     }
   }
+  rhs = div;
   Eigen::MatrixXd phi;
   poisson->solve(rhs, phi);
   const double inf = std::numeric_limits<double>::infinity();

@@ -5,9 +5,9 @@
 // stiffness L = G^T A G and the lumped mass M, then two CHOLMOD factorisations, M + tL (heat flow) and
 // L + eps M (Poisson; eps = 1e-10 of the mean diagonal ratio removes the constant null space without a
 // measurable effect). A query is two batched triangular solves and one pass over the faces per source.
-// On the soup as it is no repair is needed (per-face operators ignore orientation); the intrinsic
-// triangulation needs the repaired half-edge mesh, whose split vertices are mapped back like the exact
-// solver's.
+// Neither needs the CGAL repair: per-face operators ignore orientation, and the intrinsic triangulation is
+// built on the soup's own vertices after a breadth-first reorientation (geodesic/intrinsic.hpp), so singular
+// vertices keep their connectivity and distances come back per input vertex directly.
 #include "geodesic/solver.hpp"
 
 namespace rfcorr::geodesic {

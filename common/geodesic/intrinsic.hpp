@@ -28,6 +28,25 @@ struct IntrinsicTriangulation {
 /// @throws std::logic_error when a directed edge occurs twice (the mesh was not repaired)
 IntrinsicTriangulation intrinsic_from_mesh(const mesh::TriMesh& oriented);
 
+/// What intrinsic_from_soup had to do.
+struct SoupOrientation {
+  int reversed_faces = 0;   ///< faces turned to agree with their neighbours
+  int cut_edges = 0;        ///< edges left without a twin: more than two faces, or orientation cannot agree
+                            ///< (a Moebius-like strip); no flip crosses them
+  int dropped_faces = 0;    ///< faces with a repeated vertex or (numerically) zero area
+};
+
+/// The triangulation of any triangle soup, on its own vertex indices: faces are reoriented (breadth-first
+/// over shared edges) so that every edge of two faces is traversed once in each direction; edges that cannot
+/// be made so get no twin. Vertices are never split: a vertex whose faces form several fans stays one vertex,
+/// which the operators built on this need (they only sum over faces) and flips do not mind (they only look
+/// across edges). Faces keep their order, reversed ones with corners 1 and 2 swapped.
+/// @param[in] soup  vertices and faces as read
+/// @param[out] report  what was changed (may be null)
+/// @param[out] kept_faces  for every face of the result, its soup face (may be null)
+IntrinsicTriangulation intrinsic_from_soup(const mesh::TriMesh& soup, SoupOrientation* report = nullptr,
+                                           std::vector<int>* kept_faces = nullptr);
+
 /// Cotangent of the angle at the corner opposite slot s (in s's face), from the lengths.
 double opposite_cotangent(const IntrinsicTriangulation& t, int slot);
 

@@ -114,3 +114,54 @@ TEST_CASE("the heat method on skinny triangles is better on the intrinsic Delaun
   CHECK(intrinsic < 0.2 * direct);
   CHECK(intrinsic < 0.05 * 8);
 }
+
+TEST_CASE("a soup is reoriented for flipping without splitting vertices", "[geodesic][intrinsic]") {
+  auto sphere = test::icosphere(2);
+  auto scrambled = test::flip_every_other_face(sphere);
+  geodesic::SoupOrientation report;
+  std::vector<int> kept;
+  auto t = geodesic::intrinsic_from_soup(scrambled, &report, &kept);
+  CHECK(report.cut_edges == 0);
+  CHECK(report.dropped_faces == 0);
+  // Breadth-first from face 0 keeps face 0's winding, so the flipped half must be turned back.
+  CHECK(report.reversed_faces == scrambled.num_faces() / 2);
+  CHECK(t.num_vertices == sphere.num_vertices());
+  CHECK(int(kept.size()) == sphere.num_faces());
+  check_connectivity(t);
+  for (int s = 0; s < int(t.tail.size()); ++s) CHECK(t.twin[s] >= 0);  // closed surface
+}
+
+TEST_CASE("edges that cannot be oriented or have three faces get no twin", "[geodesic][intrinsic]") {
+  // A Moebius strip of 8 quads (16 triangles): not orientable, so one edge must be cut.
+  mesh::TriMesh strip;
+  const int segments = 8;
+  strip.V.resize(2 * segments, 3);
+  for (int i = 0; i < segments; ++i) {
+    double a = 2 * M_PI * i / segments, twist = 0.5 * a;
+    for (int side = 0; side < 2; ++side) {
+      double w = side ? 0.3 : -0.3;
+      strip.V.row(2 * i + side) << (1 + w * std::cos(twist)) * std::cos(a), (1 + w * std::cos(twist)) * std::sin(a),
+          w * std::sin(twist);
+    }
+  }
+  strip.F.resize(2 * segments, 3);
+  for (int i = 0; i < segments; ++i) {
+    int a = 2 * i, b = 2 * i + 1, c = 2 * ((i + 1) % segments), d = c + 1;
+    if (i == segments - 1) std::swap(c, d);  // the half twist closes the strip onto its other side
+    strip.F.row(2 * i) << a, b, d;
+    strip.F.row(2 * i + 1) << a, d, c;
+  }
+  geodesic::SoupOrientation report;
+  auto t = geodesic::intrinsic_from_soup(strip, &report);
+  CHECK(report.cut_edges >= 1);
+  check_connectivity(t);
+  // Three triangles on one edge: that edge is cut, the rest stays connected.
+  mesh::TriMesh fan;
+  fan.V.resize(5, 3);
+  fan.V << 0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1;
+  fan.F.resize(3, 3);
+  fan.F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
+  auto u = geodesic::intrinsic_from_soup(fan, &report);
+  CHECK(report.cut_edges == 1);
+  for (int s = 0; s < 9; ++s) CHECK(u.twin[s] == -1);
+}
