@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
       "plain and symmetry-aware, its cumulative curve on [0, curve_max], mean, fractions within 0.05 and 0.1,\n"
       "area under the curve ('eval' artifact, and CSV with --csv PREFIX).\n"
       "With --combine, pools evaluations per label into one curve each (CSV with --csv FILE, PNG with --plot).");
-  std::string map_path, target_path, truth_path, sym_path, out_path, csv_path, plot_path, title;
+  std::string map_path, target_path, truth_path, sym_path, out_path, csv_path, plot_path, title, table_path;
+  std::string map_dataset = "map";
   std::vector<std::string> combine_paths;
   eval::EvalOptions options;
   cli.add_path("--map", &map_path, "the map M -> N: .h5 with dataset 'map' or text, one index per line", false);
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
   cli.add_path("--out", &out_path, "output artifact (.h5)");
   cli.add_path("--csv", &csv_path, "CSV output: a prefix (single evaluation) or a file (combined curves)", false);
   cli.add_path("--plot", &plot_path, "combined curves as a PNG (gnuplot)", false);
+  cli.add_path("--table", &table_path, "combined curves' summary table (CSV: one row per curve and error kind)", false);
+  cli.add_value("--map-dataset", &map_dataset, "dataset of an HDF5 --map holding the map (default map)", false);
   cli.add_value("--title", &title, "plot title");
   cli.add_section("eval", &options);
   return stage::run(cli, argc, argv, [&] {
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
       }
       eval::write_combined(out_path, cli.provenance("eval-combined", combine_paths), curves);
       if (!csv_path.empty()) eval::write_combined_csv(csv_path, curves);
+      if (!table_path.empty()) eval::write_combined_table(table_path, curves);
       if (!plot_path.empty()) eval::plot_curves(plot_path, curves, title.empty() ? "cumulative geodesic error" : title);
       return;
     }
@@ -67,7 +71,7 @@ int main(int argc, char** argv) {
     if (!plot_path.empty()) throw UsageError("--plot belongs to --combine (one evaluation: use its curve CSV)");
     mesh::TriMesh target = geodesic::load_mesh(target_path);
     const int n = target.num_vertices();
-    eval::VertexMap map = eval::read_map(map_path, n, options.map_base);
+    eval::VertexMap map = eval::read_map(map_path, n, options.map_base, map_dataset);
     eval::VertexMap truth = truth_path.empty() ? eval::identity_truth(int(map.size()), n)
                                                : eval::read_truth(truth_path, int(map.size()), n, options.truth_base);
     eval::VertexMap sym = sym_path.empty() ? eval::VertexMap() : eval::read_symmetry(sym_path, n, options.sym_base);

@@ -24,8 +24,8 @@ VertexMap read_map_dataset(const std::string& path, const char* dataset, int num
 
 }  // namespace
 
-VertexMap read_map(const std::string& path, int num_target, int base) {
-  if (geodesic::is_hdf5_path(path)) return read_map_dataset(path, "map", num_target, false);
+VertexMap read_map(const std::string& path, int num_target, int base, const std::string& dataset) {
+  if (geodesic::is_hdf5_path(path)) return read_map_dataset(path, dataset.c_str(), num_target, false);
   return sampling::read_vertex_list(path, base, num_target);
 }
 

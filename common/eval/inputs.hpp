@@ -13,7 +13,7 @@ using VertexMap = std::vector<int>;
 /// text file with one index per line (`base` 0 or 1).
 /// @param[in] num_target  #V_N, for the range check
 /// @throws InputError naming the file and the entry for an index out of range
-VertexMap read_map(const std::string& path, int num_target, int base);
+VertexMap read_map(const std::string& path, int num_target, int base, const std::string& dataset = "map");
 
 /// Reads a ground-truth correspondence M -> N of a source with `num_source` vertices:
 ///  - text with two columns "m n" per line (TOPKIDS kidNN_ref.txt: this kid, then kid00; `base` 1): the map is

@@ -238,6 +238,20 @@ void write_combined_csv(const std::string& path, const std::vector<CombinedCurve
   close_csv(out, path);
 }
 
+void write_combined_table(const std::string& path, const std::vector<CombinedCurve>& curves) {
+  auto out = open_csv(path);
+  out << "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\n";
+  auto row = [&](const CombinedCurve& c, const char* kind, const Summary& s) {
+    out << csv_label(c.label) << "," << kind << "," << c.evaluations << "," << s.count << "," << s.mean << ","
+        << s.within_005 << "," << s.within_010 << "," << s.auc << "\n";
+  };
+  for (const auto& c : curves) {
+    row(c, "plain", c.summary);
+    if (c.has_sym) row(c, "symmetric", c.summary_sym);
+  }
+  close_csv(out, path);
+}
+
 void plot_curves(const std::string& png, const std::vector<CombinedCurve>& curves, const std::string& title) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("rfcorr-plot-" + std::to_string(::getpid()));

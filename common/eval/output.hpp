@@ -51,6 +51,11 @@ struct CombinedCurve {
 /// Groups evaluations by label (in order of first appearance) and computes the pooled curves.
 std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double curve_max, int points);
 
+/// Writes the summary table of combined curves, one row per curve and kind of error:
+/// curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc (errors = plain | symmetric);
+/// rfcorr-plan --summary reads it.
+void write_combined_table(const std::string& path, const std::vector<CombinedCurve>& curves);
+
 /// Writes an "eval-combined" artifact: per label a group /curves/<i> with attribute label and datasets x,
 /// plain (and symmetric), plus the summary figures as attributes.
 void write_combined(const std::string& path, const io::Provenance& provenance,

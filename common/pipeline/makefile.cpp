@@ -171,14 +171,16 @@ std::string makefile(const Plan& plan, const MakefileOptions& o) {
                   const std::string& dataset, const std::string& target_shape) {
     std::string file = w.run_file(r, stem + "." + group + ".eval.h5");
     std::vector<std::string> deps = {map_file, w.shape_file(target_shape, "spectrum")};
-    std::string args = "--map " + map_file + " --map-dataset " + dataset + " --mesh " + w.shape_file(target_shape, "spectrum");
+    const std::string label = r.group.empty() ? group : r.group + "/" + group;
+    std::string args = "--map " + map_file + " --map-dataset " + dataset + " --target " +
+                       w.shape_file(target_shape, "spectrum") + " --set eval.label=" + label;
     std::string sym = symmetry_of(target_shape);
     if (!sym.empty()) {
       deps.push_back(sym);
-      args += " --symmetry " + sym;
+      args += " --sym " + sym;
     }
     w.rule(file, deps, "eval", args, &r);
-    evals.emplace_back(r.group.empty() ? group : r.group + "/" + group, file);
+    evals.emplace_back(label, file);
   };
 
   for (const auto& r : plan.runs) {
@@ -232,16 +234,14 @@ std::string makefile(const Plan& plan, const MakefileOptions& o) {
     }
   }
 
-  // The curves of every method, their plot and the summary.
-  std::string manifest = w.work() + "/evaluations.txt", list;
-  for (const auto& [group, file] : evals) list += group + " " + file + "\n";
-  write_if_changed(manifest, list);
+  // The curves of every method (pooled over the matchings), their table, plot and the summary.
   std::vector<std::string> files;
   for (const auto& e : evals) files.push_back(e.second);
-  w.text(out + "/curves.csv: " + manifest + " " + join(files) + "\n\t$(BIN)/rfcorr-eval --quiet --combine " + manifest +
-         " --csv $@ --plot " + out + "/curves.png\n\n");
-  w.text(out + "/summary.md: " + out + "/curves.csv " + o.pipeline + "\n\t$(BIN)/rfcorr-plan --quiet --summary --pipeline " +
-         o.pipeline + " --curves " + out + "/curves.csv --out $@\n");
+  w.text(out + "/table.csv: " + join(files) + " " + w.config_file("eval", nullptr) + "\n\t$(BIN)/rfcorr-eval --quiet --config " +
+         w.config_file("eval", nullptr) + " --combine $(filter %.eval.h5,$^) --out " + out + "/curves.h5 --csv " + out +
+         "/curves.csv --table $@.tmp --plot " + out + "/curves.png --title " + plan.name + " && mv $@.tmp $@\n\n");
+  w.text(out + "/summary.md: " + out + "/table.csv " + o.pipeline + "\n\t$(BIN)/rfcorr-plan --quiet --summary --pipeline " +
+         o.pipeline + " --curves " + out + "/table.csv --out $@\n");
   return w.str();
 }
 

@@ -18,7 +18,7 @@ fs::path fake_bin(const fs::path& dir) {
   const char* script =
       "#!/bin/sh\n"
       "out=''; csv=''; prev=''\n"
-      "for a in \"$@\"; do [ \"$prev\" = --out ] && out=$a; [ \"$prev\" = --csv ] && csv=$a; prev=$a; done\n"
+      "for a in \"$@\"; do [ \"$prev\" = --out ] && out=$a; [ \"$prev\" = --table ] && csv=$a; prev=$a; done\n"
       "echo \"$(basename $0) $out\" >> \"$(dirname $0)/calls.log\"\n"
       "[ -n \"$FAIL\" ] && case \"$out\" in *$FAIL*) exit 3;; esac\n"
       "if [ -n \"$csv\" ]; then\n"
