@@ -1,0 +1,216 @@
+// Options, grids and prediction (paper Eqs. 1-2).
+#include "forest/forest.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "util/error.hpp"
+
+namespace rfcorr::forest {
+namespace {
+
+constexpr double kGridTolerance = 1e-6;
+
+bool close(double a, double b) { return std::abs(a - b) <= kGridTolerance * std::max(std::abs(a), std::abs(b)); }
+
+std::string describe(const FeatureGrid& g) {
+  std::ostringstream s;
+  s << g.k_values.size() << " k values";
+  if (g.k_values.size() > 0) s << " (" << g.k_values(0) << ".." << g.k_values(g.k_values.size() - 1) << ")";
+  s << " x " << g.energies.size() << " energies";
+  if (g.energies.size() > 0) s << " (" << g.energies(0) << ".." << g.energies(g.energies.size() - 1) << ")";
+  s << ", sigma " << g.sigma;
+  return s.str();
+}
+
+/// Vertices per block in prediction: the block's features, transposed to vertex-major, stay in L2 cache.
+constexpr int kBlock = 64;
+
+}  // namespace
+
+void validate(const TrainOptions& o) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw UsageError("forest option " + what);
+  };
+  require(o.num_trees >= 1, "num_trees must be >= 1, got " + std::to_string(o.num_trees));
+  require(o.max_depth >= 0, "max_depth must be >= 0, got " + std::to_string(o.max_depth));
+  require(o.min_samples_split >= 2, "min_samples_split must be >= 2, got " + std::to_string(o.min_samples_split));
+  require(o.min_entropy >= 0, "min_entropy must be >= 0, got " + std::to_string(o.min_entropy));
+  require(o.features_per_node >= 1, "features_per_node must be >= 1, got " + std::to_string(o.features_per_node));
+  require(o.thresholds_per_feature >= 1,
+          "thresholds_per_feature must be >= 1, got " + std::to_string(o.thresholds_per_feature));
+  require(o.sample_fraction > 0 && o.sample_fraction <= 1,
+          "sample_fraction must be in (0, 1], got " + std::to_string(o.sample_fraction));
+}
+
+void validate(const PredictOptions& o) {
+  if (!(o.min_probability >= 0 && o.min_probability <= 1))
+    throw UsageError("prediction option min_probability must be in [0, 1], got " + std::to_string(o.min_probability));
+  if (o.max_support < 0)
+    throw UsageError("prediction option max_support must be >= 0 (0 = no limit), got " + std::to_string(o.max_support));
+}
+
+std::string to_string(ThresholdSampling sampling) {
+  return sampling == ThresholdSampling::kSampleValue ? "sample_value" : "uniform_range";
+}
+
+ThresholdSampling threshold_sampling_from_string(const std::string& name) {
+  if (name == "sample_value") return ThresholdSampling::kSampleValue;
+  if (name == "uniform_range") return ThresholdSampling::kUniformRange;
+  throw UsageError("forest option threshold_sampling: unknown value '" + name +
+                   "' (expected sample_value or uniform_range)");
+}
+
+FeatureGrid grid_of(const wks::WksTable& table) { return {table.energies, table.k_values, table.sigma}; }
+
+void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std::string& table_name) {
+  const FeatureGrid own = grid_of(table);
+  bool same = own.k_values.size() == grid.k_values.size() && own.energies.size() == grid.energies.size() &&
+              close(own.sigma, grid.sigma);
+  for (Eigen::Index i = 0; same && i < own.k_values.size(); ++i) same = own.k_values(i) == grid.k_values(i);
+  for (Eigen::Index i = 0; same && i < own.energies.size(); ++i) same = close(own.energies(i), grid.energies(i));
+  if (!same)
+    throw InputError(table_name, "WKS grid",
+                     "the table's grid (" + describe(own) + ") differs from the forest's (" + describe(grid) + ")");
+  if (table.num_features() != grid.num_features())
+    throw InputError(table_name, "WKS values",
+                     "the table has " + std::to_string(table.num_features()) + " feature rows, its grid " +
+                         std::to_string(grid.num_features()) + " (k values x energies)");
+  if (table.num_features() == 0) throw InputError(table_name, "WKS values", "the table has no features");
+  std::int64_t bad = 0;
+  const float* v = table.values.data();
+  const std::int64_t size = std::int64_t(table.values.size());
+#pragma omp parallel for reduction(+ : bad)
+  for (std::int64_t i = 0; i < size; ++i) bad += !std::isfinite(v[i]);
+  if (bad > 0) {
+    std::int64_t first = 0;
+    while (std::isfinite(v[first])) ++first;
+    throw InputError(table_name,
+                     "feature " + std::to_string(first / table.num_vertices()) + ", vertex " +
+                         std::to_string(first % table.num_vertices()),
+                     "non-finite WKS value (" + std::to_string(bad) + " in the table)");
+  }
+}
+
+int Tree::depth() const {
+  std::vector<int> depth_of(nodes.size(), 0);
+  int deepest = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {  // breadth-first order: parents come before children
+    deepest = std::max(deepest, depth_of[i]);
+    if (!nodes[i].is_leaf()) depth_of[std::size_t(nodes[i].child)] = depth_of[std::size_t(nodes[i].child) + 1] = depth_of[i] + 1;
+  }
+  return deepest;
+}
+
+Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> leaves(
+    const Forest& forest, const wks::FeatureMatrix& values) {
+  const int n = int(values.cols()), F = int(values.rows()), T = int(forest.trees.size());
+  Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(n, T);
+  const int num_blocks = (n + kBlock - 1) / kBlock;
+#pragma omp parallel
+  {
+    std::vector<float> block(std::size_t(kBlock) * std::size_t(F));
+#pragma omp for schedule(dynamic, 4)
+    for (int b = 0; b < num_blocks; ++b) {
+      const int v0 = b * kBlock, nb = std::min(kBlock, n - v0);
+      // Transposing a block makes each vertex's descent read one contiguous feature vector.
+      for (int f = 0; f < F; ++f) {
+        const float* row = values.data() + std::int64_t(f) * n + v0;
+        for (int j = 0; j < nb; ++j) block[std::size_t(j) * F + f] = row[j];
+      }
+      for (int j = 0; j < nb; ++j)
+        for (int t = 0; t < T; ++t) out(v0 + j, t) = forest.trees[std::size_t(t)].leaf_of(&block[std::size_t(j) * F]);
+    }
+  }
+  return out;
+}
+
+Prediction predict(const Forest& forest, const wks::WksTable& table, const PredictOptions& options,
+                   const std::string& table_name) {
+  validate(options);
+  check_table(table, forest.grid, table_name);
+  const int n = table.num_vertices(), T = int(forest.trees.size());
+  const auto leaf = leaves(forest, table.values);
+
+  // Each column of X_M averages the leaf distributions of the vertex's trees (Eq. 1). Columns are built in
+  // blocks (dense accumulator + touched list per thread) and concatenated in vertex order.
+  const int num_blocks = (n + kBlock - 1) / kBlock;
+  std::vector<std::vector<std::int32_t>> block_labels(static_cast<std::size_t>(num_blocks));
+  std::vector<std::vector<float>> block_values(static_cast<std::size_t>(num_blocks));
+  std::vector<std::int64_t> column_size(std::size_t(n) + 1, 0);
+  Prediction p;
+  p.label.resize(n);
+  p.probability.resize(n);
+#pragma omp parallel
+  {
+    std::vector<double> acc(std::size_t(forest.num_labels), 0.0);
+    std::vector<std::int32_t> touched;
+    std::vector<std::pair<double, std::int32_t>> ranked;
+#pragma omp for schedule(dynamic, 4)
+    for (int b = 0; b < num_blocks; ++b) {
+      const int v0 = b * kBlock, nb = std::min(kBlock, n - v0);
+      for (int v = v0; v < v0 + nb; ++v) {
+        touched.clear();
+        for (int t = 0; t < T; ++t) {
+          const Tree& tree = forest.trees[std::size_t(t)];
+          const std::int32_t l = leaf(v, t);
+          for (std::int64_t e = tree.leaf_begin[l]; e < tree.leaf_begin[l + 1]; ++e) {
+            const std::int32_t c = tree.leaf_labels[e];
+            if (acc[c] == 0.0) touched.push_back(c);
+            acc[c] += tree.leaf_probabilities[e];
+          }
+        }
+        ranked.clear();
+        for (std::int32_t c : touched) {
+          ranked.push_back({acc[c], c});
+          acc[c] = 0.0;
+        }
+        // Most likely first, ties by label: the MAP label is ranked[0] and pruning keeps a prefix.
+        std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+          return a.first != b.first ? a.first > b.first : a.second < b.second;
+        });
+        // Pruning compares the probabilities the unpruned column would hold.
+        double total = 0;
+        for (const auto& r : ranked) total += r.first;
+        std::size_t keep = ranked.size();
+        if (options.max_support > 0) keep = std::min(keep, std::size_t(options.max_support));
+        if (options.min_probability > 0) {
+          std::size_t k = 1;
+          while (k < keep && float(ranked[k].first / total) >= options.min_probability) ++k;
+          keep = k;
+        }
+        if (keep < ranked.size()) {
+          ranked.resize(keep);
+          total = 0;
+          for (const auto& r : ranked) total += r.first;
+        }
+        std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+        p.label(v) = -1;
+        p.probability(v) = -1;
+        for (const auto& r : ranked) {
+          const float prob = float(r.first / total);
+          block_labels[b].push_back(r.second);
+          block_values[b].push_back(prob);
+          if (prob > p.probability(v)) p.probability(v) = prob, p.label(v) = r.second;
+        }
+        column_size[std::size_t(v) + 1] = std::int64_t(ranked.size());
+      }
+    }
+  }
+  for (int v = 0; v < n; ++v) column_size[std::size_t(v) + 1] += column_size[std::size_t(v)];
+  Eigen::SparseMatrix<float, Eigen::ColMajor, int> by_column(forest.num_labels, n);
+  by_column.resizeNonZeros(Eigen::Index(column_size[std::size_t(n)]));
+  for (int v = 0; v <= n; ++v) by_column.outerIndexPtr()[v] = int(column_size[std::size_t(v)]);
+  for (int b = 0; b < num_blocks; ++b) {
+    const std::int64_t at = column_size[std::size_t(b) * kBlock];
+    std::copy(block_labels[b].begin(), block_labels[b].end(), by_column.innerIndexPtr() + at);
+    std::copy(block_values[b].begin(), block_values[b].end(), by_column.valuePtr() + at);
+  }
+  p.X = by_column;  // storage-order conversion: compressed rows, indices ascending
+  return p;
+}
+
+}  // namespace rfcorr::forest

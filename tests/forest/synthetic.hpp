@@ -1,0 +1,34 @@
+#pragma once
+// Synthetic WKS tables for the forest tests: every shape is a noisy copy of one "canonical" feature field,
+// so vertex i of every shape is the same point and the identity is the ground-truth labelling.
+#include <random>
+
+#include "wks/wks_table.hpp"
+
+namespace rfcorr::test {
+
+/// A table on a fixed grid of `num_k` x `num_energies` features over `num_vertices` vertices whose values are
+/// canonical(f, v) + noise * N(0, 1). `canonical` must have num_k * num_energies rows.
+inline wks::WksTable noisy_table(const wks::FeatureMatrix& canonical, int num_k, int num_energies, double noise,
+                                 unsigned seed) {
+  wks::WksTable t;
+  t.energies = Eigen::VectorXd::LinSpaced(num_energies, 1.0, double(num_energies));
+  t.k_values = Eigen::VectorXi::LinSpaced(num_k, 10, 10 * num_k);
+  t.sigma = 0.5;
+  t.values = canonical;
+  std::mt19937 gen(seed);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  for (Eigen::Index i = 0; i < t.values.size(); ++i) t.values.data()[i] += float(noise) * normal(gen);
+  return t;
+}
+
+/// Uniform random canonical field in [0, 1).
+inline wks::FeatureMatrix random_field(int num_features, int num_vertices, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  wks::FeatureMatrix m(num_features, num_vertices);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = uniform(gen);
+  return m;
+}
+
+}  // namespace rfcorr::test
