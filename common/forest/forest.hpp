@@ -55,6 +55,7 @@ struct TrainingShape {
   /// Label of each vertex in 0..(num_labels-1), or -1 to leave the vertex out of the training set.
   /// Empty means the identity (vertex i has label i), the case of shapes that share connectivity.
   std::vector<int> labels;
+  std::string labelling = "identity";    ///< where the labels came from (e.g. a file), for provenance
 };
 
 /// The WKS parametrisation a forest was trained on; a table must match it to be classified.
@@ -115,6 +116,8 @@ struct Forest {
   FeatureGrid grid;                         ///< the WKS parametrisation of its features
   TrainOptions options;                     ///< the options it was trained with (seed included)
   std::vector<std::string> training_shapes; ///< names of the reference shapes, in training order
+  std::vector<std::string> training_labellings;  ///< their TrainingShape::labelling
+  std::vector<int> training_vertices;       ///< their numbers of vertices
   std::vector<Tree> trees;
   std::vector<TreeStats> stats;             ///< per tree; empty for a forest read from disk without them
   int num_features() const { return grid.num_features(); }

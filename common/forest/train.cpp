@@ -326,7 +326,11 @@ Forest train(const std::vector<TrainingShape>& shapes, int num_labels, const Tra
   forest.num_labels = num_labels;
   forest.grid = grid_of(*shapes[0].table);
   forest.options = options;
-  for (const TrainingShape& s : shapes) forest.training_shapes.push_back(s.name);
+  for (const TrainingShape& s : shapes) {
+    forest.training_shapes.push_back(s.name);
+    forest.training_labellings.push_back(s.labelling);
+    forest.training_vertices.push_back(s.table->num_vertices());
+  }
   {
     std::ostringstream msg;
     msg << "training " << options.num_trees << " trees on " << set.samples.size() << " samples of "

@@ -6,7 +6,7 @@
 #include <map>
 
 #include "forest/forest.hpp"
-#include "forest/synthetic.hpp"
+#include "forest/fixtures.hpp"
 #include "util/error.hpp"
 
 using namespace rfcorr;
@@ -38,21 +38,6 @@ ToyProblem toy(int num_shapes, int num_vertices, double noise, unsigned seed) {
   ToyProblem p;
   for (int i = 0; i < num_shapes; ++i) p.tables.push_back(test::noisy_table(field, kNumK, kNumE, noise, seed + 100 + i));
   return p;
-}
-
-bool same_trees(const Forest& a, const Forest& b) {
-  if (a.trees.size() != b.trees.size()) return false;
-  for (std::size_t t = 0; t < a.trees.size(); ++t) {
-    const Tree &x = a.trees[t], &y = b.trees[t];
-    if (x.nodes.size() != y.nodes.size() || x.leaf_begin != y.leaf_begin || x.leaf_labels != y.leaf_labels ||
-        x.leaf_probabilities != y.leaf_probabilities)
-      return false;
-    for (std::size_t i = 0; i < x.nodes.size(); ++i)
-      if (x.nodes[i].feature != y.nodes[i].feature || x.nodes[i].threshold != y.nodes[i].threshold ||
-          x.nodes[i].child != y.nodes[i].child)
-        return false;
-  }
-  return true;
 }
 
 /// Column sums, MAP = argmax (ties: smallest label), labels ascending within columns.
@@ -147,14 +132,14 @@ TEST_CASE("the forest is identical for 1 and 2 threads", "[forest]") {
   const Forest two = train(p.shapes(), 5000, o);
   const Prediction p2 = predict(two, p.tables[0]);
   omp_set_num_threads(saved);
-  CHECK(same_trees(one, two));
+  CHECK(test::same_trees(one, two));
   CHECK(p1.X.nonZeros() == p2.X.nonZeros());
   CHECK((p1.label.array() == p2.label.array()).all());
   CHECK(LabelMatrix(p1.X - p2.X).norm() == 0.0f);
 
   o.seed = 2;
   const Forest other = train(p.shapes(), 5000, o);
-  CHECK_FALSE(same_trees(one, other));
+  CHECK_FALSE(test::same_trees(one, other));
 }
 
 TEST_CASE("prediction is left-stochastic, its MAP is the argmax and pruning keeps it so", "[forest]") {

@@ -1,8 +1,9 @@
 #pragma once
-// Synthetic WKS tables for the forest tests: every shape is a noisy copy of one "canonical" feature field,
-// so vertex i of every shape is the same point and the identity is the ground-truth labelling.
+// Fixtures of the forest tests. Synthetic WKS tables: every shape is a noisy copy of one "canonical" feature
+// field, so vertex i of every shape is the same point and the identity is the ground-truth labelling.
 #include <random>
 
+#include "forest/forest.hpp"
 #include "wks/wks_table.hpp"
 
 namespace rfcorr::test {
@@ -29,6 +30,22 @@ inline wks::FeatureMatrix random_field(int num_features, int num_vertices, unsig
   wks::FeatureMatrix m(num_features, num_vertices);
   for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = uniform(gen);
   return m;
+}
+
+/// True when two forests have the same trees, bit for bit.
+inline bool same_trees(const forest::Forest& a, const forest::Forest& b) {
+  if (a.trees.size() != b.trees.size()) return false;
+  for (std::size_t t = 0; t < a.trees.size(); ++t) {
+    const forest::Tree &x = a.trees[t], &y = b.trees[t];
+    if (x.nodes.size() != y.nodes.size() || x.leaf_begin != y.leaf_begin || x.leaf_labels != y.leaf_labels ||
+        x.leaf_probabilities != y.leaf_probabilities)
+      return false;
+    for (std::size_t i = 0; i < x.nodes.size(); ++i)
+      if (x.nodes[i].feature != y.nodes[i].feature || x.nodes[i].threshold != y.nodes[i].threshold ||
+          x.nodes[i].child != y.nodes[i].child)
+        return false;
+  }
+  return true;
 }
 
 }  // namespace rfcorr::test
