@@ -23,7 +23,11 @@ struct WksOptions {
   int num_energies = 100;
   double variance = 6;
   std::vector<int> k_values = {5, 9, 17, 30, 54, 99};
-  std::vector<double> log_energy_range = {};
+  /// One grid for every shape, so that a feature (e, k) means the same on all of them (the forest compares
+  /// them across shapes). Unit-area shapes have lambda_99 ~ 4 pi 99 (Weyl; log 7.1 measured on TOSCA) and
+  /// log lambda_1 from 1.4 (humans) to 1.9 (cats, wolves): the range holds Aubry's per-shape range of every
+  /// TOSCA class.
+  std::vector<double> log_energy_range = {1.0, 6.95};
 
   void declare(config::OptionSet& s) {
     s.add("num_energies", &num_energies, "energies e of the grid (Aubry: 100)");
@@ -32,8 +36,8 @@ struct WksOptions {
           "eigenpair counts k of the table, each in 1..#eigenpairs-1; k = #eigenpairs-1 (the standard WKS) "
           "is always added");
     s.add("log_energy_range", &log_energy_range,
-          "[log e_min, log e_max] for a grid shared by all shapes; empty = Aubry's recipe from each shape's "
-          "eigenvalues");
+          "[log e_min, log e_max] of a grid shared by all shapes (needed to compare features across shapes); "
+          "empty = Aubry's recipe from each shape's own eigenvalues");
   }
 };
 

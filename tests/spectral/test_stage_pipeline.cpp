@@ -59,13 +59,13 @@ TEST_CASE("rfcorr-spectrum then rfcorr-wks on an icosphere: artifacts read back 
   CHECK((G - Eigen::MatrixXd::Identity(20, 20)).cwiseAbs().maxCoeff() < 1e-6);
 
   REQUIRE(run(q(test::stage("wks")) + " --spectrum " + q(spectrum_path) + " --out " + q(wks_path) +
-                  " --set 'wks.k_values=[4,9]' --set wks.num_energies=25",
+                  " --set 'wks.k_values=[4,9]' --set wks.num_energies=25 --set 'wks.log_energy_range=[]'",
               err) == 0);
   const wks::WksTable t = wks::read_wks_table(wks_path.string());
   CHECK(t.k_values == Eigen::Vector3i(4, 9, 19));
   REQUIRE(t.num_features() == 75);
   REQUIRE(t.num_vertices() == 642);
-  CHECK(t.energies(0) == Approx(s.eigenvalues(1)));
+  CHECK(t.energies(0) == Approx(s.eigenvalues(1)));  // Aubry's per-shape recipe, asked for with the empty range
   for (int f = 0; f < t.num_features(); ++f)
     CHECK(double(t.values.row(f).cast<double>().dot(s.mass.transpose())) == Approx(1).epsilon(1e-5));
 }
