@@ -1,0 +1,46 @@
+// The whole pipeline, end to end, on the embedded wolves: plan, make, every stage for real, the summary.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "pipeline/summary.hpp"
+#include "test_support.hpp"
+
+using namespace rfcorr;
+namespace fs = std::filesystem;
+
+TEST_CASE("the pipeline runs end to end on the embedded wolves and regularisation beats the forest's labels",
+          "[e2e]") {
+  auto dir = test::scratch_dir("e2e_wolf");
+  auto pipeline = dir / "wolf.json";
+  std::ofstream(pipeline) << R"({"name": "wolf", "protocol": "explicit",
+    "runs": [{"id": "wolf", "train": ["wolf0", "wolf1"], "reference": "wolf0", "tests": ["wolf2"]}],
+    "methods": ["forest", "regularized", "zoomout", "wks"], "symmetry": true})";
+  auto out = dir / "out";
+  std::string plan = "'" + test::stage("plan").string() + "' --quiet --pipeline '" + pipeline.string() + "' --data '" +
+                     test::source_file("data/demo").string() + "' --out '" + out.string() + "' --bin '" + RFCORR_BIN_DIR +
+                     "' --defaults '" + test::source_file("configs/default.json").string() + "'";
+  REQUIRE(std::system(plan.c_str()) == 0);
+  std::string make = "make -s -j2 -f '" + (out / "plan.mk").string() + "' all > '" + (dir / "make.log").string() + "' 2>&1";
+  INFO("see " << (dir / "make.log").string());
+  REQUIRE(std::system(make.c_str()) == 0);
+  REQUIRE(fs::exists(out / "summary.md"));
+  REQUIRE(fs::exists(out / "curves.png"));
+  auto rows = pipeline::read_curve_table((out / "table.csv").string());
+  std::map<std::string, pipeline::CurveRow> plain, sym;
+  for (const auto& r : rows) (r.errors == "plain" ? plain : sym)[r.curve] = r;
+  for (std::string m : {"forest", "regularized", "zoomout", "wks"}) {
+    INFO(m);
+    REQUIRE(plain.count(m));
+    REQUIRE(sym.count(m));
+    CHECK(plain[m].vertices == 1000);  // eval.num_samples of the 4,344 vertices
+    CHECK(sym[m].within_005 >= plain[m].within_005);  // symmetric errors are never larger
+    CHECK(plain[m].within_010 >= plain[m].within_005);
+  }
+  // Regularisation makes the forest's pointwise labels consistent: fewer large errors.
+  CHECK(plain["regularized"].mean < plain["forest"].mean);
+  CHECK(sym["regularized"].within_010 >= sym["forest"].within_010);
+  CHECK(sym["regularized"].within_010 >= 0.9);
+  // A second make has nothing left to do.
+  REQUIRE(std::system(("make -q -f '" + (out / "plan.mk").string() + "' all").c_str()) == 0);
+}
