@@ -3,7 +3,8 @@
 # point sampling, the distances the game needs, the game, the distance maps and the least squares, and the
 # point-map conversion, with the heat method (default) and with exact geodesics, timed step by step from the
 # artifacts' own timing attributes, plus wall time and peak memory of each stage.
-#   bench/regularize/run.sh BIN DATA OUT [TEST] [REFERENCE]      e.g. build/bin /work/data/tosca /tmp/reg michael1 michael0
+#   [METHODS="heat exact"] bench/regularize/run.sh BIN DATA OUT [TEST] [REFERENCE]
+#   e.g. bench/regularize/run.sh build/bin /work/data/tosca /tmp/reg michael1 michael0
 # The prediction is the WKS-affinity baseline (15 candidates per vertex, capped at 10 per sample like the
 # forest's), so that the benchmark needs no forest; the regularisation's cost depends on the candidate count,
 # not on where the candidates come from.
@@ -18,7 +19,7 @@ done
 "$BIN/rfcorr-affinity" --quiet --test "$OUT/$TEST.wks.h5" --reference "$OUT/$REF.wks.h5" --out "$OUT/$TEST.pred.h5"
 attr() { /usr/bin/python3 -c "import h5py,sys; print('%.2f' % h5py.File(sys.argv[1]).attrs[sys.argv[2]])" "$1" "$2"; }
 echo "regularisation of $TEST against $REF ($(nproc) cores, $(date -u +%F))"
-for method in heat exact; do
+for method in ${METHODS:-heat exact}; do
   echo "== geodesics.method = $method"
   echo "fps:     $(t "$BIN/rfcorr-fps" --quiet --mesh "$OUT/$TEST.spectrum.h5" --out "$OUT/$TEST.fps.h5")"
   echo "gtmatch: $(t "$BIN/rfcorr-gtmatch" --quiet --set geodesics.method=$method --test "$OUT/$TEST.spectrum.h5" \
