@@ -8,13 +8,26 @@
 #include <sstream>
 
 #include "util/error.hpp"
+#include "util/log.hpp"
 
 namespace rfcorr::forest {
 namespace {
 
 constexpr double kGridTolerance = 1e-6;
+/// Per-shape energy grids of one class differ by a fraction of this (TOSCA cats: 0.05, slim and corpulent KIDS:
+/// 0.5 in log e); a larger difference usually means a shape that was not scaled to unit area.
+constexpr double kLogEnergyWarning = 1.0;
 
 bool close(double a, double b) { return std::abs(a - b) <= kGridTolerance * std::max(std::abs(a), std::abs(b)); }
+
+/// sigma in units of the grid's log-energy spacing (the WKS variance option): what per-shape energy grids,
+/// Aubry's recipe on each shape's own eigenvalues, leave unchanged.
+double relative_width(const FeatureGrid& g) {
+  const Eigen::Index n = g.energies.size();
+  if (n < 2) return g.sigma;
+  const double spacing = std::log(g.energies(n - 1) / g.energies(0)) / double(n - 1);
+  return spacing > 0 ? g.sigma / spacing : g.sigma;
+}
 
 std::string describe(const FeatureGrid& g) {
   std::ostringstream s;
@@ -42,6 +55,8 @@ void validate(const TrainOptions& o) {
   require(o.features_per_node >= 1, "features_per_node must be >= 1, got " + std::to_string(o.features_per_node));
   require(o.thresholds_per_feature >= 1,
           "thresholds_per_feature must be >= 1, got " + std::to_string(o.thresholds_per_feature));
+  require(o.threshold_sampling == "uniform_range" || o.threshold_sampling == "sample_value",
+          "threshold_sampling must be uniform_range or sample_value, got '" + o.threshold_sampling + "'");
   require(o.sample_fraction > 0 && o.sample_fraction <= 1,
           "sample_fraction must be in (0, 1], got " + std::to_string(o.sample_fraction));
 }
@@ -53,15 +68,25 @@ void validate(const PredictOptions& o) {
     throw UsageError("prediction option max_support must be >= 0 (0 = no limit), got " + std::to_string(o.max_support));
 }
 
-std::string to_string(ThresholdSampling sampling) {
-  return sampling == ThresholdSampling::kSampleValue ? "sample_value" : "uniform_range";
+void TrainOptions::declare(config::OptionSet& s) {
+  s.add("num_trees", &num_trees, "trees of the forest (paper: 15)");
+  s.add("max_depth", &max_depth, "a node at this depth becomes a leaf (root: 0)");
+  s.add("min_samples_split", &min_samples_split,
+        "a node with fewer samples becomes a leaf (2: grow until pure; larger: larger leaves, larger supports)");
+  s.add("min_entropy", &min_entropy, "a node whose label entropy (nats) is at most this becomes a leaf");
+  s.add("features_per_node", &features_per_node, "WKS rows (e, k) drawn at each node");
+  s.add("thresholds_per_feature", &thresholds_per_feature, "thresholds tau drawn for each of those rows");
+  s.add("threshold_sampling", &threshold_sampling,
+        "uniform_range (tau uniform in the row's range at the node) or sample_value (tau = a sample's value)");
+  s.add("sample_fraction", &sample_fraction, "fraction of the samples each tree is grown on (1 = no bagging)");
+  s.add("seed", &seed, "seed of every random draw (the forest does not depend on the number of threads)");
 }
 
-ThresholdSampling threshold_sampling_from_string(const std::string& name) {
-  if (name == "sample_value") return ThresholdSampling::kSampleValue;
-  if (name == "uniform_range") return ThresholdSampling::kUniformRange;
-  throw UsageError("forest option threshold_sampling: unknown value '" + name +
-                   "' (expected sample_value or uniform_range)");
+void PredictOptions::declare(config::OptionSet& s) {
+  s.add("min_probability", &min_probability,
+        "prune: drop labels below this probability from each vertex's distribution and renormalise (0 = off)");
+  s.add("max_support", &max_support,
+        "prune: keep at most this many most likely labels per vertex and renormalise (0 = off)");
 }
 
 FeatureGrid grid_of(const wks::WksTable& table) { return {table.energies, table.k_values, table.sigma}; }
@@ -69,12 +94,16 @@ FeatureGrid grid_of(const wks::WksTable& table) { return {table.energies, table.
 void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std::string& table_name) {
   const FeatureGrid own = grid_of(table);
   bool same = own.k_values.size() == grid.k_values.size() && own.energies.size() == grid.energies.size() &&
-              close(own.sigma, grid.sigma);
+              close(relative_width(own), relative_width(grid));
   for (Eigen::Index i = 0; same && i < own.k_values.size(); ++i) same = own.k_values(i) == grid.k_values(i);
-  for (Eigen::Index i = 0; same && i < own.energies.size(); ++i) same = close(own.energies(i), grid.energies(i));
   if (!same)
     throw InputError(table_name, "WKS grid",
                      "the table's grid (" + describe(own) + ") differs from the forest's (" + describe(grid) + ")");
+  const Eigen::Index n = own.energies.size();
+  if (n > 0 && (std::abs(std::log(own.energies(0) / grid.energies(0))) > kLogEnergyWarning ||
+                std::abs(std::log(own.energies(n - 1) / grid.energies(n - 1))) > kLogEnergyWarning))
+    log::warn(table_name + ": its energies (" + describe(own) + ") are far from the forest's (" + describe(grid) +
+              "): was every shape scaled to unit area?");
   if (table.num_features() != grid.num_features())
     throw InputError(table_name, "WKS values",
                      "the table has " + std::to_string(table.num_features()) + " feature rows, its grid " +
@@ -121,8 +150,22 @@ Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> lea
         const float* row = values.data() + std::int64_t(f) * n + v0;
         for (int j = 0; j < nb; ++j) block[std::size_t(j) * F + f] = row[j];
       }
-      for (int j = 0; j < nb; ++j)
-        for (int t = 0; t < T; ++t) out(v0 + j, t) = forest.trees[std::size_t(t)].leaf_of(&block[std::size_t(j) * F]);
+      // The block's vertices descend a tree in lockstep, one level per pass: a descent is a chain of
+      // dependent cache misses, and interleaving independent chains lets the loads overlap.
+      for (int t = 0; t < T; ++t) {
+        const Node* nodes = forest.trees[std::size_t(t)].nodes.data();
+        std::int32_t at[kBlock] = {0};
+        for (bool moving = true; moving;) {
+          moving = false;
+          for (int j = 0; j < nb; ++j) {
+            const Node node = nodes[at[j]];
+            if (node.is_leaf()) continue;
+            at[j] = node.child + (block[std::size_t(j) * F + std::size_t(node.feature)] > node.threshold ? 0 : 1);
+            moving = true;
+          }
+        }
+        for (int j = 0; j < nb; ++j) out(v0 + j, t) = nodes[at[j]].child;
+      }
     }
   }
   return out;
@@ -179,7 +222,7 @@ Prediction predict(const Forest& forest, const wks::WksTable& table, const Predi
         if (options.max_support > 0) keep = std::min(keep, std::size_t(options.max_support));
         if (options.min_probability > 0) {
           std::size_t k = 1;
-          while (k < keep && float(ranked[k].first / total) >= options.min_probability) ++k;
+          while (k < keep && float(ranked[k].first / total) >= float(options.min_probability)) ++k;
           keep = k;
         }
         if (keep < ranked.size()) {

@@ -15,38 +15,32 @@
 #include <string>
 #include <vector>
 
+#include "config/options.hpp"
 #include "wks/wks_table.hpp"
 
 namespace rfcorr::forest {
 
-/// How the thresholds tau of a sampled feature are drawn at a node.
-enum class ThresholdSampling {
-  kSampleValue,   ///< tau = the feature's value at a random sample of the node (follows the data's quantiles)
-  kUniformRange,  ///< tau uniform between the smallest and largest value of the feature at the node
-};
-
-/// Training parameters. The pool of random split functions of a node (paper Sec. 2) holds
-/// features_per_node x thresholds_per_feature functions psi(.; e, k, tau). Defaults were chosen by
-/// measurement on TOSCA cats (bench/forest/README.md): they are where the hit ratio stops improving.
+/// Training parameters (config section "train" of rfcorr-train). The pool of random split functions of a
+/// node (paper Sec. 2) holds features_per_node x thresholds_per_feature functions psi(.; e, k, tau). Defaults
+/// were chosen by measurement on TOSCA cats (bench/forest/README.md).
 struct TrainOptions {
   int num_trees = 15;                ///< trees of the forest (paper: 15)
   int max_depth = 64;                ///< a node at this depth becomes a leaf (root: depth 0)
-  int min_samples_split = 2;         ///< a node with fewer samples becomes a leaf
+  int min_samples_split = 4;         ///< a node with fewer samples becomes a leaf
   double min_entropy = 0.0;          ///< a node whose label entropy (nats) is <= this becomes a leaf
   int features_per_node = 30;        ///< distinct rows (e, k) of the WKS table drawn at each node
   int thresholds_per_feature = 16;   ///< thresholds tau drawn for each of those rows
-  ThresholdSampling threshold_sampling = ThresholdSampling::kSampleValue;
+  /// "uniform_range": tau uniform between the smallest and largest value of the row at the node (the paper's
+  /// random tau); "sample_value": tau = the row's value at a random sample of the node (data quantiles).
+  std::string threshold_sampling = "uniform_range";
   double sample_fraction = 1.0;      ///< fraction of the training samples each tree sees (1 = all, no bagging)
   std::uint64_t seed = 1;            ///< every random draw derives from (seed, tree, node, candidate)
+
+  void declare(config::OptionSet& s);
 };
 
 /// Checks the ranges of the options. Throws UsageError naming the offending option.
 void validate(const TrainOptions& options);
-
-/// Name of a ThresholdSampling value as used in configuration files ("sample_value", "uniform_range").
-std::string to_string(ThresholdSampling sampling);
-/// Inverse of to_string. Throws UsageError for an unknown name.
-ThresholdSampling threshold_sampling_from_string(const std::string& name);
 
 /// One reference shape R_i with its canonical labelling T_i (paper Sec. 2, "Learning").
 struct TrainingShape {
@@ -69,8 +63,12 @@ struct FeatureGrid {
 /// Extracts the grid of a table.
 FeatureGrid grid_of(const wks::WksTable& table);
 
-/// Checks that `table` has the same grid as `grid` (same k values, energies and sigma to a relative 1e-6,
-/// as many rows as the grid has pairs) and finite values. Throws InputError naming `table_name`.
+/// Checks that `table` can be read as `grid`: the same k values and number of energies, the same filter width
+/// relative to the energy spacing, as many rows as the grid has pairs, and finite values. Energies themselves
+/// may differ: the WKS stage's default grid follows each shape's own eigenvalues (Aubry's recipe), and row f
+/// then means "energy index ie of the shape's spectrum", which is what makes the features comparable across
+/// shapes; a warning is printed when the energy ranges differ by more than a factor e (a shape that was not
+/// scaled to unit area). Throws InputError naming `table_name`.
 void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std::string& table_name);
 
 /// A tree node. Internal nodes send a vertex with feature vector x to `child` when x[feature] > threshold
@@ -137,8 +135,10 @@ Forest train(const std::vector<TrainingShape>& shapes, int num_labels, const Tra
 /// on, entries are dropped from each column (the most likely label is always kept) and the column is
 /// renormalised to sum 1, which shrinks X_M for later stages at the price of hit ratio.
 struct PredictOptions {
-  float min_probability = 0;  ///< drop entries below this probability (0 = keep all)
-  int max_support = 0;        ///< keep at most this many most likely labels per vertex (0 = all)
+  double min_probability = 0;  ///< drop entries below this probability (0 = keep all)
+  int max_support = 0;         ///< keep at most this many most likely labels per vertex (0 = all)
+
+  void declare(config::OptionSet& s);
 };
 
 /// Checks the ranges of the options. Throws UsageError naming the offending option.

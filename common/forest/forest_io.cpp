@@ -1,6 +1,8 @@
 #include "forest/forest_io.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "util/error.hpp"
 
@@ -57,7 +59,7 @@ nlohmann::json to_json(const TrainOptions& o) {
           {"min_entropy", o.min_entropy},
           {"features_per_node", o.features_per_node},
           {"thresholds_per_feature", o.thresholds_per_feature},
-          {"threshold_sampling", to_string(o.threshold_sampling)},
+          {"threshold_sampling", o.threshold_sampling},
           {"sample_fraction", o.sample_fraction},
           {"seed", o.seed}};
 }
@@ -71,11 +73,14 @@ TrainOptions options_from_json(const nlohmann::json& j, const std::string& origi
     o.min_entropy = j.at("min_entropy").get<double>();
     o.features_per_node = j.at("features_per_node").get<int>();
     o.thresholds_per_feature = j.at("thresholds_per_feature").get<int>();
-    o.threshold_sampling = threshold_sampling_from_string(j.at("threshold_sampling").get<std::string>());
+    o.threshold_sampling = j.at("threshold_sampling").get<std::string>();
     o.sample_fraction = j.at("sample_fraction").get<double>();
     o.seed = j.at("seed").get<std::uint64_t>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(origin, "training options", e.what());
+  }
+  try {
+    validate(o);
   } catch (const UsageError& e) {
     throw InputError(origin, "training options", e.what());
   }
@@ -182,6 +187,68 @@ void save_forest(const std::string& path, const Forest& forest, io::Provenance p
 Forest load_forest(const std::string& path) {
   io::ArtifactReader reader(path, "forest");
   return read_forest(reader.root());
+}
+
+io::CsrMatrix to_csr(const LabelMatrix& X) {
+  LabelMatrix c = X;
+  c.makeCompressed();
+  io::CsrMatrix m;
+  m.rows = c.rows();
+  m.cols = c.cols();
+  m.indptr.assign(c.outerIndexPtr(), c.outerIndexPtr() + c.rows() + 1);
+  m.indices.assign(c.innerIndexPtr(), c.innerIndexPtr() + c.nonZeros());
+  m.data.assign(c.valuePtr(), c.valuePtr() + c.nonZeros());
+  return m;
+}
+
+LabelMatrix from_csr(const io::CsrMatrix& m, const std::string& origin) {
+  if (m.rows > std::numeric_limits<int>::max() || m.cols > std::numeric_limits<int>::max() ||
+      m.nnz() > std::numeric_limits<int>::max())
+    throw InputError(origin, "X", "too large for 32-bit indices");
+  LabelMatrix X(Eigen::Index(m.rows), Eigen::Index(m.cols));
+  X.resizeNonZeros(Eigen::Index(m.nnz()));
+  for (std::int64_t r = 0; r <= m.rows; ++r) X.outerIndexPtr()[r] = int(m.indptr[std::size_t(r)]);
+  std::copy(m.indices.begin(), m.indices.end(), X.innerIndexPtr());
+  std::copy(m.data.begin(), m.data.end(), X.valuePtr());
+  return X;
+}
+
+void save_prediction(const std::string& path, const Prediction& p, const Forest& forest, io::Provenance provenance) {
+  provenance.kind = "prediction";
+  io::ArtifactWriter writer(path, provenance);
+  const io::Group root = writer.root();
+  io::write_csr(root, "X", to_csr(p.X));
+  io::write_vector(root, "label", p.label);
+  io::write_vector(root, "probability", p.probability);
+  io::write_attr(root, "num_labels", std::int64_t(forest.num_labels));
+  io::write_attr(root, "num_trees", std::int64_t(forest.trees.size()));
+  nlohmann::json shapes = forest.training_shapes;
+  io::write_attr(root, "training_shapes", shapes.dump());
+  writer.commit();
+}
+
+Prediction load_prediction(const std::string& path) {
+  io::ArtifactReader reader(path, "prediction");
+  const io::Group root = reader.root();
+  Prediction p;
+  p.X = from_csr(io::read_csr(root, "X"), path);
+  const long n = long(p.X.cols());
+  p.label = io::read_vector<std::int32_t>(root, "label", n);
+  p.probability = io::read_vector<float>(root, "probability", n);
+  Eigen::VectorXd sums = Eigen::VectorXd::Zero(n);
+  for (int l = 0; l < p.X.outerSize(); ++l)
+    for (LabelMatrix::InnerIterator it(p.X, l); it; ++it) {
+      if (!(it.value() > 0 && it.value() <= 1))
+        throw InputError(path, "X", "entry (" + std::to_string(l) + ", " + std::to_string(it.col()) + ") is not a probability");
+      sums(it.col()) += it.value();
+    }
+  for (long v = 0; v < n; ++v) {
+    if (std::abs(sums(v) - 1.0) > 1e-4)
+      throw InputError(path, "X", "column " + std::to_string(v) + " sums to " + std::to_string(sums(v)) + ", not 1");
+    if (p.label(v) < 0 || p.label(v) >= p.X.rows() || p.X.coeff(p.label(v), v) != p.probability(v))
+      throw InputError(path, "label", "vertex " + std::to_string(v) + ": label and probability do not match X");
+  }
+  return p;
 }
 
 }  // namespace rfcorr::forest

@@ -10,9 +10,10 @@
 
 namespace rfcorr::forest {
 
-/// The options as a JSON object (keys = field names, threshold_sampling as its name).
+/// The options as a JSON object (keys = field names).
 nlohmann::json to_json(const TrainOptions& options);
-/// Inverse of to_json; every key is required. Throws InputError naming `origin` on a missing or bad key.
+/// Inverse of to_json; every key is required. Throws InputError naming `origin` on a missing, mistyped or
+/// out-of-range key.
 TrainOptions options_from_json(const nlohmann::json& j, const std::string& origin);
 
 /// Writes the forest into the root of an artifact being written (the caller commits it).
@@ -30,5 +31,18 @@ void save_forest(const std::string& path, const Forest& forest, io::Provenance p
 
 /// Reads the forest artifact at `path`; InputError when it is not a forest artifact.
 Forest load_forest(const std::string& path);
+
+/// X_M in the project's CSR layout, and back (InputError naming `origin` for entries out of range).
+io::CsrMatrix to_csr(const LabelMatrix& X);
+LabelMatrix from_csr(const io::CsrMatrix& csr, const std::string& origin);
+
+/// Writes a prediction artifact (kind "prediction"): /X (CSR, labels x vertices), /label, /probability, and
+/// the forest's label count, tree count and training shapes as attributes.
+void save_prediction(const std::string& path, const Prediction& prediction, const Forest& forest,
+                     io::Provenance provenance);
+
+/// Reads a prediction artifact and checks it: X of |L| x #V with columns summing to 1, label and probability
+/// of #V entries, label the argmax of its column. Throws InputError naming the file.
+Prediction load_prediction(const std::string& path);
 
 }  // namespace rfcorr::forest

@@ -85,7 +85,7 @@ void threshold_gains(const float* values, const std::int32_t* labels, std::int64
   std::int32_t* right = scratch.moved_counts.data();
   double sum_left = node_sum_nlogn, sum_right = 0.0;
   const double total = double(size);
-  const double node_term = xlogx(total) - node_sum_nlogn;  // = S * H(S)
+  const double node_term = xlogx_counts(size) - node_sum_nlogn;  // = S H(S)
   std::int64_t moved = 0;
   for (int j = 0; j < T; ++j) {
     for (std::int32_t i = bin_start[j]; i < bin_start[j + 1]; ++i) {
@@ -101,8 +101,8 @@ void threshold_gains(const float* values, const std::int32_t* labels, std::int64
       gains[j] = -std::numeric_limits<double>::infinity();
       continue;
     }
-    const double n_r = double(moved), n_l = total - n_r;
-    const double children_term = (xlogx(n_l) - sum_left) + (xlogx(n_r) - sum_right);  // S_L H_L + S_R H_R
+    const double children_term =  // S_L H(S_L) + S_R H(S_R)
+        (xlogx_counts(size - moved) - sum_left) + (xlogx_counts(moved) - sum_right);
     gains[j] = (node_term - children_term) / total;
   }
   // Reset the counter through the samples that touched it: O(S), never O(#labels).

@@ -51,7 +51,7 @@ struct SweepScratch {
 /// @param[in] num_thresholds T >= 1
 /// @param[in] node_counts    dense class counts of the node's samples (indexed by label)
 /// @param[in] node_sum_nlogn sum_c n_c log n_c over the node's classes
-/// @param[in] xlogx_counts   table covering the largest class count of the node
+/// @param[in] xlogx_counts   table covering counts up to `size`
 /// @param[in,out] scratch    the calling thread's scratch (moved_counts zero on entry and on exit)
 /// @param[out] gains         T gains; -infinity where one side would be empty
 /// @param[out] midpoints     if not null, T thresholds that split the samples as `thresholds` do but lie

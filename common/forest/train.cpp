@@ -76,7 +76,14 @@ void gather(const TrainingSet& set, const Sample* samples, std::int64_t n, int f
             float* out) {
   for (std::size_t i = 0; i < set.values.size(); ++i) ws.rows[i] = set.values[i] + feature * set.stride[i];
   const float* const* rows = ws.rows.data();
-  for (std::int64_t i = 0; i < n; ++i) out[i] = rows[samples[i].shape][samples[i].vertex];
+  // The reads are scattered over the whole table (DRAM latency bound): prefetch a few samples ahead.
+  constexpr std::int64_t kAhead = 16;
+  const std::int64_t head = std::max<std::int64_t>(0, n - kAhead);
+  for (std::int64_t i = 0; i < head; ++i) {
+    __builtin_prefetch(rows[samples[i + kAhead].shape] + samples[i + kAhead].vertex);
+    out[i] = rows[samples[i].shape][samples[i].vertex];
+  }
+  for (std::int64_t i = head; i < n; ++i) out[i] = rows[samples[i].shape][samples[i].vertex];
 }
 
 /// `count` distinct features out of `num_features` (Floyd's algorithm), in draw order.
@@ -101,8 +108,11 @@ Candidate evaluate_feature(const TrainingSet& set, const Sample* samples, const 
   const float* v = ws.values.data();
   Rng rng(seed);
   ws.thresholds.clear();
-  if (options.threshold_sampling == ThresholdSampling::kSampleValue) {
-    for (int j = 0; j < options.thresholds_per_feature; ++j) ws.thresholds.push_back(v[rng.below(std::uint64_t(n))]);
+  if (options.threshold_sampling == "sample_value") {
+    if (n <= options.thresholds_per_feature)  // small node: every value is a threshold, no draw needed
+      ws.thresholds.assign(v, v + n);
+    else
+      for (int j = 0; j < options.thresholds_per_feature; ++j) ws.thresholds.push_back(v[rng.below(std::uint64_t(n))]);
   } else {
     const auto [lo, hi] = std::minmax_element(v, v + n);
     if (!(*hi > *lo)) return {};
@@ -214,7 +224,7 @@ Tree grow_tree(const TrainingSet& set, const TrainOptions& options, int tree_ind
     throw InputError("training set", "tree " + std::to_string(tree_index),
                      "no sample left after subsampling (raise sample_fraction)");
   std::vector<Sample> spare(samples.size());
-  const XLogX xlogx_counts(set.max_class_count);
+  const XLogX xlogx_counts(std::int64_t(samples.size()));  // class counts and node sides alike
   const int num_threads = omp_get_max_threads();
 
   Tree tree;

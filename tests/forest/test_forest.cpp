@@ -66,6 +66,7 @@ TEST_CASE("a separable toy problem is fitted exactly", "[forest]") {
   const ToyProblem p = toy(4, 300, 1e-4, 1);
   TrainOptions o;
   o.num_trees = 3;
+  o.min_samples_split = 2;  // grow until pure
   const Forest forest = train(p.shapes(), 300, o);
   REQUIRE(forest.trees.size() == 3);
   for (const auto& table : p.tables) {
@@ -162,7 +163,7 @@ TEST_CASE("prediction is left-stochastic, its MAP is the argmax and pruning keep
   CHECK((map_only.probability.array() == 1.0f).all());
 
   PredictOptions cut;
-  cut.min_probability = 0.2f;
+  cut.min_probability = 0.2;
   const Prediction pruned = predict(forest, test_table, cut);
   check_prediction_invariants(pruned, 500, 500);
   CHECK((pruned.label.array() == full.label.array()).all());
@@ -201,8 +202,12 @@ TEST_CASE("bad training inputs are rejected with an InputError naming the proble
     CHECK_THROWS_MESSAGE(train(p.shapes(), 50, o), InputError,
                          Catch::Matchers::Contains("shape1") && Catch::Matchers::Contains("grid"));
   }
-  SECTION("tables of different energy grids") {
-    p.tables[1].energies(2) *= 1.01;
+  SECTION("tables of different filter widths") {
+    p.tables[1].sigma *= 1.1;
+    CHECK_THROWS_MESSAGE(train(p.shapes(), 50, o), InputError, Catch::Matchers::Contains("differs"));
+  }
+  SECTION("tables of different k values") {
+    p.tables[1].k_values(0) += 1;
     CHECK_THROWS_MESSAGE(train(p.shapes(), 50, o), InputError, Catch::Matchers::Contains("differs"));
   }
   SECTION("rows that do not match the grid") {
@@ -225,11 +230,16 @@ TEST_CASE("bad training inputs are rejected with an InputError naming the proble
   }
 }
 
-TEST_CASE("a test table on another grid is rejected", "[forest]") {
+TEST_CASE("per-shape energy grids are accepted, other grids rejected", "[forest]") {
   const ToyProblem p = toy(2, 60, 0.01, 6);
   TrainOptions o;
   o.num_trees = 1;
   const Forest forest = train(p.shapes(), 60, o);
+  auto own_grid = p.tables[0];  // Aubry's recipe on a slightly different spectrum: energies and sigma scale
+  own_grid.energies *= 1.03;
+  own_grid.energies = own_grid.energies.array().pow(1.02).matrix();
+  own_grid.sigma *= 1.02;
+  CHECK_NOTHROW(predict(forest, own_grid));
   auto other = p.tables[0];
   other.k_values(1) += 1;
   CHECK_THROWS_MESSAGE(predict(forest, other, {}, "cat10.h5"), InputError,

@@ -22,7 +22,7 @@ Forest small_forest(std::vector<wks::WksTable>& tables) {
   TrainOptions o;
   o.num_trees = 3;
   o.seed = 12345678901234ULL;
-  o.threshold_sampling = ThresholdSampling::kUniformRange;
+  o.threshold_sampling = "sample_value";
   o.sample_fraction = 0.9;
   return train(shapes, 80, o);
 }
