@@ -1,8 +1,11 @@
-// rfcorr-train: a random forest on the WKS tables of reference shapes, each with its canonical labelling
-// (paper Sec. 2, 2.1).
+// rfcorr-train: WKS tables of reference shapes (and their labellings) -> forest artifact (paper Sec. 2).
+// docs/artifacts.md describes the output.
+#include <filesystem>
+#include <sstream>
+
 #include "forest/forest.hpp"
 #include "forest/forest_io.hpp"
-#include "sampling/index_list.hpp"
+#include "forest/labelling.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -11,76 +14,74 @@
 using namespace rfcorr;
 
 namespace {
-/// The "train" section, bound to forest::TrainOptions.
+
+/// Config section "train": the forest's options and how the labels are read.
 struct TrainSection {
-  forest::TrainOptions o;
-  std::string threshold_sampling = forest::to_string(o.threshold_sampling);
+  forest::TrainOptions forest;
   int num_labels = 0;
+  int label_base = 0;
+
   void declare(config::OptionSet& s) {
-    s.add("num_trees", &o.num_trees, "trees of the forest (paper: 15)");
-    s.add("max_depth", &o.max_depth, "a node at this depth becomes a leaf");
-    s.add("min_samples_split", &o.min_samples_split, "a node with fewer samples becomes a leaf");
-    s.add("min_entropy", &o.min_entropy, "a node whose label entropy (nats) is at most this becomes a leaf");
-    s.add("features_per_node", &o.features_per_node, "rows (e, k) of the WKS table drawn at each node");
-    s.add("thresholds_per_feature", &o.thresholds_per_feature, "thresholds tau drawn per row");
-    s.add("threshold_sampling", &threshold_sampling, "sample_value (tau = a node sample's value) or uniform_range");
-    s.add("sample_fraction", &o.sample_fraction, "fraction of the samples each tree sees (1 = all, no bagging)");
-    s.add("seed", &o.seed, "every random draw derives from (seed, tree, node)");
-    s.add("num_labels", &num_labels, "size of the label set (0 = the first shape's vertex count)");
+    forest.declare(s);
+    s.add("num_labels", &num_labels,
+          "size of the label set L; 0 = the vertex count of the first training shape (the canonical shape)");
+    s.add("label_base", &label_base, "index base (0 or 1) of the numbers in --labels files");
   }
 };
+
+/// "cat3.wks.h5" -> "cat3".
+std::string shape_name(const std::string& path) {
+  std::string stem = std::filesystem::path(path).stem().string();
+  const std::string suffix = ".wks";
+  if (stem.size() > suffix.size() && stem.compare(stem.size() - suffix.size(), suffix.size(), suffix) == 0)
+    stem.resize(stem.size() - suffix.size());
+  return stem;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  TrainSection options;
-  std::vector<std::string> wks_files, label_files;
-  std::string out;
+  std::vector<std::string> wks_paths, label_paths;
+  std::string out_path;
+  TrainSection section;
   stage::Cli cli("rfcorr-train",
-                 "Trains a random forest on the WKS tables of m reference shapes. The training set is every "
-                 "vertex of every shape with its canonical label (the union of the graphs of T_i): by default "
-                 "vertex i has label i (shapes that share connectivity); --labels gives one labelling file per "
-                 "shape (one 0-based label per line, -1 = leave the vertex out), e.g. a ground-truth "
-                 "correspondence to a canonical shape. Each node keeps, among features_per_node x "
-                 "thresholds_per_feature random split functions psi(x; e, k, tau), the one of largest "
-                 "information gain; leaves keep sparse label distributions. Deterministic for a seed, whatever "
-                 "the number of threads.");
-  cli.add_paths("--wks", &wks_files, "WKS artifacts of the reference shapes (rfcorr-wks)");
-  cli.add_paths("--labels", &label_files, "labelling files, one per --wks file, in the same order", false);
-  cli.add_path("--out", &out, "output forest artifact (.h5)");
-  cli.add_section("train", &options);
+                 "Trains a random forest that maps vertices to canonical labels from the WKS tables of reference "
+                 "shapes (paper Sec. 2): every labelled vertex of every shape is a sample. Labels are the vertex "
+                 "indices (shapes sharing connectivity) unless --labels gives a labelling file per shape.");
+  cli.add_paths("--wks", &wks_paths, "WKS artifacts of the reference shapes (from rfcorr-wks)");
+  cli.add_paths("--labels", &label_paths,
+                "one labelling per --wks file, in the same order: 'identity', or a text file with one label per "
+                "vertex, or 'vertex label' pairs (vertices left out are not trained on)",
+                false);
+  cli.add_path("--out", &out_path, "output forest artifact (.h5)");
+  cli.add_section("train", &section);
   return stage::run(cli, argc, argv, [&] {
-    options.o.threshold_sampling = forest::threshold_sampling_from_string(options.threshold_sampling);
-    if (!label_files.empty() && label_files.size() != wks_files.size())
-      throw UsageError("--labels gives " + std::to_string(label_files.size()) + " files for " +
-                       std::to_string(wks_files.size()) + " --wks files (one per shape, same order)");
+    forest::validate(section.forest);
+    if (!label_paths.empty() && label_paths.size() != wks_paths.size())
+      throw UsageError("--labels names " + std::to_string(label_paths.size()) + " labellings for " +
+                       std::to_string(wks_paths.size()) + " --wks tables (give one per table, 'identity' for none)");
     std::vector<wks::WksTable> tables;
-    tables.reserve(wks_files.size());
-    for (const auto& f : wks_files) tables.push_back(wks::read_wks_table(f));
-    const int num_labels = options.num_labels > 0 ? options.num_labels : tables.front().num_vertices();
+    tables.reserve(wks_paths.size());
+    for (const auto& p : wks_paths) tables.push_back(wks::read_wks_table(p));
+    const int num_labels = section.num_labels > 0 ? section.num_labels : tables.front().num_vertices();
+
     std::vector<forest::TrainingShape> shapes;
-    for (size_t i = 0; i < tables.size(); ++i) {
-      forest::TrainingShape s;
-      s.name = wks_files[i];
-      s.table = &tables[i];
-      if (!label_files.empty()) {
-        auto labels = sampling::read_vertex_list(label_files[i], 0, num_labels, true);
-        if (int(labels.size()) != tables[i].num_vertices())
-          throw InputError(label_files[i], "", "has " + std::to_string(labels.size()) + " labels, but " + wks_files[i] +
-                                                   " has " + std::to_string(tables[i].num_vertices()) + " vertices");
-        s.labels = labels;
+    std::vector<std::string> inputs = wks_paths;
+    for (std::size_t i = 0; i < tables.size(); ++i) {
+      forest::TrainingShape shape{shape_name(wks_paths[i]), &tables[i], {}, "identity"};
+      if (!label_paths.empty() && label_paths[i] != "identity") {
+        shape.labels = forest::read_labelling(label_paths[i], tables[i].num_vertices(), num_labels, section.label_base);
+        shape.labelling = label_paths[i];
+        inputs.push_back(label_paths[i]);
       }
-      shapes.push_back(s);
+      shapes.push_back(std::move(shape));
     }
     log::Timer timer;
-    forest::Forest f = forest::train(shapes, num_labels, options.o);
-    double seconds = timer.seconds();
-    std::vector<std::string> inputs = wks_files;
-    inputs.insert(inputs.end(), label_files.begin(), label_files.end());
-    forest::save_forest(out, f, cli.provenance("forest", inputs));
-    long nodes = 0;
-    for (const auto& s : f.stats) nodes += s.num_nodes;
-    log::info(std::to_string(f.trees.size()) + " trees on " + std::to_string(shapes.size()) + " shapes (" +
-              std::to_string(num_labels) + " labels) in " + std::to_string(seconds) + " s, " + std::to_string(nodes) +
-              " nodes");
+    const forest::Forest forest = forest::train(shapes, num_labels, section.forest);
+    std::ostringstream m;
+    m << forest.trees.size() << " trees in " << timer.seconds() << " s:";
+    for (const auto& s : forest.stats) m << " " << s.num_leaves << " leaves/depth " << s.depth << "/" << s.seconds << " s;";
+    log::info(m.str());
+    forest::save_forest(out_path, forest, cli.provenance("forest", inputs));
   });
 }
