@@ -49,8 +49,10 @@ std::vector<int> p2p_from_pullback_fmap(const Eigen::MatrixXd& C_RM, const Basis
                                         NearestMethod method, const mesh::Faces* faces_R) {
   const Eigen::Index kM = C_RM.rows(), kR = C_RM.cols();
   if (phi_M.cols() < kM || phi_R.cols() < kR) throw Error(ExitCode::kInternal, "p2p_from_pullback_fmap: basis too small");
-  RowMatrixXf targets = phi_R.leftCols(kR).cast<float>();
-  RowMatrixXf queries = (phi_M.leftCols(kM) * C_RM).cast<float>();
+  // As in ZoomOut: the image under C_RM of R's delta functions against M's, so that a C that is not
+  // orthogonal (every C estimated from a map is somewhat shrunk) is not inverted through its transpose.
+  RowMatrixXf targets = (phi_R.leftCols(kR) * C_RM.transpose()).cast<float>();
+  RowMatrixXf queries = phi_M.leftCols(kM).cast<float>();
   return nearest_on_surface(queries, std::move(targets), method, faces_R);
 }
 

@@ -52,8 +52,8 @@ std::vector<int> p2p_from_fmap(const Eigen::MatrixXd& C_MR, const Basis& phi_M, 
 Eigen::MatrixXd pullback_fmap_from_p2p(const std::vector<int>& T, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                                        const Basis& phi_R, int k_M, int k_R);
 
-/// The point map M -> R encoded by a pull-back C_RM: T(m) = the r whose row Phi_R(r, :k_R) is nearest to
-/// Phi_M(m, :k_M) C_RM.
+/// The point map M -> R encoded by a pull-back C_RM: T(m) = the r whose row Phi_R(r, :k_R) C_RM^T is nearest
+/// to Phi_M(m, :k_M) (ZoomOut's conversion).
 std::vector<int> p2p_from_pullback_fmap(const Eigen::MatrixXd& C_RM, const Basis& phi_M, const Basis& phi_R,
                                         NearestMethod method = NearestMethod::kAuto,
                                         const mesh::Faces* faces_R = nullptr);
