@@ -66,6 +66,8 @@ void validate(const PredictOptions& o) {
     throw UsageError("prediction option min_probability must be in [0, 1], got " + std::to_string(o.min_probability));
   if (o.max_support < 0)
     throw UsageError("prediction option max_support must be >= 0 (0 = no limit), got " + std::to_string(o.max_support));
+  if (o.num_trees < 0)
+    throw UsageError("prediction option num_trees must be >= 0 (0 = all), got " + std::to_string(o.num_trees));
 }
 
 void TrainOptions::declare(config::OptionSet& s) {
@@ -87,6 +89,8 @@ void PredictOptions::declare(config::OptionSet& s) {
         "prune: drop labels below this probability from each vertex's distribution and renormalise (0 = off)");
   s.add("max_support", &max_support,
         "prune: keep at most this many most likely labels per vertex and renormalise (0 = off)");
+  s.add("num_trees", &num_trees,
+        "use the first num_trees trees only (0 = all): the forest of that many trees with the same seed");
 }
 
 FeatureGrid grid_of(const wks::WksTable& table) { return {table.energies, table.k_values, table.sigma}; }
@@ -135,8 +139,9 @@ int Tree::depth() const {
 }
 
 Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> leaves(
-    const Forest& forest, const wks::FeatureMatrix& values) {
-  const int n = int(values.cols()), F = int(values.rows()), T = int(forest.trees.size());
+    const Forest& forest, const wks::FeatureMatrix& values, int num_trees) {
+  const int n = int(values.cols()), F = int(values.rows());
+  const int T = num_trees > 0 ? std::min(num_trees, int(forest.trees.size())) : int(forest.trees.size());
   Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(n, T);
   const int num_blocks = (n + kBlock - 1) / kBlock;
 #pragma omp parallel
@@ -175,8 +180,9 @@ Prediction predict(const Forest& forest, const wks::WksTable& table, const Predi
                    const std::string& table_name) {
   validate(options);
   check_table(table, forest.grid, table_name);
-  const int n = table.num_vertices(), T = int(forest.trees.size());
-  const auto leaf = leaves(forest, table.values);
+  const int n = table.num_vertices();
+  const int T = options.num_trees > 0 ? std::min(options.num_trees, int(forest.trees.size())) : int(forest.trees.size());
+  const auto leaf = leaves(forest, table.values, T);
 
   // Each column of X_M averages the leaf distributions of the vertex's trees (Eq. 1). Columns are built in
   // blocks (dense accumulator + touched list per thread) and concatenated in vertex order.

@@ -137,6 +137,9 @@ Forest train(const std::vector<TrainingShape>& shapes, int num_labels, const Tra
 struct PredictOptions {
   double min_probability = 0;  ///< drop entries below this probability (0 = keep all)
   int max_support = 0;         ///< keep at most this many most likely labels per vertex (0 = all)
+  /// Use only the first num_trees trees (0 = all). Tree t depends only on (seed, t), so the first n trees of a
+  /// forest are the forest of n trees trained with the same seed: one forest serves a sweep over forest sizes.
+  int num_trees = 0;
 
   void declare(config::OptionSet& s);
 };
@@ -164,9 +167,10 @@ Prediction predict(const Forest& forest, const wks::WksTable& table, const Predi
                    const std::string& table_name = "test table");
 
 /// Leaf reached by every vertex in every tree: leaves(v, t) for vertex v and tree t (vertices x trees).
-/// @param[in] forest  a trained forest
-/// @param[in] values  feature-major table (num_features x #V) on the forest's grid (not checked here)
+/// @param[in] forest     a trained forest
+/// @param[in] values     feature-major table (num_features x #V) on the forest's grid (not checked here)
+/// @param[in] num_trees  the first num_trees trees (0 = all)
 Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> leaves(
-    const Forest& forest, const wks::FeatureMatrix& values);
+    const Forest& forest, const wks::FeatureMatrix& values, int num_trees = 0);
 
 }  // namespace rfcorr::forest

@@ -143,6 +143,23 @@ TEST_CASE("the forest is identical for 1 and 2 threads", "[forest]") {
   CHECK_FALSE(test::same_trees(one, other));
 }
 
+TEST_CASE("the first n trees of a forest are the forest of n trees", "[forest]") {
+  const ToyProblem p = toy(3, 400, 0.03, 9);
+  TrainOptions o;
+  o.num_trees = 4;
+  const Forest four = train(p.shapes(), 400, o);
+  o.num_trees = 2;
+  const Forest two = train(p.shapes(), 400, o);
+  Forest prefix = four;
+  prefix.trees.resize(2);
+  CHECK(test::same_trees(prefix, two));
+  PredictOptions first_two;
+  first_two.num_trees = 2;
+  const Prediction a = predict(four, p.tables[1], first_two), b = predict(two, p.tables[1]);
+  CHECK(LabelMatrix(a.X - b.X).norm() == 0.0f);
+  CHECK(LabelMatrix(a.X - predict(four, p.tables[1]).X).norm() > 0.0f);
+}
+
 TEST_CASE("prediction is left-stochastic, its MAP is the argmax and pruning keeps it so", "[forest]") {
   const ToyProblem p = toy(4, 500, 0.03, 4);
   TrainOptions o;
