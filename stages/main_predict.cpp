@@ -4,6 +4,8 @@
 
 #include "forest/forest.hpp"
 #include "forest/forest_io.hpp"
+#include "io/artifact.hpp"
+#include "match/prediction_file.hpp"
 #include "stage/cli.hpp"
 #include "util/log.hpp"
 #include "wks/wks_io.hpp"
@@ -27,11 +29,16 @@ int main(int argc, char** argv) {
     const wks::WksTable table = wks::read_wks_table(wks_path);
     log::Timer timer;
     const forest::Prediction p = forest::predict(forest, table, options, wks_path);
+    const double seconds = timer.seconds();
     std::ostringstream m;
-    m << table.num_vertices() << " vertices through " << forest.trees.size() << " trees in " << timer.seconds()
-      << " s: " << p.X.nonZeros() << " entries (" << double(p.X.nonZeros()) / table.num_vertices()
-      << " labels per vertex)";
+    m << table.num_vertices() << " vertices through " << forest.trees.size() << " trees in " << seconds << " s: "
+      << p.X.nonZeros() << " entries (" << double(p.X.nonZeros()) / table.num_vertices() << " labels per vertex)";
     log::info(m.str());
-    forest::save_prediction(out_path, p, forest, cli.provenance("prediction", {forest_path, wks_path}));
+    io::ArtifactWriter out(out_path, cli.provenance("prediction", {forest_path, wks_path}));
+    match::write_prediction(out.root(), p.X);  // the layout every reader of predictions shares
+    io::write_attr(out.root(), "source", std::string("forest"));
+    io::write_attr(out.root(), "num_trees", std::int64_t(forest.trees.size()));
+    io::write_attr(out.root(), "seconds_predict", seconds);
+    out.commit();
   });
 }

@@ -3,8 +3,8 @@
 //   forest_bench --train A.h5 B.h5 ... [--test T.h5 ...] [--set key=value ...] [--save forest.h5]
 //   forest_bench --forest forest.h5 --test T.h5 ...      (prediction only)
 //
-// Tables are read from the layout of bench/forest/wks_tables.py (datasets values, energies, k_values and
-// attribute sigma) or from synthetic_tables.py. Labels are the identity (shapes sharing connectivity). For
+// Tables are WKS artifacts (rfcorr-wks; bench/forest/stage_tables.sh makes them). Labels are the identity
+// (shapes sharing connectivity). For
 // every test table it reports the hit ratio (true label in the support), the MAP accuracy and the largest
 // and mean support for every forest prefix 1..T: trees depend only on (seed, tree index), so the first t trees
 // of a forest are the forest of t trees.
@@ -21,23 +21,18 @@
 #include "io/hdf5.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "wks/wks_io.hpp"
 
 using namespace rfcorr;
 
 namespace {
 
-wks::WksTable read_table(const std::string& path) {
-  io::File f = io::File::open_read(path);
-  io::Group r = f.root();
-  wks::WksTable t;
-  t.values = io::read_matrix<float>(r, "values");
-  t.energies = io::read_vector<double>(r, "energies");
-  t.k_values = io::read_vector<std::int32_t>(r, "k_values");
-  t.sigma = io::read_attr_double(r, "sigma");
-  return t;
-}
+wks::WksTable read_table(const std::string& path) { return wks::read_wks_table(path); }
 
-std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+std::string stem(const std::string& path) {
+  std::string s = std::filesystem::path(path).stem().string();
+  return s.size() > 4 && s.compare(s.size() - 4, 4, ".wks") == 0 ? s.substr(0, s.size() - 4) : s;
+}
 
 /// Hit ratio, MAP accuracy and support sizes of the first `num_trees` trees on a table (identity labels).
 nlohmann::json evaluate(const forest::Forest& full, const wks::WksTable& table, int num_trees) {
