@@ -1,8 +1,13 @@
 #pragma once
 // Helpers every test file shares: where the real datasets and scratch files are, and how a test that needs
 // data skips cleanly when the shared datasets are absent (ctest counts output containing RFCORR-SKIP as skipped).
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace rfcorr::test {
@@ -28,6 +33,23 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// A path quoted for the shell.
+inline std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+/// Runs a command line with its stderr in `err`; returns its exit code (-1 when it did not exit normally).
+inline int run(const std::string& command, const std::filesystem::path& err) {
+  const int status = std::system((command + " 2> '" + err.string() + "'").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The whole content of a file.
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace rfcorr::test

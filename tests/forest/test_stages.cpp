@@ -20,19 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& command, const fs::path& err) {
-  const int status = std::system((command + " 2> '" + err.string() + "'").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+using test::q;
+using test::run;
+using test::slurp;
 
 /// Writes `tables` as WKS artifacts dir/s<i>.wks.h5 and returns the paths, quoted and joined.
 std::string write_tables(const fs::path& dir, const std::vector<wks::WksTable>& tables) {

@@ -19,20 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Runs a command line, stderr to `err`; returns the exit code.
-int run(const std::string& command, const fs::path& err) {
-  const int status = std::system((command + " 2> '" + err.string() + "'").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+using test::q;
+using test::run;
+using test::slurp;
 
 }  // namespace
 
