@@ -19,18 +19,28 @@ NearestMethod parse_nearest_method(const std::string& name) {
   if (name == "auto") return NearestMethod::kAuto;
   if (name == "kdtree") return NearestMethod::kKdTree;
   if (name == "brute") return NearestMethod::kBruteForce;
-  throw UsageError("unknown nearest-neighbour method '" + name + "' (use auto, kdtree or brute)");
+  if (name == "prefix") return NearestMethod::kPrefixKdTree;
+  if (name == "approx") return NearestMethod::kApproximate;
+  if (name == "surface") return NearestMethod::kSurface;
+  throw UsageError("unknown nearest-neighbour method '" + name + "' (use auto, kdtree, brute, prefix, approx or surface)");
 }
 
 NearestNeighbors::NearestNeighbors(RowMatrixXf targets, NearestMethod method)
     : targets_(std::move(targets)), method_(method) {
   if (targets_.rows() == 0) throw InputError("nearest neighbours: no target points");
+  if (method_ == NearestMethod::kSurface) method_ = NearestMethod::kAuto;  // no mesh here: the exact default
   if (method_ == NearestMethod::kAuto)
-    method_ = targets_.cols() <= kKdTreeMaxDimension ? NearestMethod::kKdTree : NearestMethod::kBruteForce;
-  if (method_ == NearestMethod::kKdTree)
+    method_ = targets_.cols() <= kKdTreeMaxDimension ? NearestMethod::kKdTree : NearestMethod::kPrefixKdTree;
+  if ((method_ == NearestMethod::kPrefixKdTree || method_ == NearestMethod::kApproximate) &&
+      targets_.cols() <= kPrefixDimension)
+    method_ = NearestMethod::kKdTree;
+  if (method_ == NearestMethod::kKdTree) {
     tree_ = std::make_unique<KdTree>(int(targets_.cols()), targets_);
-  else
-    target_norms_ = targets_.rowwise().squaredNorm();
+  } else if (method_ == NearestMethod::kPrefixKdTree || method_ == NearestMethod::kApproximate) {
+    prefix_ = targets_.leftCols(kPrefixDimension);
+    tree_ = std::make_unique<KdTree>(kPrefixDimension, prefix_);
+  }
+  target_norms_ = targets_.rowwise().squaredNorm();
 }
 
 NearestNeighbors::~NearestNeighbors() = default;
@@ -42,6 +52,7 @@ std::vector<int> NearestNeighbors::query(const RowMatrixXf& queries) const {
     throw Error(ExitCode::kInternal, "nearest neighbours: queries have " + std::to_string(queries.cols()) +
                                          " dimensions, targets " + std::to_string(targets_.cols()));
   if (method_ == NearestMethod::kBruteForce) return query_brute_force(queries);
+  if (method_ == NearestMethod::kPrefixKdTree || method_ == NearestMethod::kApproximate) return query_prefix(queries);
   std::vector<int> result(static_cast<size_t>(queries.rows()));
 #pragma omp parallel for schedule(dynamic, 256)
   for (Eigen::Index i = 0; i < queries.rows(); ++i) {
@@ -55,36 +66,54 @@ std::vector<int> NearestNeighbors::query(const RowMatrixXf& queries) const {
   return result;
 }
 
-std::vector<int> NearestNeighbors::query_brute_force(const RowMatrixXf& queries) const {
-  // ||q - t||^2 = ||q||^2 - 2 q.t + ||t||^2; ||q||^2 does not change the argmin. Blocks keep the distance
-  // tile in cache and let Eigen's GEMM kernel do the work.
-  constexpr Eigen::Index kQueryBlock = 256, kTargetBlock = 2048;
-  const Eigen::Index m = queries.rows(), n = targets_.rows();
-  std::vector<int> result(static_cast<size_t>(m));
-  const Eigen::Index blocks = (m + kQueryBlock - 1) / kQueryBlock;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    const Eigen::Index q0 = b * kQueryBlock, qn = std::min(kQueryBlock, m - q0);
-    Eigen::VectorXf best = Eigen::VectorXf::Constant(qn, std::numeric_limits<float>::infinity());
-    Eigen::VectorXi best_index = Eigen::VectorXi::Zero(qn);
-    Eigen::MatrixXf tile(qn, kTargetBlock);
-    for (Eigen::Index t0 = 0; t0 < n; t0 += kTargetBlock) {
-      const Eigen::Index tn = std::min(kTargetBlock, n - t0);
-      tile.leftCols(tn).noalias() = queries.middleRows(q0, qn) * targets_.middleRows(t0, tn).transpose();
-      for (Eigen::Index j = 0; j < tn; ++j) {
-        const float tj = target_norms_[t0 + j];
-        for (Eigen::Index i = 0; i < qn; ++i) {
-          float d = tj - 2.0f * tile(i, j);
-          if (d < best[i]) {
-            best[i] = d;
-            best_index[i] = int(t0 + j);
-          }
+std::vector<int> NearestNeighbors::query_prefix(const RowMatrixXf& queries) const {
+  const bool exact = method_ == NearestMethod::kPrefixKdTree;
+  const int kSeeds = exact ? 8 : kApproximateCandidates;
+  const int P = kPrefixDimension;
+  std::vector<int> result(static_cast<size_t>(queries.rows()));
+#pragma omp parallel
+  {
+    std::vector<std::pair<Eigen::Index, float>> within;
+    std::vector<Eigen::Index> seed_index(static_cast<size_t>(kSeeds));
+    std::vector<float> seed_dist(static_cast<size_t>(kSeeds));
+#pragma omp for schedule(dynamic, 256)
+    for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+      const float* q = queries.row(i).data();
+      nanoflann::KNNResultSet<float, Eigen::Index> rs(static_cast<size_t>(kSeeds));
+      rs.init(seed_index.data(), seed_dist.data());
+      tree_->index.index->findNeighbors(rs, q, nanoflann::SearchParams(32, 0.0f, true));
+      // The best full distance among the seeds bounds the answer; prefix distances are lower bounds.
+      auto full = [&](Eigen::Index t) { return (targets_.row(t) - queries.row(i)).squaredNorm(); };
+      Eigen::Index best = seed_index[0];
+      float best_d = full(best);
+      const size_t found = rs.size();
+      for (size_t s = 1; s < found; ++s) {
+        float d = full(seed_index[s]);
+        if (d < best_d || (d == best_d && seed_index[s] < best)) best = seed_index[s], best_d = d;
+      }
+      if (exact && found == size_t(kSeeds) && seed_dist[size_t(kSeeds - 1)] <= best_d) {
+        // Some point outside the seeds may still be closer: every such point has prefix distance <= best_d.
+        within.clear();
+        nanoflann::SearchParams params(32, 0.0f, false);
+        tree_->index.index->radiusSearch(q, best_d * (1 + 1e-6f) + 1e-30f, within, params);
+        for (const auto& item : within) {
+          if (item.second > best_d) continue;
+          float d = full(item.first);
+          if (d < best_d || (d == best_d && item.first < best)) best = item.first, best_d = d;
         }
       }
+      result[size_t(i)] = int(best);
     }
-    for (Eigen::Index i = 0; i < qn; ++i) result[size_t(q0 + i)] = best_index[i];
   }
+  (void)P;
   return result;
+}
+
+std::vector<int> NearestNeighbors::query_brute_force(const RowMatrixXf& queries) const {
+  Eigen::MatrixXi idx;
+  Eigen::MatrixXf dist;
+  knn_brute_force(queries, 1, idx, dist);
+  return std::vector<int>(idx.data(), idx.data() + idx.size());
 }
 
 void NearestNeighbors::query_knn(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices,
@@ -93,7 +122,8 @@ void NearestNeighbors::query_knn(const RowMatrixXf& queries, int k, Eigen::Matri
   k = std::min<int>(k, int(targets_.rows()));
   indices.resize(queries.rows(), k);
   distances.resize(queries.rows(), k);
-  if (method_ == NearestMethod::kBruteForce) return knn_brute_force(queries, k, indices, distances);
+  // The prefix trees answer single nearest neighbours only.
+  if (method_ != NearestMethod::kKdTree) return knn_brute_force(queries, k, indices, distances);
 #pragma omp parallel for schedule(dynamic, 256)
   for (Eigen::Index i = 0; i < queries.rows(); ++i) {
     std::vector<Eigen::Index> idx(static_cast<size_t>(k));
@@ -108,8 +138,15 @@ void NearestNeighbors::query_knn(const RowMatrixXf& queries, int k, Eigen::Matri
   }
 }
 
-void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k, Eigen::MatrixXi& indices,
+void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k_out, Eigen::MatrixXi& indices,
                                        Eigen::MatrixXf& distances) const {
+  // ||q - t||^2 = ||q||^2 - 2 q.t + ||t||^2 on GEMM tiles selects candidates fast but loses digits to
+  // cancellation; a few more candidates than asked are kept and re-ranked by the exact distance.
+  constexpr int kSpare = 4;
+  k_out = std::min<int>(k_out, int(targets_.rows()));
+  const int k = std::min<int>(k_out + kSpare, int(targets_.rows()));
+  indices.resize(queries.rows(), k_out);
+  distances.resize(queries.rows(), k_out);
   constexpr Eigen::Index kQueryBlock = 256, kTargetBlock = 2048;
   const Eigen::Index m = queries.rows(), n = targets_.rows();
   const Eigen::Index blocks = (m + kQueryBlock - 1) / kQueryBlock;
@@ -140,8 +177,9 @@ void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k, Eigen:
     }
     for (Eigen::Index i = 0; i < qn; ++i) {
       auto& h = heaps[size_t(i)];
-      std::sort_heap(h.begin(), h.end());
-      for (int j = 0; j < k; ++j) {
+      for (auto& c : h) c.first = (targets_.row(c.second) - queries.row(q0 + i)).squaredNorm();
+      std::sort(h.begin(), h.end());
+      for (int j = 0; j < k_out; ++j) {
         indices(q0 + i, j) = h[size_t(j)].second;
         distances(q0 + i, j) = h[size_t(j)].first;
       }
