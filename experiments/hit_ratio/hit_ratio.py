@@ -14,7 +14,8 @@ Trains one forest on 9 TOSCA cats and predicts the tenth with its first 1..15 tr
 
 Writes OUT/hit_ratio.csv, OUT/hit_ratio.png (gnuplot) and OUT/summary.md.
 
-usage: hit_ratio.py BIN DATA OUT [--train cat0,...,cat8] [--test cat9] [--trees 15] [--set section.key=value ...]
+usage: hit_ratio.py BIN DATA OUT [--train cat0,...,cat8] [--test cat9] [--trees 15] [--set train.key=value ...]
+                   [--wks-set wks.key=value ...]
   BIN   folder of the rfcorr-* executables (build/bin)
   DATA  folder with the TOSCA meshes (DATA/tosca/cat0.off or DATA/cat0.off), or the compressed datasets with
         their unpack script (../shared/data), then unpacked into OUT/data
@@ -92,6 +93,7 @@ def main():
     ap.add_argument('--test', default='cat9')
     ap.add_argument('--trees', type=int, default=15)
     ap.add_argument('--set', action='append', default=[], help='config override for rfcorr-train')
+    ap.add_argument('--wks-set', action='append', default=[], help='config override for rfcorr-wks')
     a = ap.parse_args()
     train, test = a.train.split(','), a.test
     os.makedirs(a.out, exist_ok=True)
@@ -105,7 +107,8 @@ def main():
         if not os.path.exists(spectrum):
             run([stage('spectrum'), '--quiet', '--mesh', os.path.join(meshes, name + '.off'), '--out', spectrum])
         if not os.path.exists(wks):
-            run([stage('wks'), '--quiet', '--spectrum', spectrum, '--out', wks])
+            run([stage('wks'), '--quiet', '--spectrum', spectrum, '--out', wks] +
+                sum((['--set', x] for x in a.wks_set), []))
     forest = os.path.join(work, 'forest.h5')
     sets = sum((['--set', s] for s in a.set), [])
     train_seconds = run([stage('train'), '--quiet', '--wks'] + [os.path.join(work, n + '.wks.h5') for n in train] +
@@ -150,6 +153,7 @@ def main():
 set output '{png}'
 set title 'Hit ratio, {len(train)} training cats, test {test} (paper Fig. 5 left)'
 set xlabel 'trees (max support size)'
+set xtics font ',9'
 set ylabel 'hit ratio'
 set yrange [0:1]
 set style data histograms
@@ -158,14 +162,14 @@ set style fill solid 0.8 border -1
 set key left top
 plot '{data}' using 3:xtic(sprintf('%d (%d)', $1, $2)) title 'forest', \\
      '' using 4 title 'WKS kNN, k = max support (one reference)', \\
-     '' using 5 title 'WKS kNN, k = max support (all training shapes)'
+     '' using 5 title 'WKS kNN, k = max support samples of all training shapes'
 """
     subprocess.run(['gnuplot'], input=script.encode(), check=True)
 
     last = rows[-1]
     with open(os.path.join(a.out, 'summary.md'), 'w') as f:
         f.write(f"# Hit ratio (paper Fig. 5 left)\n\nTrain: {', '.join(train)}; test: {test}; forest trained in "
-                f"{train_seconds:.1f} s ({a.trees} trees{', ' + ' '.join(a.set) if a.set else ''}).\n\n")
+                f"{train_seconds:.1f} s ({a.trees} trees{', ' + ' '.join(a.set + a.wks_set) if a.set or a.wks_set else ''}).\n\n")
         f.write('| trees | max support | mean support | forest hit | kNN hit (ref) | kNN hit (union) | ratio (ref) |\n')
         f.write('|---:|---:|---:|---:|---:|---:|---:|\n')
         for r in rows:
