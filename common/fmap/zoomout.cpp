@@ -1,5 +1,10 @@
 #include "fmap/zoomout.hpp"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <numeric>
+#include <random>
+
 #include "fmap/surface_nearest.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -11,9 +16,37 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
   s.add("k_end", &k_end, "last spectral size of ZoomOut (at most the number of eigenpairs)");
   s.add("step", &step, "increase of the spectral size per ZoomOut iteration");
   s.add("nearest", &nearest,
-        "nearest-neighbour backend: auto (exact kd-tree up to 24 dimensions, surface search above), kdtree, brute "
-        "(exact), surface");
+        "nearest-neighbour backend: auto (exact: kd-tree up to 24 dimensions, brute force above), kdtree, brute, "
+        "surface (approximate, fast, can stop in local minima)");
+  s.add("num_samples", &num_samples,
+        "vertices of M mapped by the intermediate steps (seeded uniform sample; 0 = all); the last step maps all");
+  s.add("seed", &seed, "seed of the vertex sample");
 }
+
+namespace {
+// Exact unless the surface search is asked for explicitly.
+std::vector<int> nearest_targets(const RowMatrixXf& queries, RowMatrixXf targets, NearestMethod method,
+                                 const mesh::Faces* faces_R) {
+  if (method == NearestMethod::kSurface) {
+    if (!faces_R) throw UsageError("refine.nearest = surface needs the reference's faces");
+    return SurfaceNearest(std::move(targets), *faces_R).query(queries);
+  }
+  if (method == NearestMethod::kAuto)
+    method = targets.cols() <= NearestNeighbors::kKdTreeMaxDimension ? NearestMethod::kKdTree : NearestMethod::kBruteForce;
+  return NearestNeighbors(std::move(targets), method).query(queries);
+}
+
+std::vector<int> seeded_sample(int n, int count, uint64_t seed) {
+  std::vector<int> all(static_cast<size_t>(n));
+  std::iota(all.begin(), all.end(), 0);
+  if (count <= 0 || count >= n) return all;
+  std::mt19937_64 rng(seed);
+  for (int i = 0; i < count; ++i) std::swap(all[size_t(i)], all[size_t(i) + size_t(rng() % uint64_t(n - i))]);
+  all.resize(size_t(count));
+  std::sort(all.begin(), all.end());
+  return all;
+}
+}  // namespace
 
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                          const Basis& phi_R, const ZoomOutOptions& o, Eigen::MatrixXd* C_RM,
@@ -24,23 +57,42 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
   if (o.k_end > K)
     throw InputError("zoomout: k_end = " + std::to_string(o.k_end) + " but the spectra have only " + std::to_string(K) +
                      " eigenpairs");
+  if (Eigen::Index(T0.size()) != phi_M.rows() || mass_M.size() != phi_M.rows())
+    throw Error(ExitCode::kInternal, "zoomout: the map, basis and mass of M differ in size");
   const NearestMethod method = parse_nearest_method(o.nearest);
-  std::vector<int> T = T0;
+  const std::vector<int> sample = seeded_sample(int(phi_M.rows()), o.num_samples, o.seed);
+  const Eigen::Index S = Eigen::Index(sample.size());
+  Basis phi_S(S, phi_M.cols());
+  Eigen::VectorXd mass_S(S);
+  std::vector<int> T_S(sample.size());
+  for (Eigen::Index i = 0; i < S; ++i) {
+    const int v = sample[size_t(i)], r = T0[size_t(v)];
+    if (r < 0 || r >= phi_R.rows())
+      throw InputError("point map", "entry " + std::to_string(v), "target " + std::to_string(r) + " out of range");
+    phi_S.row(i) = phi_M.row(v);
+    mass_S[i] = mass_M[v];
+    T_S[size_t(i)] = r;
+  }
   Eigen::MatrixXd C;
-  log::Progress progress("zoomout", (o.k_end - o.k_start) / o.step + 1);
+  log::Progress progress("zoomout", (o.k_end - o.k_start) / o.step + 2);
   for (int k = o.k_start;; k = std::min(k + o.step, o.k_end)) {
-    C = pullback_fmap_from_p2p(T, phi_M, mass_M, phi_R, k, k);
-    if (faces_R && (method == NearestMethod::kAuto || method == NearestMethod::kSurface)) {
-      // The map changes little from one size to the next: descend from the previous map as well.
-      RowMatrixXf queries = (phi_M.leftCols(k) * C).cast<float>();
-      // With the warm start, a small coarse search suffices to catch what moved far (measured on TOSCA cats).
-      T = SurfaceNearest(phi_R.leftCols(k).cast<float>(), *faces_R, {512, 2, 1}).query(queries, &T);
-    } else {
-      T = p2p_from_pullback_fmap(C, phi_M, phi_R, method, faces_R);
-    }
+    // C_RM = argmin_C sum_s a_s |Phi_M(s, :k) C - Phi_R(T(s), :k)|^2, the pull-back of the map on the sample
+    // (with every vertex, Phi_M^T A Phi_M = I and this is exactly Phi_M^T A Pi Phi_R).
+    Eigen::MatrixXd pulled(S, k);
+    for (Eigen::Index i = 0; i < S; ++i) pulled.row(i) = phi_R.row(T_S[size_t(i)]).head(k);
+    const Eigen::MatrixXd B = phi_S.leftCols(k);
+    const Eigen::MatrixXd weighted = mass_S.asDiagonal() * B;
+    C = (weighted.transpose() * B).ldlt().solve(weighted.transpose() * pulled);
+    if (!C.allFinite())
+      throw NumericalError("zoomout: the sampled basis is singular at k = " + std::to_string(k) + " (raise refine.num_samples)");
     progress.advance();
     if (k == o.k_end) break;
+    RowMatrixXf targets = (phi_R.leftCols(k) * C.transpose()).cast<float>();
+    T_S = nearest_targets(B.cast<float>(), std::move(targets), method, faces_R);
   }
+  RowMatrixXf targets = (phi_R.leftCols(o.k_end) * C.transpose()).cast<float>();
+  std::vector<int> T = nearest_targets(phi_M.leftCols(o.k_end).cast<float>(), std::move(targets), method, faces_R);
+  progress.advance();
   if (C_RM) *C_RM = C;
   return T;
 }

@@ -3,6 +3,13 @@
 // starting from a point map, alternate (1) the pull-back functional map of the current point map on the first
 // k eigenpairs and (2) the point map that functional map encodes, growing k from k_start to k_end.
 // It refines whatever it is given: from a partly mirrored map it may settle on the mirror.
+//
+// Speed: the intermediate steps only need a functional map, which a few thousand well-spread vertices of M
+// determine as well as all of them (ZoomOut's own sub-sampling remark), so they map a seeded sample of M
+// (num_samples) and fit C_RM by mass-weighted least squares on it; the last step maps every vertex. The
+// searches are exact: a steepest-descent search over R's mesh stops in local minima of the oscillating
+// high-frequency embedding (from the ground truth of TOSCA cat9 -> cat0 it ended at 81% within 0.05 instead
+// of 99.8%).
 #include <vector>
 
 #include "config/options.hpp"
@@ -14,7 +21,9 @@ struct ZoomOutOptions {
   int k_start = 20;  ///< first spectral size
   int k_end = 100;   ///< last spectral size (at most the number of eigenpairs)
   int step = 5;      ///< increase of k per iteration
-  std::string nearest = "auto";  ///< nearest-neighbour backend: auto, kdtree, brute or surface
+  std::string nearest = "auto";  ///< nearest-neighbour backend: auto (exact), kdtree, brute or surface
+  int num_samples = 4000;  ///< vertices of M the intermediate steps map (0 or >= |M|: all)
+  uint64_t seed = 1;       ///< seed of the sample
   void declare(config::OptionSet& s);
 };
 
@@ -24,7 +33,7 @@ struct ZoomOutOptions {
 /// @param[in] mass_M  |M| lumped mass
 /// @param[in] phi_R   |R| x K basis of R
 /// @param[out] C_RM   the last pull-back functional map (k_end x k_end), if not null
-/// @param[in] faces_R  R's faces for the surface nearest-neighbour search (null: exact search only)
+/// @param[in] faces_R  R's faces, used only when options.nearest is surface
 /// @return the refined point map
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                          const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr,

@@ -9,6 +9,15 @@ namespace rfcorr::match {
 
 Eigen::MatrixXd distortion_payoff(const std::vector<Candidate>& c, const Eigen::MatrixXd& dist_M,
                                   const Eigen::MatrixXd& dist_R, double scale, bool use_prior) {
+  Eigen::MatrixXd pi = distortion_compatibility(c, dist_M, dist_R, scale);
+  if (use_prior)
+    for (Eigen::Index a = 0; a < pi.rows(); ++a)
+      for (Eigen::Index b = 0; b < pi.cols(); ++b) pi(a, b) *= std::sqrt(c[size_t(a)].prior * c[size_t(b)].prior);
+  return pi;
+}
+
+Eigen::MatrixXd distortion_compatibility(const std::vector<Candidate>& c, const Eigen::MatrixXd& dist_M,
+                                         const Eigen::MatrixXd& dist_R, double scale) {
   if (!(scale > 0)) throw InputError("distortion_payoff: the scale must be positive");
   const Eigen::Index n = Eigen::Index(c.size());
   for (const auto& a : c)
@@ -21,7 +30,6 @@ Eigen::MatrixXd distortion_payoff(const std::vector<Candidate>& c, const Eigen::
       if (c[a].p == c[b].p || c[a].q == c[b].q) continue;
       double distortion = std::abs(dist_M(c[a].p, c[b].p) - dist_R(c[a].q, c[b].q));
       double v = std::exp(-distortion / scale);
-      if (use_prior) v *= std::sqrt(c[a].prior * c[b].prior);
       pi(a, b) = v;
       pi(b, a) = v;
     }
@@ -122,10 +130,25 @@ DynamicsResult infection_immunization(const Eigen::MatrixXd& payoff, const Eigen
 }
 
 std::vector<Match> select_matches(const std::vector<Candidate>& candidates, const Eigen::MatrixXd& payoff,
-                                  const GameOptions& options) {
+                                  const GameOptions& options, const Eigen::MatrixXd* compatibility) {
   if (options.dynamics != "iid" && options.dynamics != "replicator")
     throw UsageError("unknown game dynamics '" + options.dynamics + "' (use iid or replicator)");
+  const Eigen::MatrixXd& compat = compatibility ? *compatibility : payoff;
+  if (compat.rows() != payoff.rows() || compat.cols() != payoff.cols())
+    throw Error(ExitCode::kInternal, "select_matches: compatibility and payoff sizes differ");
   std::vector<Match> matches;
+  auto conflicts = [&](int a) {
+    for (const auto& m : matches)
+      if (candidates[size_t(a)].p == candidates[size_t(m.candidate)].p ||
+          candidates[size_t(a)].q == candidates[size_t(m.candidate)].q)
+        return true;
+    return false;
+  };
+  auto consistency = [&](int a) {
+    double sum = 0;
+    for (const auto& m : matches) sum += compat(a, m.candidate);
+    return matches.empty() ? 1.0 : sum / double(matches.size());
+  };
   std::vector<int> alive(candidates.size());
   for (size_t i = 0; i < alive.size(); ++i) alive[i] = int(i);
   for (int round = 0; round < options.rounds && alive.size() > 1; ++round) {
@@ -160,14 +183,34 @@ std::vector<Match> select_matches(const std::vector<Candidate>& candidates, cons
     if (int(kept.size()) < options.min_group && round > 0) break;
     matches.insert(matches.end(), kept.begin(), kept.end());
     std::vector<int> next;
-    for (int a : alive) {
-      bool conflict = false;
-      for (const auto& m : matches)
-        conflict |= candidates[size_t(a)].p == candidates[size_t(m.candidate)].p ||
-                    candidates[size_t(a)].q == candidates[size_t(m.candidate)].q;
-      if (!conflict) next.push_back(a);
-    }
+    for (int a : alive)
+      if (!conflicts(a) && (options.min_consistency <= 0 || consistency(a) >= options.min_consistency))
+        next.push_back(a);
     alive.swap(next);
+  }
+  if (options.extend && !matches.empty() && options.min_consistency > 0) {
+    // Greedy extension; the running sums make each addition O(n).
+    const Eigen::Index n = Eigen::Index(candidates.size());
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(n);
+    for (const auto& m : matches) sum += compat.col(m.candidate);
+    std::vector<char> open(size_t(n), 1);
+    for (Eigen::Index a = 0; a < n; ++a) open[size_t(a)] = !conflicts(int(a));
+    for (;;) {
+      Eigen::Index best = -1;
+      double best_score = options.min_consistency;
+      for (Eigen::Index a = 0; a < n; ++a) {
+        if (!open[size_t(a)]) continue;
+        double score = sum[a] / double(matches.size());
+        if (score >= best_score && (best < 0 || score > best_score)) best = a, best_score = score;
+      }
+      if (best < 0) break;
+      matches.push_back({int(best), best_score, options.rounds});
+      sum += compat.col(best);
+      for (Eigen::Index a = 0; a < n; ++a)
+        if (open[size_t(a)] && (candidates[size_t(a)].p == candidates[size_t(best)].p ||
+                                candidates[size_t(a)].q == candidates[size_t(best)].q))
+          open[size_t(a)] = 0;
+    }
   }
   return matches;
 }

@@ -59,6 +59,14 @@ struct GameOptions {
   double support_threshold = 1e-5;  ///< a strategy is in the support when x_a > threshold * max(x)
   int rounds = 3;                  ///< peel rounds: solve, keep the support, drop conflicting candidates, repeat
   int min_group = 3;               ///< stop peeling when a round selects fewer matches than this
+  /// Rounds after the first, and the extension, consider only candidates whose mean compatibility with the
+  /// matches selected so far is at least this (0: off). Without it a later round of a symmetric shape can
+  /// pick the mirrored solution and the matches contradict each other.
+  double min_consistency = 0;
+  /// After the rounds, add greedily, one at a time, the candidate of an unmatched sample with the largest mean
+  /// compatibility with the selection while that mean is >= min_consistency (weight = that mean). The game's
+  /// support is a small dense core (5-10 of 50 samples on TOSCA cats); the extension covers the shape.
+  bool extend = false;
   DynamicsOptions dynamics_options;
 };
 
@@ -69,9 +77,18 @@ struct Match {
   int round = 0;
 };
 
+/// Compatibility of candidate pairs, exp(-|d_M(p, p') - d_R(q, q')| / scale), 0 for pairs sharing p or q: the
+/// payoff without the prior.
+Eigen::MatrixXd distortion_compatibility(const std::vector<Candidate>& candidates, const Eigen::MatrixXd& dist_M,
+                                         const Eigen::MatrixXd& dist_R, double scale);
+
 /// Selects a sparse, one-to-one set of matches: solves the game from the barycentre, keeps the support of the
-/// equilibrium, removes the candidates that share a p or q with a selected one, and repeats `rounds` times.
+/// equilibrium, removes the candidates that share a p or q with a selected one, and repeats `rounds` times
+/// (later rounds among the candidates consistent with the selection, see GameOptions), then optionally extends.
+/// @param[in] compatibility  the payoff without the prior, for the consistency filter and the extension
+///                           (null: the payoff itself)
+/// Match::round of an extension match is `options.rounds`.
 std::vector<Match> select_matches(const std::vector<Candidate>& candidates, const Eigen::MatrixXd& payoff,
-                                  const GameOptions& options = {});
+                                  const GameOptions& options = {}, const Eigen::MatrixXd* compatibility = nullptr);
 
 }  // namespace rfcorr::match

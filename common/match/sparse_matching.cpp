@@ -16,6 +16,10 @@ void SparseMatchingOptions::declare(config::OptionSet& s) {
   s.add("use_prior", &use_prior, "weight the payoff by the square root of both candidates' probabilities");
   s.add("dynamics", &dynamics, "iid (infection-immunization) or replicator");
   s.add("rounds", &rounds, "peel rounds: solve, keep the support, drop conflicting candidates, repeat");
+  s.add("min_consistency", &min_consistency,
+        "later rounds and the extension keep candidates whose mean compatibility exp(-distortion / scale) with "
+        "the selection is at least this (0 = off)");
+  s.add("extend", &extend, "after the rounds, add the most consistent candidate of each unmatched sample greedily");
   s.add("support_threshold", &support_threshold, "a candidate is selected when x > threshold * max x");
   s.add("max_iterations", &max_iterations, "iterations of the dynamics at most");
   s.add("tolerance", &tolerance, "the dynamics stop when no strategy improves by more than this");
@@ -26,6 +30,8 @@ GameOptions SparseMatchingOptions::game() const {
   g.dynamics = dynamics;
   g.support_threshold = support_threshold;
   g.rounds = rounds;
+  g.min_consistency = min_consistency;
+  g.extend = extend;
   g.dynamics_options.max_iterations = max_iterations;
   g.dynamics_options.tolerance = tolerance;
   return g;
@@ -57,8 +63,13 @@ SparseMatches sparse_matching(std::vector<Candidate> candidates, const std::vect
   for (Eigen::Index i = 0; i < dist_R.size(); ++i)
     if (!std::isfinite(dist_R.data()[i])) dist_R.data()[i] = 1e30;
   timer.reset();
-  Eigen::MatrixXd payoff = distortion_payoff(candidates, dist_M, dist_R, options.distortion_scale, options.use_prior);
-  auto matches = select_matches(candidates, payoff, options.game());
+  Eigen::MatrixXd compat = distortion_compatibility(candidates, dist_M, dist_R, options.distortion_scale);
+  Eigen::MatrixXd payoff = compat;
+  if (options.use_prior)
+    for (Eigen::Index a = 0; a < payoff.rows(); ++a)
+      for (Eigen::Index b = 0; b < payoff.cols(); ++b)
+        payoff(a, b) *= std::sqrt(candidates[size_t(a)].prior * candidates[size_t(b)].prior);
+  auto matches = select_matches(candidates, payoff, options.game(), &compat);
   out.seconds_game = timer.seconds();
   for (const auto& m : matches) {
     const auto& c = candidates[size_t(m.candidate)];

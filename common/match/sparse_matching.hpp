@@ -24,6 +24,8 @@ struct SparseMatchingOptions {
   std::string dynamics = "iid";        ///< "iid" (infection-immunization, O(n) per step) or "replicator"
   int rounds = 3;                      ///< peel rounds of the game
   double support_threshold = 1e-3;     ///< in the support when x_a > threshold * max x
+  double min_consistency = 0.5;        ///< see GameOptions::min_consistency
+  bool extend = true;                  ///< see GameOptions::extend
   int max_iterations = 100000;
   double tolerance = 1e-10;
   void declare(config::OptionSet& s);

@@ -3,9 +3,15 @@
 #include <Eigen/QR>
 #include <random>
 
+#include <numeric>
+
 #include "fmap/reference_free.hpp"
 #include "fmap/zoomout.hpp"
+#include "mesh/read.hpp"
+#include "spectral/spectrum.hpp"
+#include "test_support.hpp"
 
+using namespace rfcorr;
 using namespace rfcorr::fmap;
 
 namespace {
@@ -73,10 +79,34 @@ TEST_CASE("ZoomOut recovers a permutation from a 30% corrupted map", "[fmap]") {
   o.k_start = 10;
   o.k_end = k;
   o.step = 5;
+  SECTION("every vertex in every step") { o.num_samples = 0; }
+  SECTION("intermediate steps on a sample of 600 vertices") { o.num_samples = 600; }
   Eigen::VectorXd mass = Eigen::VectorXd::Constant(n, 1.0 / n);
   Eigen::MatrixXd C;
   auto refined = zoomout(start, phi_M, mass, phi_R, o, &C);
   CHECK(refined == truth);
   CHECK(C.rows() == k);
   CHECK(C.isApprox(Eigen::MatrixXd::Identity(k, k), 1e-6));
+}
+
+TEST_CASE("ZoomOut keeps the ground truth between two poses of a real shape", "[fmap][data]") {
+  // TOSCA wolf0 and wolf1 share their connectivity, so the identity is the true map. A refinement must not
+  // move it: an approximate (surface-descent) search once turned 99.8% into 81% on cat9 -> cat0.
+  spectral::SpectrumOptions so;
+  so.num_eigenpairs = 60;
+  const auto wolf0 = spectral::compute_spectrum(mesh::read_mesh(test::source_file("data/demo/wolf0.off").string()), so, "wolf0");
+  const auto wolf1 = spectral::compute_spectrum(mesh::read_mesh(test::source_file("data/demo/wolf1.off").string()), so, "wolf1");
+  const int n = wolf1.num_vertices();
+  REQUIRE(n == wolf0.num_vertices());
+  std::vector<int> identity(static_cast<size_t>(n));
+  std::iota(identity.begin(), identity.end(), 0);
+  ZoomOutOptions o;
+  o.k_start = 20;
+  o.k_end = 60;
+  o.num_samples = 2000;  // fewer than the 4,344 vertices: the sampled path
+  auto refined = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
+  int close = 0;
+  for (int v = 0; v < n; ++v) close += (wolf0.mesh.V.row(refined[size_t(v)]) - wolf0.mesh.V.row(v)).norm() <= 0.05;
+  INFO("within 0.05 of the truth: " << close << " of " << n);
+  CHECK(close >= 0.97 * n);
 }

@@ -102,3 +102,44 @@ TEST_CASE("matching selects the consistent candidates of an isometric point set"
     }
   }
 }
+
+TEST_CASE("later rounds and the extension stay with one of two symmetric solutions", "[match]") {
+  // 20 points in the plane, mirror-symmetric about x = 0 (point i + 10 is the mirror of point i). M = R = the
+  // points; each sample has two candidates, itself and its mirror, which are equally consistent solutions.
+  // The priors favour the identity on half the samples and the mirror on the other half, tempting a mix.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.1, 1);
+  const int H = 10, S = 2 * H;
+  Eigen::MatrixXd P(S, 2);
+  for (int i = 0; i < H; ++i) {
+    P.row(i) << u(rng), u(rng);
+    P.row(i + H) << -P(i, 0), P(i, 1);
+  }
+  auto mirror = [&](int i) { return i < H ? i + H : i - H; };
+  Eigen::MatrixXd d(S, S);
+  for (int i = 0; i < S; ++i)
+    for (int j = 0; j < S; ++j) d(i, j) = (P.row(i) - P.row(j)).norm();
+  std::vector<Candidate> cand;
+  for (int i = 0; i < S; ++i) {
+    const bool favour_identity = i % 2 == 0;
+    cand.push_back({i, i, favour_identity ? 0.6 : 0.4});
+    cand.push_back({i, mirror(i), favour_identity ? 0.4 : 0.6});
+  }
+  Eigen::MatrixXd compat = distortion_compatibility(cand, d, d, 0.05);
+  Eigen::MatrixXd pi = distortion_payoff(cand, d, d, 0.05, true);
+  GameOptions options;
+  options.rounds = 4;
+  options.min_consistency = 0.5;
+  options.extend = true;
+  auto matches = select_matches(cand, pi, options, &compat);
+  int identity = 0, mirrored = 0;
+  for (const auto& m : matches) {
+    const auto& a = cand[size_t(m.candidate)];
+    (a.q == a.p ? identity : mirrored) += 1;
+    CHECK(m.weight > 0);
+    CHECK(m.weight <= 1);
+  }
+  INFO("identity " << identity << ", mirrored " << mirrored);
+  CHECK(std::min(identity, mirrored) == 0);  // one solution, never a mix
+  CHECK(identity + mirrored == S);           // the extension covers every sample
+}
