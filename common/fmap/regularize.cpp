@@ -14,14 +14,27 @@ void RegularizeOptions::declare(config::OptionSet& s) {
         "weight mu of the matches' distance-map term of Eq. 16 on unit-area shapes (the paper's 1 in its units)");
   s.add("nearest", &nearest,
         "point-map conversion: auto (surface search above 24 dimensions), kdtree, brute (exact), surface");
+  s.add("landmark_function", &landmark_function,
+        "functions of the matched points: distance (paper Eq. 13) or gaussian (exp(-d^2 / 2 width^2))");
+  s.add("landmark_width", &landmark_width, "width of the gaussian landmark functions (unit-area shapes)");
 }
 
 namespace {
+// Why gaussians by default: distance maps are smooth, so 50 of them span few directions of the k x k map
+// and leave its antisymmetric (left/right) part to C_pred. With the 50 true matches of TOSCA cat6 -> cat0
+// and C fitted to them at k = 20, distance maps give 43% within 0.05, gaussians of width 0.1 88%; with the
+// game's matches the regularised maps of cat6-10 gained 1.1 points on average (docs/regularisation.md).
 // Phi^T A D for distance maps D (#V x P), with unreachable vertices (another component) counted as zero:
 // they carry no information about the match, and a silent large number would dominate the projection.
-Eigen::MatrixXd project(const Basis& phi, const Eigen::VectorXd& mass, Eigen::MatrixXd D, int k) {
-  for (Eigen::Index i = 0; i < D.size(); ++i)
-    if (!std::isfinite(D.data()[i])) D.data()[i] = 0;
+Eigen::MatrixXd project(const Basis& phi, const Eigen::VectorXd& mass, Eigen::MatrixXd D, int k,
+                        const RegularizeOptions& o) {
+  const bool gaussian = o.landmark_function == "gaussian";
+  const double s = 2 * o.landmark_width * o.landmark_width;
+  for (Eigen::Index i = 0; i < D.size(); ++i) {
+    double& d = D.data()[i];
+    if (gaussian) d = std::isfinite(d) ? std::exp(-d * d / s) : 0;
+    else if (!std::isfinite(d)) d = 0;
+  }
   return phi.leftCols(k).transpose() * (mass.asDiagonal() * D);
 }
 }  // namespace
@@ -38,13 +51,16 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
                      " eigenpairs are available");
   if (p.size() != q.size() || p.size() != w.size()) throw Error(ExitCode::kInternal, "regularize: match lists differ in length");
   const NearestMethod nearest = parse_nearest_method(o.nearest);
+  if (o.landmark_function != "distance" && o.landmark_function != "gaussian")
+    throw UsageError("fmap.landmark_function must be distance or gaussian, not '" + o.landmark_function + "'");
+  if (o.landmark_function == "gaussian" && !(o.landmark_width > 0)) throw UsageError("fmap.landmark_width must be positive");
   RegularizedMap r;
   r.C_pred = C_pred.topLeftCorner(k, k);
   log::Timer timer;
   if (!p.empty()) {
     if (!solver_M || !solver_R) throw Error(ExitCode::kInternal, "regularize: matches but no distance solvers");
-    Eigen::MatrixXd D_p = project(phi_M, mass_M, solver_M->distances(p), k);
-    Eigen::MatrixXd D_q = project(phi_R, mass_R, solver_R->distances(q), k);
+    Eigen::MatrixXd D_p = project(phi_M, mass_M, solver_M->distances(p), k, o);
+    Eigen::MatrixXd D_q = project(phi_R, mass_R, solver_R->distances(q), k, o);
     r.seconds_distance_maps = timer.seconds();
     timer.reset();
     r.C_reg = regularized_fmap(r.C_pred, D_p, D_q, Eigen::Map<const Eigen::VectorXd>(w.data(), Eigen::Index(w.size())),

@@ -19,6 +19,10 @@ struct RegularizeOptions {
   /// hundred); on unit-area shapes the same balance needs a mu of that order (measured: docs/regularisation.md).
   double match_weight = 100.0;
   std::string nearest = "auto";  ///< point-map conversion: auto (surface search), kdtree, brute (exact), surface
+  /// The functions of the matched points: "distance" (the paper's d_p = d_M(p, .)) or "gaussian"
+  /// (exp(-d^2 / (2 width^2)), a bump around p, beyond the paper: see regularize.cpp).
+  std::string landmark_function = "gaussian";
+  double landmark_width = 0.1;  ///< width of the gaussian landmark functions (unit-area shapes)
   void declare(config::OptionSet& s);
 };
 
