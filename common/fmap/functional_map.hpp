@@ -2,7 +2,7 @@
 // Functional maps between two shapes with A-orthonormal Laplace-Beltrami bases (Phi^T A Phi = I, so the
 // projection of a function f is Phi^+ f = Phi^T A f).
 //
-// Direction conventions, written once (docs/functional-maps.md repeats them):
+// Direction conventions, written once (docs/regularisation.md repeats them):
 //  * A correspondence M -> R is a left-stochastic matrix X (|R| x |M|, column m = distribution over R for the
 //    vertex m), as the forest predicts it (paper Eq. 2, 7).
 //  * C_MR (k_R x k_M) maps coefficients of functions on M to coefficients on R: C_MR = Phi_R^+ X Phi_M

@@ -155,15 +155,21 @@ void NearestNeighbors::knn_brute_force(const RowMatrixXf& queries, int k_out, Ei
     const Eigen::Index q0 = b * kQueryBlock, qn = std::min(kQueryBlock, m - q0);
     // per query a max-heap of the k best (distance, index) pairs
     std::vector<std::vector<std::pair<float, int>>> heaps(static_cast<size_t>(qn));
-    Eigen::MatrixXf tile(qn, kTargetBlock);
+    // Row-major: the selection below walks a query's distances contiguously.
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> tile(qn, kTargetBlock);
     Eigen::VectorXf qnorm = queries.middleRows(q0, qn).rowwise().squaredNorm();
     for (Eigen::Index t0 = 0; t0 < n; t0 += kTargetBlock) {
       const Eigen::Index tn = std::min(kTargetBlock, n - t0);
       tile.leftCols(tn).noalias() = queries.middleRows(q0, qn) * targets_.middleRows(t0, tn).transpose();
       for (Eigen::Index i = 0; i < qn; ++i) {
         auto& h = heaps[size_t(i)];
+        const float* row = tile.row(i).data();
+        const float* tnorm = target_norms_.data() + t0;
+        const float qi = qnorm[i];
         for (Eigen::Index j = 0; j < tn; ++j) {
-          std::pair<float, int> cand{std::max(0.0f, qnorm[i] + target_norms_[t0 + j] - 2.0f * tile(i, j)), int(t0 + j)};
+          const float d = qi + tnorm[j] - 2.0f * row[j];
+          if (int(h.size()) >= k && !(d <= h.front().first)) continue;  // the common case: not among the best
+          std::pair<float, int> cand{std::max(0.0f, d), int(t0 + j)};
           if (int(h.size()) < k) {
             h.push_back(cand);
             std::push_heap(h.begin(), h.end());
