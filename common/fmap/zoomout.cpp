@@ -19,18 +19,16 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
         "nearest-neighbour backend: auto (exact: kd-tree up to 24 dimensions, brute force above), kdtree, brute, "
         "surface (approximate, fast, can stop in local minima)");
   s.add("num_samples", &num_samples,
-        "vertices of M mapped by the intermediate steps (seeded uniform sample; 0 = all); the last step maps all");
+        "vertices of each shape the intermediate steps use (seeded uniform samples; 0 = all); the last step maps every vertex of M among every vertex of R");
   s.add("seed", &seed, "seed of the vertex sample");
 }
 
 namespace {
-// Exact unless the surface search is asked for explicitly.
+// Exact unless the surface search is asked for explicitly and the targets are the vertices of faces_R.
 std::vector<int> nearest_targets(const RowMatrixXf& queries, RowMatrixXf targets, NearestMethod method,
                                  const mesh::Faces* faces_R) {
-  if (method == NearestMethod::kSurface) {
-    if (!faces_R) throw UsageError("refine.nearest = surface needs the reference's faces");
-    return SurfaceNearest(std::move(targets), *faces_R).query(queries);
-  }
+  if (method == NearestMethod::kSurface && faces_R) return SurfaceNearest(std::move(targets), *faces_R).query(queries);
+  if (method == NearestMethod::kSurface) method = NearestMethod::kAuto;
   if (method == NearestMethod::kAuto)
     method = targets.cols() <= NearestNeighbors::kKdTreeMaxDimension ? NearestMethod::kKdTree : NearestMethod::kBruteForce;
   return NearestNeighbors(std::move(targets), method).query(queries);
@@ -60,11 +58,15 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
   if (Eigen::Index(T0.size()) != phi_M.rows() || mass_M.size() != phi_M.rows())
     throw Error(ExitCode::kInternal, "zoomout: the map, basis and mass of M differ in size");
   const NearestMethod method = parse_nearest_method(o.nearest);
+  // Both shapes sampled for the intermediate steps (as ZoomOut's authors do): a functional map needs well-spread
+  // points, not all of them. The last conversion maps every vertex of M among every vertex of R.
   const std::vector<int> sample = seeded_sample(int(phi_M.rows()), o.num_samples, o.seed);
+  const std::vector<int> sample_R = seeded_sample(int(phi_R.rows()), o.num_samples, o.seed + 1);
   const Eigen::Index S = Eigen::Index(sample.size());
-  Basis phi_S(S, phi_M.cols());
+  Basis phi_S(S, phi_M.cols()), phi_SR(Eigen::Index(sample_R.size()), phi_R.cols());
+  for (size_t j = 0; j < sample_R.size(); ++j) phi_SR.row(Eigen::Index(j)) = phi_R.row(sample_R[j]);
   Eigen::VectorXd mass_S(S);
-  std::vector<int> T_S(sample.size());
+  std::vector<int> T_S(sample.size());  // vertices of R
   for (Eigen::Index i = 0; i < S; ++i) {
     const int v = sample[size_t(i)], r = T0[size_t(v)];
     if (r < 0 || r >= phi_R.rows())
@@ -73,27 +75,37 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
     mass_S[i] = mass_M[v];
     T_S[size_t(i)] = r;
   }
+  // C_RM = argmin_C sum_s a_s |Phi_M(s, :k) C - Phi_R(T(s), :k)|^2, the pull-back of the map on the sample
+  // (with every vertex, Phi_M^T A Phi_M = I and this is exactly Phi_M^T A Pi Phi_R).
+  auto pullback_on_sample = [&](int k) {
+    Eigen::MatrixXd pulled(S, k);
+    for (Eigen::Index i = 0; i < S; ++i) pulled.row(i) = phi_R.row(T_S[size_t(i)]).head(k);
+    const auto B = phi_S.leftCols(k);
+    const Eigen::MatrixXd weighted = mass_S.asDiagonal() * B;
+    Eigen::MatrixXd fitted = (weighted.transpose() * B).ldlt().solve(weighted.transpose() * pulled);
+    if (!fitted.allFinite())
+      throw NumericalError("zoomout: the sampled basis is singular at k = " + std::to_string(k) + " (raise refine.num_samples)");
+    return fitted;
+  };
   Eigen::MatrixXd C;
   log::Progress progress("zoomout", (o.k_end - o.k_start) / o.step + 2);
   for (int k = o.k_start;; k = std::min(k + o.step, o.k_end)) {
-    // C_RM = argmin_C sum_s a_s |Phi_M(s, :k) C - Phi_R(T(s), :k)|^2, the pull-back of the map on the sample
-    // (with every vertex, Phi_M^T A Phi_M = I and this is exactly Phi_M^T A Pi Phi_R).
-    Eigen::MatrixXd pulled(S, k);
-    for (Eigen::Index i = 0; i < S; ++i) pulled.row(i) = phi_R.row(T_S[size_t(i)]).head(k);
+    C = pullback_on_sample(k);
     const Eigen::MatrixXd B = phi_S.leftCols(k);
-    const Eigen::MatrixXd weighted = mass_S.asDiagonal() * B;
-    C = (weighted.transpose() * B).ldlt().solve(weighted.transpose() * pulled);
-    if (!C.allFinite())
-      throw NumericalError("zoomout: the sampled basis is singular at k = " + std::to_string(k) + " (raise refine.num_samples)");
     progress.advance();
     if (k == o.k_end) break;
-    RowMatrixXf targets = (phi_R.leftCols(k) * C.transpose()).cast<float>();
-    T_S = nearest_targets(B.cast<float>(), std::move(targets), method, faces_R);
+    RowMatrixXf targets = (phi_SR.leftCols(k) * C.transpose()).cast<float>();
+    std::vector<int> nearest = nearest_targets(B.cast<float>(), std::move(targets), method,
+                                               sample_R.size() == size_t(phi_R.rows()) ? faces_R : nullptr);
+    for (size_t i = 0; i < nearest.size(); ++i) T_S[i] = sample_R[size_t(nearest[i])];
   }
   RowMatrixXf targets = (phi_R.leftCols(o.k_end) * C.transpose()).cast<float>();
   std::vector<int> T = nearest_targets(phi_M.leftCols(o.k_end).cast<float>(), std::move(targets), method, faces_R);
   progress.advance();
-  if (C_RM) *C_RM = C;
+  if (C_RM) {  // the pull-back of the final map (the loop's last C saw only R's sample)
+    for (Eigen::Index i = 0; i < S; ++i) T_S[size_t(i)] = T[size_t(sample[size_t(i)])];
+    *C_RM = pullback_on_sample(o.k_end);
+  }
   return T;
 }
 

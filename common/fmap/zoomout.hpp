@@ -22,7 +22,7 @@ struct ZoomOutOptions {
   int k_end = 100;   ///< last spectral size (at most the number of eigenpairs)
   int step = 5;      ///< increase of k per iteration
   std::string nearest = "auto";  ///< nearest-neighbour backend: auto (exact), kdtree, brute or surface
-  int num_samples = 4000;  ///< vertices of M the intermediate steps map (0 or >= |M|: all)
+  int num_samples = 8000;  ///< vertices of each shape the intermediate steps use (0 or >= |V|: all)
   uint64_t seed = 1;       ///< seed of the sample
   void declare(config::OptionSet& s);
 };
