@@ -100,6 +100,33 @@ uint64_t hash_name(const std::string& s) {
   return h;
 }
 
+// "export": [{"run", "test", "method"}]: each names a map the plan makes.
+std::vector<Export> parse_exports(const nlohmann::json& p, const Plan& plan, const std::string& origin) {
+  std::vector<Export> exports;
+  if (!p.contains("export")) return exports;
+  if (!p["export"].is_array()) throw UsageError(origin + ": 'export' is a list of {\"run\", \"test\", \"method\"}");
+  std::set<std::string> names;
+  for (const auto& j : p["export"]) {
+    if (!j.is_object()) throw UsageError(origin + ": an export is {\"run\", \"test\", \"method\"}, not " + j.dump());
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it.key() != "run" && it.key() != "test" && it.key() != "method" && it.key()[0] != '_')
+        throw UsageError(origin + ": export: unknown key '" + it.key() + "' (run, test, method)");
+    Export e{get_or<std::string>(j, "run", "", origin), get_or<std::string>(j, "test", "", origin),
+             get_or<std::string>(j, "method", "regularized", origin)};
+    auto run = std::find_if(plan.runs.begin(), plan.runs.end(), [&](const Run& r) { return r.id == e.run; });
+    if (run == plan.runs.end()) throw UsageError(origin + ": export: no run called '" + e.run + "'");
+    if (std::find(run->tests.begin(), run->tests.end(), e.test) == run->tests.end())
+      throw UsageError(origin + ": export: '" + e.test + "' is not a test shape of run '" + e.run + "'");
+    if (std::find(plan.methods.begin(), plan.methods.end(), e.method) == plan.methods.end())
+      throw UsageError(origin + ": export: method '" + e.method + "' is not among the pipeline's methods " +
+                       nlohmann::json(plan.methods).dump());
+    if (!names.insert(e.test + "." + e.method).second)
+      throw UsageError(origin + ": export: '" + e.test + "' with method '" + e.method + "' is exported twice");
+    exports.push_back(e);
+  }
+  return exports;
+}
+
 }  // namespace
 
 std::string class_of(const std::string& name) {
@@ -119,7 +146,8 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
   if (!p.is_object()) throw UsageError("a pipeline is a JSON object");
   static const std::set<std::string> known = {"name", "description", "dataset", "classes", "protocol", "train_count",
                                               "min_class_size", "seed", "methods", "symmetry", "config", "runs",
-                                              "counts", "test", "class", "report", "max_tests", "symmetry_shape"};
+                                              "counts", "test", "class", "report", "max_tests", "symmetry_shape",
+                                              "export"};
   for (auto it = p.begin(); it != p.end(); ++it)
     if (!known.count(it.key()) && it.key()[0] != '_') throw UsageError(origin + ": unknown key '" + it.key() + "'");
 
@@ -237,6 +265,7 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
       throw UsageError(origin + ": run '" + r.id + "': the reference '" + r.reference + "' is not a training shape");
   }
   if (!plan.symmetry_shape.empty()) plan.shape(plan.symmetry_shape);
+  plan.exports = parse_exports(p, plan, origin);
   return plan;
 }
 

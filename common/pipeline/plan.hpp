@@ -27,6 +27,14 @@ struct Run {
   nlohmann::json config;           ///< per-run config overrides (e.g. train.num_trees), on top of the pipeline's
 };
 
+/// A coloured PLY pair to export (paper Fig. 1): the map one method found for one test shape of a run,
+/// written as OUT/export/<test>.<method>.test.ply and .reference.ply by rfcorr-colorize.
+struct Export {
+  std::string run;     ///< id of the run
+  std::string test;    ///< one of the run's tests
+  std::string method;  ///< one of the plan's methods
+};
+
 /// An expanded experiment.
 struct Plan {
   std::string name;
@@ -39,6 +47,7 @@ struct Plan {
   std::string symmetry_shape;
   nlohmann::json config;             ///< the resolved config (defaults + pipeline overrides), all sections
   nlohmann::json report;             ///< what the summary compares with (the paper's figures)
+  std::vector<Export> exports;       ///< coloured PLY pairs made as part of `all`
   const Shape& shape(const std::string& name) const;
 };
 

@@ -67,6 +67,14 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
     }
   }
   md << "\n![cumulative error curves](curves.png)\n";
+  if (pipeline.contains("export") && pipeline["export"].is_array() && !pipeline["export"].empty()) {
+    md << "\nColoured PLY pairs (paper Fig. 1; the reference coloured by position, each test vertex in the colour of "
+          "its image; open side by side in MeshLab or Blender):\n\n";
+    for (const auto& e : pipeline["export"]) {
+      const std::string stem = "export/" + e.value("test", std::string()) + "." + e.value("method", std::string("regularized"));
+      md << "- `" << stem << ".test.ply` and `" << stem << ".reference.ply` (run " << e.value("run", std::string()) << ")\n";
+    }
+  }
   write_if_changed(out_path, md.str());
 }
 

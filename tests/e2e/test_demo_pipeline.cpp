@@ -3,6 +3,7 @@
 
 #include <fstream>
 
+#include "mesh/read.hpp"
 #include "pipeline/summary.hpp"
 #include "test_support.hpp"
 
@@ -15,7 +16,8 @@ TEST_CASE("the pipeline runs end to end on the embedded wolves and regularisatio
   auto pipeline = dir / "wolf.json";
   std::ofstream(pipeline) << R"({"name": "wolf", "protocol": "explicit",
     "runs": [{"id": "wolf", "train": ["wolf0", "wolf1"], "reference": "wolf0", "tests": ["wolf2"]}],
-    "methods": ["forest", "regularized", "zoomout", "wks"], "symmetry": true})";
+    "methods": ["forest", "regularized", "zoomout", "wks"], "symmetry": true,
+    "export": [{"run": "wolf", "test": "wolf2", "method": "regularized"}]})";
   auto out = dir / "out";
   std::string plan = "'" + test::stage("plan").string() + "' --quiet --pipeline '" + pipeline.string() + "' --data '" +
                      test::source_file("data/demo").string() + "' --out '" + out.string() + "' --bin '" + RFCORR_BIN_DIR +
@@ -41,6 +43,12 @@ TEST_CASE("the pipeline runs end to end on the embedded wolves and regularisatio
   CHECK(plain["regularized"].mean < plain["forest"].mean);
   CHECK(sym["regularized"].within_010 >= sym["forest"].within_010);
   CHECK(sym["regularized"].within_010 >= 0.9);
+  // The coloured pair of the export: wolf2 and the reference wolf0, as their spectra's meshes.
+  for (const char* ply : {"wolf2.regularized.test.ply", "wolf2.regularized.reference.ply"}) {
+    INFO(ply);
+    REQUIRE(fs::exists(out / "export" / ply));
+    CHECK(mesh::read_mesh((out / "export" / ply).string()).num_vertices() == 4344);
+  }
   // A second make has nothing left to do.
   REQUIRE(std::system(("make -q -f '" + (out / "plan.mk").string() + "' all").c_str()) == 0);
 }

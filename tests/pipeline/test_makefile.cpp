@@ -11,22 +11,25 @@ using namespace rfcorr;
 namespace fs = std::filesystem;
 
 namespace {
-// Stand-ins for the stages: each writes its --out (or --csv) and logs its call; rfcorr-plan is the real one.
+// Stand-ins for the stages: each writes its --out (or --table, or --out-test and --out-reference) and logs its
+// call; rfcorr-plan is the real one.
 fs::path fake_bin(const fs::path& dir) {
   auto bin = dir / "bin";
   fs::create_directories(bin);
   const char* script =
       "#!/bin/sh\n"
-      "out=''; csv=''; prev=''\n"
-      "for a in \"$@\"; do [ \"$prev\" = --out ] && out=$a; [ \"$prev\" = --table ] && csv=$a; prev=$a; done\n"
+      "out=''; csv=''; pair=''; prev=''\n"
+      "for a in \"$@\"; do [ \"$prev\" = --out ] && out=$a; [ \"$prev\" = --table ] && csv=$a;\n"
+      "  case \"$prev\" in --out-test|--out-reference) pair=\"$pair $a\";; esac; prev=$a; done\n"
       "echo \"$(basename $0) $out\" >> \"$(dirname $0)/calls.log\"\n"
       "[ -n \"$FAIL\" ] && case \"$out\" in *$FAIL*) exit 3;; esac\n"
+      "if [ -n \"$pair\" ]; then for f in $pair; do echo done > \"$f\"; done; exit 0; fi\n"
       "if [ -n \"$csv\" ]; then\n"
       "  printf 'curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\\nregularized,symmetric,2,10,0.01,0.9,1,0.2\\n' > $csv\n"
       "  exit 0\n"
       "fi\n"
       "echo done > \"$out.tmp\" && mv \"$out.tmp\" \"$out\"\n";
-  for (std::string stage : {"spectrum", "wks", "train", "predict", "fps", "symmetry", "gtmatch", "fmap", "refine", "eval", "affinity"}) {
+  for (std::string stage : {"spectrum", "wks", "train", "predict", "fps", "symmetry", "gtmatch", "fmap", "refine", "eval", "affinity", "colorize"}) {
     auto p = bin / ("rfcorr-" + stage);
     std::ofstream(p) << script;
     fs::permissions(p, fs::perms::owner_all);
@@ -61,7 +64,8 @@ TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only
   nlohmann::json p = {{"name", "t"},
                       {"protocol", "explicit"},
                       {"runs", {{{"id", "a"}, {"train", {"cat0", "cat1"}}, {"tests", {"cat2", "cat3"}}}}},
-                      {"methods", {"forest", "regularized", "zoomout"}}};
+                      {"methods", {"forest", "regularized", "zoomout"}},
+                      {"export", nlohmann::json::array({{{"run", "a"}, {"test", "cat3"}, {"method", "regularized"}}})}};
   std::ofstream(pipeline_file) << p.dump();
   nlohmann::json defaults = {{"fps", {{"num_samples", 50}}}, {"spectrum", {{"k", 100}}}};
   auto out = dir / "out";
@@ -80,6 +84,9 @@ TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only
   CHECK(count_calls(bin, "fps") == 2);  // tests only
   CHECK(count_calls(bin, "eval") == 6 + 1);  // 2 tests x 3 methods, and the combine
   CHECK(count_calls(bin, "symmetry") == 1);
+  CHECK(count_calls(bin, "colorize") == 1);  // one call makes both files of the pair
+  CHECK(fs::exists(out / "export" / "cat3.regularized.test.ply"));
+  CHECK(fs::exists(out / "export" / "cat3.regularized.reference.ply"));
 
   // Up to date: nothing runs again.
   fs::remove(bin / "calls.log");
@@ -93,6 +100,7 @@ TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only
   CHECK(count_calls(bin, "gtmatch") == 2);
   CHECK(count_calls(bin, "fmap") == 2);
   CHECK(count_calls(bin, "refine") == 2);
+  CHECK(count_calls(bin, "colorize") == 1);
   CHECK(count_calls(bin, "spectrum") == 0);
   CHECK(count_calls(bin, "train") == 0);
   CHECK(count_calls(bin, "predict") == 0);

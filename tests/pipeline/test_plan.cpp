@@ -1,8 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 
+#include "pipeline/makefile.hpp"
 #include "pipeline/plan.hpp"
 #include "test_support.hpp"
 #include "util/error.hpp"
@@ -93,4 +97,119 @@ TEST_CASE("malformed pipelines are rejected with what to fix", "[pipeline]") {
   CHECK_THAT(message({{"name", "x"}, {"dataset", "tosca"}, {"runs", {{{"id", "a"}, {"train", {"cat0"}}, {"reference", "cat1"}}}}}),
              Catch::Contains("not a training shape"));
   CHECK_THAT(message({{"name", "x"}, {"protocol", "leave_one_out"}}), Catch::Contains("no runs"));
+}
+
+namespace {
+struct MakeRule {
+  std::vector<std::string> targets, deps;
+  bool grouped = false;
+  std::string recipe;
+};
+
+// The rules of a generated Makefile, by target (a grouped rule under each of its targets).
+std::map<std::string, MakeRule> parse_rules(const std::string& text) {
+  std::map<std::string, MakeRule> rules;
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> current;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '\t') {
+      for (const auto& t : current) rules[t].recipe += line.substr(1) + "\n";
+      continue;
+    }
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos || line.find(":=") != std::string::npos) {
+      current.clear();
+      continue;
+    }
+    MakeRule r;
+    r.grouped = colon > 0 && line[colon - 1] == '&';
+    std::istringstream targets(line.substr(0, r.grouped ? colon - 1 : colon)), deps(line.substr(colon + 1));
+    for (std::string w; targets >> w;) r.targets.push_back(w);
+    for (std::string w; deps >> w;) r.deps.push_back(w);
+    current = r.targets;
+    for (const auto& t : r.targets) rules[t] = r;
+  }
+  return rules;
+}
+
+// The value after `flag` in a command line.
+std::string argument(const std::string& command, const std::string& flag) {
+  std::istringstream in(command);
+  for (std::string w; in >> w;)
+    if (w == flag && in >> w) return w;
+  return "";
+}
+}  // namespace
+
+TEST_CASE("an export colours the map its method's evaluation reads, as part of all", "[pipeline]") {
+  auto data = fake_dataset("plan_export", {{"cat", 4}});
+  nlohmann::json p = {{"name", "x"},
+                      {"dataset", "tosca"},
+                      {"runs", {{{"id", "a"}, {"train", {"cat0", "cat1"}}, {"tests", {"cat2", "cat3"}}}}},
+                      {"methods", {"forest", "regularized", "zoomout", "wks"}},
+                      {"export",
+                       {{{"run", "a"}, {"test", "cat2"}, {"method", "regularized"}},
+                        {{"run", "a"}, {"test", "cat3"}, {"method", "forest"}},
+                        {{"run", "a"}, {"test", "cat2"}, {"method", "zoomout"}},
+                        {{"run", "a"}, {"test", "cat3"}, {"method", "wks"}}}}};
+  auto plan = pipeline::make_plan(p, data.string(), nlohmann::json::object());
+  REQUIRE(plan.exports.size() == 4);
+  CHECK(plan.exports[1].test == "cat3");
+  CHECK(plan.exports[1].method == "forest");
+  auto rules = parse_rules(pipeline::makefile(plan, {"BIN", "OUT", "p.json"}));
+  const auto& all = rules.at("all").deps;
+  const std::map<std::string, std::string> stage_of = {
+      {"regularized", "rfcorr-fmap"}, {"forest", "rfcorr-fmap"}, {"zoomout", "rfcorr-refine"}, {"wks", "rfcorr-fmap"}};
+  for (const auto& e : plan.exports) {
+    INFO(e.test + " " + e.method);
+    const std::string stem = "OUT/export/" + e.test + "." + e.method;
+    REQUIRE(rules.count(stem + ".test.ply"));
+    const auto& rule = rules.at(stem + ".test.ply");
+    CHECK(rule.grouped);
+    CHECK(rule.targets == std::vector<std::string>{stem + ".test.ply", stem + ".reference.ply"});
+    CHECK(std::count(all.begin(), all.end(), stem + ".test.ply") == 1);
+    CHECK(std::count(all.begin(), all.end(), stem + ".reference.ply") == 1);
+    CHECK_THAT(rule.recipe, Catch::Contains("rfcorr-colorize"));
+    // The same map artifact and dataset as the method's evaluation, made by the method's stage.
+    const auto& eval = rules.at("OUT/work/runs/a/" + e.test + "." + e.method + ".eval.h5");
+    const std::string map = argument(eval.recipe, "--map");
+    CHECK(argument(rule.recipe, "--map") == map);
+    CHECK(argument(rule.recipe, "--map-dataset") == argument(eval.recipe, "--map-dataset"));
+    CHECK(std::count(rule.deps.begin(), rule.deps.end(), map) == 1);
+    REQUIRE(rules.count(map));
+    CHECK_THAT(rules.at(map).recipe, Catch::Contains(stage_of.at(e.method)));
+    // M and R: the test's spectrum and the run's reference's.
+    for (const auto& [flag, shape] : {std::pair{"--test", e.test}, std::pair{"--reference", std::string("cat0")}}) {
+      const std::string spectrum = "OUT/work/shapes/" + shape + ".spectrum.h5";
+      CHECK(argument(rule.recipe, flag) == spectrum);
+      CHECK(std::count(rule.deps.begin(), rule.deps.end(), spectrum) == 1);
+    }
+    CHECK(argument(rule.recipe, "--out-test") == stem + ".test.ply");
+    CHECK(argument(rule.recipe, "--out-reference") == stem + ".reference.ply");
+  }
+  CHECK(argument(rules.at("OUT/export/cat3.forest.test.ply").recipe, "--map-dataset") == "map_forest");
+  CHECK(argument(rules.at("OUT/export/cat2.zoomout.test.ply").recipe, "--map") == "OUT/work/runs/a/cat2.zoomout.h5");
+
+  auto message = [&](const nlohmann::json& exports) {
+    auto q = p;
+    q["export"] = exports;
+    try {
+      pipeline::make_plan(q, data.string(), nlohmann::json::object());
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  using nlohmann::json;
+  CHECK_THAT(message(json::array({{{"run", "b"}, {"test", "cat2"}}})), Catch::Contains("no run called 'b'"));
+  CHECK_THAT(message(json::array({{{"run", "a"}, {"test", "cat1"}}})), Catch::Contains("'cat1' is not a test shape of run 'a'"));
+  CHECK_THAT(message(json::array({{{"run", "a"}, {"test", "cat2"}, {"method", "magic"}}})),
+             Catch::Contains("method 'magic' is not among"));
+  CHECK_THAT(message(json::array({{{"run", "a"}, {"test", "cat2"}}, {{"run", "a"}, {"test", "cat2"}, {"method", "regularized"}}})),
+             Catch::Contains("exported twice"));
+  CHECK_THAT(message(json::array({{{"run", "a"}, {"test", "cat2"}, {"shape", "x"}}})), Catch::Contains("unknown key 'shape'"));
+  CHECK_THAT(message(json::object({{"run", "a"}})), Catch::Contains("is a list"));
+  CHECK(message(json::array()) == "(no error)");
 }
