@@ -12,8 +12,9 @@ namespace rfcorr::eval {
 
 /// Colours from positions: each coordinate normalised to the bounding box of `V`, x -> red, y -> green,
 /// z -> blue, 0..255. Linear, so nearby points get similar colours (a channel changes by at most
-/// 255 |dp_axis| / extent_axis + 1) and points apart along any axis get different ones; the two sides of a
-/// shape differ along the axis that crosses its plane of symmetry. An axis of zero extent gives 128.
+/// 255 |dp_axis| / extent_axis + 1) and points apart get different ones (two points d apart differ by about
+/// 255 d / (sqrt(3) extent) levels in some channel), which is what tells a shape's left from its right. An
+/// axis of zero extent gives 128.
 /// @param[in] V  #V x 3 positions (finite)
 /// @return #V x 3 RGB
 mesh::VertexColors position_colors(const mesh::Vertices& V);

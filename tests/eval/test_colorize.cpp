@@ -1,5 +1,6 @@
 // Colour-coded correspondences: the library's colours and the rfcorr-colorize stage's PLY pair.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -116,17 +117,20 @@ TEST_CASE("far-apart vertices get distinct colours, left and right differ", "[ev
       }
   CHECK(far_pairs > 1000000);
   CHECK(same == 0);
-  // Left and right: a vertex off the wolf's plane of symmetry and its mirror image differ in colour.
+  // Left and right: a vertex off the wolf's plane of symmetry and its mirror image differ visibly, so that a
+  // flipped map shows. Mirror images are apart across the plane only, so the difference is in the channel of
+  // the axis closest to the plane's normal.
   auto sym = symmetry::compute_symmetry(wolf);
-  long off_plane = 0, mirrored_alike = 0;
+  std::vector<int> difference;
   for (int v = 0; v < wolf.num_vertices(); ++v) {
     const int s = sym.map[size_t(v)];
     if (s < 0 || (wolf.V.row(v) - wolf.V.row(s)).norm() < 0.05 * diagonal) continue;
-    ++off_plane;
-    mirrored_alike += colors.row(v) == colors.row(s);
+    difference.push_back((colors.row(v).cast<int>() - colors.row(s).cast<int>()).cwiseAbs().maxCoeff());
   }
-  CHECK(off_plane > wolf.num_vertices() / 2);
-  CHECK(mirrored_alike == 0);
+  REQUIRE(difference.size() > size_t(wolf.num_vertices()) / 2);
+  std::nth_element(difference.begin(), difference.begin() + long(difference.size() / 2), difference.end());
+  CHECK(*std::min_element(difference.begin(), difference.end()) >= 6);  // 255 * 0.05 / sqrt(3) - 1
+  CHECK(difference[difference.size() / 2] >= 64);  // a quarter of the range (163 on wolf0)
 }
 
 TEST_CASE("colours pulled back through a map are the reference's colours at the image", "[eval][colorize]") {
