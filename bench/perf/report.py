@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # The timing table of bench/perf/run.sh: reads OUT/times/*.time (wall seconds, peak KB of each stage run) and
 # the artifacts' timing attributes, writes OUT/perf.json and OUT/summary.md (the paper's Sec. 4.4 beside).
-#   report.py OUT REFERENCE TEST...
+#   report.py OUT REFERENCE SYM TEST...    (SYM: KIDS sym.txt for the symmetric accuracy, or - for none)
 import json
 import os
 import platform
@@ -10,7 +10,7 @@ import sys
 import h5py
 import numpy as np
 
-out, reference, tests = sys.argv[1], sys.argv[2], sys.argv[3:]
+out, reference, sym_file, tests = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
 maps = os.path.join(out, 'maps')
 
 # The paper (Core i7, 8 GB): 20 training shapes and 10 test shapes of 80K points each.
@@ -49,6 +49,8 @@ train = {'trees': len(trees), 'shapes': len(training), 'samples': int(trees[0]['
 
 with h5py.File(os.path.join(out, 'tables', reference + '.spectrum.h5'), 'r') as h:
     VR = h['mesh/vertices'][:]  # unit area: Euclidean distances are already divided by sqrt(area)
+# KIDS sym.txt: one line of 1-based indices (as floats), the left/right mirror of each vertex.
+sym = np.loadtxt(sym_file).astype(int).ravel() - 1 if sym_file != '-' else None
 
 
 def euclidean_error(path, dataset):
@@ -56,8 +58,13 @@ def euclidean_error(path, dataset):
     connectivity); a lower bound of the geodesic error the pipeline's evaluation reports."""
     with h5py.File(path, 'r') as h:
         f = h[dataset][:]
-    e = np.linalg.norm(VR[f] - VR[np.arange(len(f))], axis=1)
-    return {'mean': float(e.mean()), 'within_005': float((e <= 0.05).mean())}
+    truth = np.arange(len(f))
+    e = np.linalg.norm(VR[f] - VR[truth], axis=1)
+    result = {'mean': float(e.mean()), 'within_005': float((e <= 0.05).mean())}
+    if sym is not None:
+        es = np.minimum(e, np.linalg.norm(VR[f] - VR[sym[truth]], axis=1))
+        result.update({'mean_sym': float(es.mean()), 'within_005_sym': float((es <= 0.05).mean())})
+    return result
 
 
 per_shape = []
@@ -125,6 +132,8 @@ json.dump(report, open(os.path.join(out, 'perf.json'), 'w'), indent=2)
 
 
 def s_(x):
+    if x < 0.1:
+        return f'{1000 * x:.1f} ms'
     return f'{x:.2f} s' if x < 10 else f'{x:.1f} s' if x < 100 else f'{x:.0f} s'
 
 
@@ -165,7 +174,7 @@ labels = [('fps', 'farthest point sampling (the fps stage\'s wall)', '5%'),
           ('other', 'other: reading artifacts, candidates, process start', '-')]
 for key, text, paper in labels:
     st = rp['parts_seconds'][key]
-    md.append(f"| - {text} | {s_(st['mean'])} ({100 * shares[key]:.0f}%) | | {paper} |")
+    md.append(f"| - {text} | {s_(st['mean'])} ({100 * shares[key]:.1f}%) | | {paper} |")
 md += [
     f"| ZoomOut refinement, per shape (not in the paper) | {rng(report['refine']['wall_seconds'])} | "
     f"{mb(report['refine']['peak_mb'])} | - |",
@@ -177,17 +186,20 @@ md += [
     '`seconds_solver_setup`, `seconds_distance_maps`, `seconds_solve`, `seconds_conversion`; "other" is the three '
     'stage walls minus these. Per shape (seconds, stage walls; accuracy: fraction of vertices whose image lies '
     'within 0.05 of the truth in Euclidean distance on the unit-area reference, a lower bound of the geodesic '
-    'error, plain: a left/right flip counts as wrong):',
+    'error; plain, and symmetric where a match to the mirror of the truth counts as correct, as the paper '
+    'counts):',
     '',
-    '| shape | predict | fps | gtmatch | fmap | regularisation | refine | forest / regularised / ZoomOut within 0.05 |',
-    '|---|---:|---:|---:|---:|---:|---:|---|',
+    '| shape | predict | fps | gtmatch | fmap | regularisation | refine | within 0.05, plain: forest / regularised / '
+    'ZoomOut | symmetric: forest / regularised / ZoomOut |',
+    '|---|---:|---:|---:|---:|---:|---:|---|---|',
 ]
 for r in per_shape:
     a = r['accuracy_euclidean']
+    def acc(key):
+        return ' / '.join(f"{100 * a[m][key]:.1f}%" for m in ('forest', 'regularized', 'zoomout')) if key in a['forest'] else '-'
     md.append(f"| {r['shape']} | {r['predict']['wall_seconds']:.1f} | {r['fps']['wall_seconds']:.1f} | "
               f"{r['gtmatch']['wall_seconds']:.1f} | {r['fmap']['wall_seconds']:.1f} | "
               f"{r['regularize']['wall_seconds']:.1f} | {r['refine']['wall_seconds']:.1f} | "
-              f"{100 * a['forest']['within_005']:.1f}% / {100 * a['regularized']['within_005']:.1f}% / "
-              f"{100 * a['zoomout']['within_005']:.1f}% |")
+              f"{acc('within_005')} | {acc('within_005_sym')} |")
 md.append('')
 open(os.path.join(out, 'summary.md'), 'w').write('\n'.join(md))

@@ -80,5 +80,7 @@ for s in "${tests[@]}"; do
 done
 uptime > "$out/load_after.txt"
 
-/usr/bin/python3 "$here/report.py" "$out" "$reference" "${tests[@]}"
+sym=-
+[ -f "$kids/sym.txt" ] && sym=$kids/sym.txt
+/usr/bin/python3 "$here/report.py" "$out" "$reference" "$sym" "${tests[@]}"
 cat "$out/summary.md"
