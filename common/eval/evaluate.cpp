@@ -197,7 +197,8 @@ EvalResult evaluate(const mesh::TriMesh& target, const VertexMap& map, const Ver
   r.vertices = sample_vertices(truth, options.num_samples, options.seed);
   for (int g : truth) r.candidates += g >= 0;
   r.sampled = long(r.vertices.size()) < r.candidates;
-  const double bound = options.curve_max * r.sqrt_area;
+  if (options.exact_max < 0) throw UsageError("eval.exact_max must be 0 (curve_max) or positive");
+  const double bound = (options.exact_max > 0 ? std::min(options.exact_max, options.curve_max) : options.curve_max) * r.sqrt_area;
 
   std::vector<Pair> pairs(r.vertices.size());
   for (size_t k = 0; k < pairs.size(); ++k) {

@@ -24,6 +24,7 @@ struct EvalOptions {
   int num_samples = 1000;
   uint64_t seed = 0;
   double curve_max = 0.25;
+  double exact_max = 0;  ///< exact distances up to this error, heat beyond (0: curve_max)
   int curve_points = 251;
   int max_piece_vertices = 10000;
   double heat_skip_margin = 0.03;
@@ -37,6 +38,9 @@ struct EvalOptions {
     s.add("num_samples", &num_samples, "vertices of M evaluated (a seeded sample); 0 or >= #V_M: all of them");
     s.add("seed", &seed, "chooses the sample");
     s.add("curve_max", &curve_max, "end of the cumulative curve (normalised error); exact geodesics up to it");
+    s.add("exact_max", &exact_max,
+          "exact: exact geodesics for errors up to this (0 = curve_max), the heat method's distance beyond; "
+          "0.1 keeps the reported fractions within 0.05 and 0.1 exact at a fraction of the cost on poor maps");
     s.add("curve_points", &curve_points, "points of the curve on [0, curve_max]");
     s.add("max_piece_vertices", &max_piece_vertices,
           "exact: a pair whose piece of N would exceed this many vertices gets the heat distance (counted)");

@@ -143,6 +143,35 @@ TEST_CASE("exact evaluation on a TOSCA shape agrees with full exact distance map
   CHECK(exact_count > 10);
 }
 
+TEST_CASE("exact_max keeps the errors below it exact and puts the others beyond it", "[eval][data]") {
+  RFCORR_REQUIRE_DATA("tosca/wolf0.off");
+  auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
+  const int n = wolf.num_vertices();
+  std::mt19937 rng(3);
+  eval::VertexMap map(static_cast<size_t>(n));
+  for (int v = 0; v < n; ++v) map[size_t(v)] = std::clamp(v + int(rng() % 400) - 200, 0, n - 1);
+  eval::EvalOptions full;
+  full.num_samples = 60;
+  eval::EvalOptions partial = full;
+  partial.exact_max = 0.1;
+  auto a = eval::evaluate(wolf, map, identity(n), {}, full);
+  auto b = eval::evaluate(wolf, map, identity(n), {}, partial);
+  REQUIRE(a.vertices == b.vertices);
+  int below = 0, above = 0;
+  for (size_t q = 0; q < a.vertices.size(); ++q) {
+    if (a.error[q] <= 0.1) {
+      CHECK(b.error[q] == Approx(a.error[q]).margin(1e-12));  // the same exact value
+      ++below;
+    } else {
+      CHECK(b.error[q] >= 0.1 * (1 - 1e-9));  // still counted beyond 0.1
+      ++above;
+    }
+  }
+  CHECK(below > 5);
+  CHECK(above > 5);
+  CHECK(a.summary.within_010 == Approx(b.summary.within_010));
+}
+
 TEST_CASE("sampling is seeded, without repeats, over the vertices with ground truth", "[eval]") {
   eval::VertexMap truth(1000, -1);
   for (int v = 0; v < 1000; v += 2) truth[size_t(v)] = v;
