@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     io::write_attr(root, "seconds_distance_maps", result.seconds_distance_maps);
     io::write_attr(root, "seconds_solve", result.seconds_solve);
     io::write_attr(root, "seconds_conversion", result.seconds_conversion);
+    io::write_attr(root, "seconds_conversion_pred", result.seconds_conversion_pred);
     io::write_attr(root, "seconds_total", total.seconds());
     writer.commit();
   });

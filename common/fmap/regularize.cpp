@@ -71,6 +71,8 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
   r.seconds_solve = timer.seconds();
   timer.reset();
   r.map_pred = p2p_from_fmap(r.C_pred, phi_M, phi_R, nearest, faces_R);
+  r.seconds_conversion_pred = timer.seconds();
+  timer.reset();
   r.map_reg = p.empty() ? r.map_pred : p2p_from_fmap(r.C_reg, phi_M, phi_R, nearest, faces_R);
   r.seconds_conversion = timer.seconds();
   return r;

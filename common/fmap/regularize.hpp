@@ -32,7 +32,9 @@ struct RegularizedMap {
   Eigen::MatrixXd C_reg;      ///< k x k, Eq. 16 (equal to C_pred without matches)
   std::vector<int> map_pred;  ///< point map M -> R of C_pred
   std::vector<int> map_reg;   ///< point map M -> R of C_reg
-  double seconds_distance_maps = 0, seconds_solve = 0, seconds_conversion = 0;
+  double seconds_distance_maps = 0, seconds_solve = 0;
+  double seconds_conversion = 0;       ///< point map of C_reg (the regularisation's own)
+  double seconds_conversion_pred = 0;  ///< point map of C_pred (the "before" curve)
 };
 
 /// Regularises a predicted functional map with weighted sparse matches.
