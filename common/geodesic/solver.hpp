@@ -36,7 +36,7 @@ struct HeatOptions {
   double time_factor = 1.0;
   /// Sources solved together: the triangular solves run on an n x block_size right-hand side (BLAS-3).
   /// Results do not depend on it beyond rounding in the last digits.
-  int block_size = 32;
+  int block_size = 16;  // 16 beat 32 by 1.8-1.9x at 28K and 52K (bench/regularize/README.md): the blocks stay in cache
   /// Work on the intrinsic Delaunay triangulation (geodesic/intrinsic.hpp): non-negative cotangent weights,
   /// accurate on meshes with obtuse triangles (all of TOSCA). Off: the cotangent Laplacian of the mesh as it is.
   bool intrinsic_delaunay = true;
@@ -87,7 +87,7 @@ std::vector<long> count_unreachable(const Eigen::MatrixXd& distances);
 struct GeodesicsOptions {
   std::string method = "heat";
   double heat_time_factor = 1.0;
-  int heat_block_size = 32;
+  int heat_block_size = 16;
   bool heat_intrinsic_delaunay = true;
 
   void declare(config::OptionSet& s) {
