@@ -1,0 +1,96 @@
+// rfcorr-gtmatch and rfcorr-fmap run as built: matching without a reference (paper Sec. 3.2) on two wolf poses
+// the forest never saw, and bad inputs.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/artifact.hpp"
+#include "io/hdf5.hpp"
+#include "spectral/spectrum.hpp"
+#include "test_support.hpp"
+
+using namespace rfcorr;
+namespace fs = std::filesystem;
+using test::q;
+using test::run;
+
+namespace {
+// Spectra, WKS tables and predictions of the three demo wolves, with a forest trained on wolf0 only.
+struct WolfArtifacts {
+  fs::path dir = test::scratch_dir("match_stages");
+  fs::path err = dir / "err.txt";
+  fs::path spectrum(int i) const { return dir / ("wolf" + std::to_string(i) + ".spectrum.h5"); }
+  fs::path wks(int i) const { return dir / ("wolf" + std::to_string(i) + ".wks.h5"); }
+  fs::path pred(int i) const { return dir / ("wolf" + std::to_string(i) + ".pred.h5"); }
+  fs::path forest = dir / "forest.h5", fps = dir / "wolf1.fps.h5";
+
+  WolfArtifacts() {
+    for (int i = 0; i < 3; ++i) {
+      const fs::path mesh = test::source_file("data/demo/wolf" + std::to_string(i) + ".off");
+      REQUIRE(run(q(test::stage("spectrum")) + " --quiet --mesh " + q(mesh) + " --out " + q(spectrum(i)), err) == 0);
+      REQUIRE(run(q(test::stage("wks")) + " --quiet --spectrum " + q(spectrum(i)) + " --out " + q(wks(i)), err) == 0);
+    }
+    REQUIRE(run(q(test::stage("train")) + " --quiet --wks " + q(wks(0)) + " --set train.num_trees=8 --out " + q(forest), err) == 0);
+    for (int i = 1; i < 3; ++i)
+      REQUIRE(run(q(test::stage("predict")) + " --quiet --forest " + q(forest) + " --wks " + q(wks(i)) + " --out " + q(pred(i)), err) == 0);
+    REQUIRE(run(q(test::stage("fps")) + " --quiet --mesh " + q(spectrum(1)) + " --out " + q(fps), err) == 0);
+  }
+  std::string gtmatch(const fs::path& samples, const fs::path& out) const {
+    return q(test::stage("gtmatch")) + " --quiet --test " + q(spectrum(1)) + " --reference " + q(spectrum(2)) +
+           " --prediction " + q(pred(1)) + " --reference-prediction " + q(pred(2)) + " --samples " + q(samples) +
+           " --out " + q(out);
+  }
+  std::string fmap(const fs::path& matches, const fs::path& out) const {
+    return q(test::stage("fmap")) + " --quiet --test " + q(spectrum(1)) + " --reference " + q(spectrum(2)) +
+           " --prediction " + q(pred(1)) + " --reference-prediction " + q(pred(2)) + " --matches " + q(matches) +
+           " --out " + q(out);
+  }
+};
+
+// Fraction of wolf1's vertices mapped within `radius` (unit-area units) of their true image on wolf2 (the
+// poses share their vertex order).
+double fraction_within(const fs::path& fmap_file, const std::string& dataset, const spectral::Spectrum& wolf2,
+                       double radius) {
+  io::ArtifactReader in(fmap_file.string(), "");
+  Eigen::VectorXi map = io::read_vector<int32_t>(in.root(), dataset, wolf2.num_vertices());
+  int close = 0;
+  for (int v = 0; v < map.size(); ++v) close += (wolf2.mesh.V.row(map[v]) - wolf2.mesh.V.row(v)).norm() <= radius;
+  return double(close) / double(map.size());
+}
+}  // namespace
+
+TEST_CASE("matching without a reference: two unseen wolf poses, far better than chance", "[match][stages]") {
+  WolfArtifacts a;
+  const fs::path matches = a.dir / "matches.h5", fmap = a.dir / "fmap.h5";
+  REQUIRE(run(a.gtmatch(a.fps, matches), a.err) == 0);
+  REQUIRE(run(a.fmap(matches, fmap), a.err) == 0);
+  const auto wolf2 = spectral::read_spectrum(a.spectrum(2).string());
+  // Chance: a uniformly random vertex lies within 0.1 of a point for ~3% of a unit-area surface.
+  const double regularised = fraction_within(fmap, "map", wolf2, 0.1);
+  const double forest = fraction_within(fmap, "map_forest", wolf2, 0.1);
+  INFO("within 0.1: regularised " << regularised << ", forest " << forest);
+  CHECK(regularised >= 0.6);
+  CHECK(regularised > forest);
+}
+
+TEST_CASE("gtmatch and fmap reject inputs that do not fit, naming the file", "[match][stages]") {
+  WolfArtifacts a;
+  // Samples of another shape: a vertex index beyond wolf1's.
+  const fs::path bad_samples = a.dir / "bad.fps.txt";
+  std::ofstream(bad_samples) << "0\n1000000\n";
+  const fs::path matches = a.dir / "matches.h5";
+  CHECK(run(a.gtmatch(bad_samples, matches), a.err) == 2);
+  CHECK(test::slurp(a.err).find("bad.fps.txt") != std::string::npos);
+  CHECK_FALSE(fs::exists(matches));
+  // A prediction file that is not there.
+  const std::string mismatched = q(test::stage("fmap")) + " --quiet --test " + q(a.spectrum(1)) + " --reference " +
+                                 q(a.spectrum(2)) + " --prediction " + q(a.dir / "missing.pred.h5") + " --out " +
+                                 q(a.dir / "fmap.h5");
+  CHECK(run(mismatched, a.err) != 0);
+  CHECK(test::slurp(a.err).find("missing.pred.h5") != std::string::npos);
+  CHECK_FALSE(fs::exists(a.dir / "fmap.h5"));
+}
