@@ -20,15 +20,17 @@ using test::run;
 
 namespace {
 // Spectra, WKS tables and predictions of the three demo wolves, with a forest trained on wolf0 only.
+// Each test case gets its own folder: ctest runs the cases of this file side by side.
 struct WolfArtifacts {
-  fs::path dir = test::scratch_dir("match_stages");
+  explicit WolfArtifacts(const std::string& name) : dir(test::scratch_dir("match_stages/" + name)) { make(); }
+  fs::path dir;
   fs::path err = dir / "err.txt";
   fs::path spectrum(int i) const { return dir / ("wolf" + std::to_string(i) + ".spectrum.h5"); }
   fs::path wks(int i) const { return dir / ("wolf" + std::to_string(i) + ".wks.h5"); }
   fs::path pred(int i) const { return dir / ("wolf" + std::to_string(i) + ".pred.h5"); }
   fs::path forest = dir / "forest.h5", fps = dir / "wolf1.fps.h5";
 
-  WolfArtifacts() {
+  void make() {
     for (int i = 0; i < 3; ++i) {
       const fs::path mesh = test::source_file("data/demo/wolf" + std::to_string(i) + ".off");
       REQUIRE(run(q(test::stage("spectrum")) + " --quiet --mesh " + q(mesh) + " --out " + q(spectrum(i)), err) == 0);
@@ -64,7 +66,7 @@ double fraction_within(const fs::path& fmap_file, const std::string& dataset, co
 }  // namespace
 
 TEST_CASE("matching without a reference: two unseen wolf poses, far better than chance", "[match][stages]") {
-  WolfArtifacts a;
+  WolfArtifacts a("reference_free");
   const fs::path matches = a.dir / "matches.h5", fmap = a.dir / "fmap.h5";
   REQUIRE(run(a.gtmatch(a.fps, matches), a.err) == 0);
   REQUIRE(run(a.fmap(matches, fmap), a.err) == 0);
@@ -78,7 +80,7 @@ TEST_CASE("matching without a reference: two unseen wolf poses, far better than 
 }
 
 TEST_CASE("gtmatch and fmap reject inputs that do not fit, naming the file", "[match][stages]") {
-  WolfArtifacts a;
+  WolfArtifacts a("bad_inputs");
   // Samples of another shape: a vertex index beyond wolf1's.
   const fs::path bad_samples = a.dir / "bad.fps.txt";
   std::ofstream(bad_samples) << "0\n1000000\n";
