@@ -31,26 +31,33 @@ int main(int argc, char** argv) {
       "plain and symmetry-aware, its cumulative curve on [0, curve_max], mean, fractions within 0.05 and 0.1,\n"
       "area under the curve ('eval' artifact, and CSV with --csv PREFIX).\n"
       "With --combine, pools evaluations per label into one curve each (CSV with --csv FILE, PNG with --plot).");
-  std::string map_path, target_path, truth_path, sym_path, out_path, csv_path, plot_path, title, table_path;
-  std::string map_dataset = "map";
-  std::vector<std::string> combine_paths;
+  std::string target_path, truth_path, sym_path, csv_path, plot_path, title, table_path;
+  std::vector<std::string> map_paths, map_datasets, labels, out_paths, combine_paths;
   eval::EvalOptions options;
-  cli.add_path("--map", &map_path, "the map M -> N: .h5 with dataset 'map' or text, one index per line", false);
+  cli.add_paths("--map", &map_paths,
+                "the map M -> N: .h5 with dataset 'map' or text, one index per line; several maps of one test are "
+                "evaluated together (same vertices, shared geodesic solves), one --out each",
+                false);
   cli.add_path("--target", &target_path, "the mesh N (mesh file or spectrum artifact)", false);
   cli.add_path("--truth", &truth_path, "ground truth M -> N (text: 'm n' per line or one index per line; .h5 'map'); default identity", false);
   cli.add_path("--sym", &sym_path, "symmetry map of N (symmetry artifact or text, e.g. kid00_sym.txt, sym.txt)", false);
   cli.add_paths("--combine", &combine_paths, "eval artifacts to pool into one curve per label", false);
-  cli.add_path("--out", &out_path, "output artifact (.h5)");
+  cli.add_paths("--out", &out_paths, "output artifact (.h5), one per --map");
   cli.add_path("--csv", &csv_path, "CSV output: a prefix (single evaluation) or a file (combined curves)", false);
   cli.add_path("--plot", &plot_path, "combined curves as a PNG (gnuplot)", false);
   cli.add_path("--table", &table_path, "combined curves' summary table (CSV: one row per curve and error kind)", false);
-  cli.add_value("--map-dataset", &map_dataset, "dataset of an HDF5 --map holding the map (default map)", false);
+  cli.add_values("--map-dataset", &map_datasets,
+                 "dataset of an HDF5 --map holding the map (default map): one for all maps, or one per map", false);
+  cli.add_values("--label", &labels,
+                 "name of each map's method in the curves, one per --map (default: eval.label, or the map's name)",
+                 false);
   cli.add_value("--title", &title, "plot title");
   cli.add_section("eval", &options);
   return stage::run(cli, argc, argv, [&] {
     if (!combine_paths.empty()) {
-      if (!map_path.empty() || !target_path.empty())
+      if (!map_paths.empty() || !target_path.empty())
         throw UsageError("--combine pools existing evaluations; it takes no --map or --target");
+      if (out_paths.size() != 1) throw UsageError("--combine writes one --out artifact");
       std::vector<eval::StoredEval> evals;
       for (const auto& p : combine_paths) evals.push_back(eval::read_eval(p));
       auto curves = eval::combine(evals, options.curve_max, options.curve_points);
@@ -60,37 +67,60 @@ int main(int argc, char** argv) {
                c.summary);
         if (c.has_sym) report(c.label + ", symmetry-aware", c.summary_sym);
       }
-      eval::write_combined(out_path, cli.provenance("eval-combined", combine_paths), curves);
+      eval::write_combined(out_paths[0], cli.provenance("eval-combined", combine_paths), curves);
       if (!csv_path.empty()) eval::write_combined_csv(csv_path, curves);
       if (!table_path.empty()) eval::write_combined_table(table_path, curves);
       if (!plot_path.empty()) eval::plot_curves(plot_path, curves, title.empty() ? "cumulative geodesic error" : title);
       return;
     }
-    if (map_path.empty() || target_path.empty())
+    if (map_paths.empty() || target_path.empty())
       throw UsageError("give --map and --target (or --combine FILES...); see rfcorr-eval --help");
     if (!plot_path.empty()) throw UsageError("--plot belongs to --combine (one evaluation: use its curve CSV)");
+    const size_t K = map_paths.size();
+    if (out_paths.size() != K)
+      throw UsageError("give one --out per --map (" + std::to_string(K) + " maps, " + std::to_string(out_paths.size()) + " outputs)");
+    if (map_datasets.size() > 1 && map_datasets.size() != K)
+      throw UsageError("--map-dataset: give one dataset for all maps or one per map (" + std::to_string(K) + ")");
+    if (!labels.empty() && labels.size() != K) throw UsageError("--label: give one label per map (" + std::to_string(K) + ")");
+    if (K > 1 && !csv_path.empty()) throw UsageError("--csv takes one map; evaluate the maps one by one for their CSV");
     mesh::TriMesh target = geodesic::load_mesh(target_path);
     const int n = target.num_vertices();
-    eval::VertexMap map = eval::read_map(map_path, n, options.map_base, map_dataset);
-    eval::VertexMap truth = truth_path.empty() ? eval::identity_truth(int(map.size()), n)
-                                               : eval::read_truth(truth_path, int(map.size()), n, options.truth_base);
+    std::vector<eval::VertexMap> maps;
+    for (size_t i = 0; i < K; ++i) {
+      const std::string dataset = map_datasets.empty() ? "map" : map_datasets[map_datasets.size() == 1 ? 0 : i];
+      maps.push_back(eval::read_map(map_paths[i], n, options.map_base, dataset));
+      if (maps[i].size() != maps[0].size())
+        throw InputError(map_paths[i], "", "has " + std::to_string(maps[i].size()) + " entries but " + map_paths[0] +
+                                               " has " + std::to_string(maps[0].size()) + ": the maps are not of one shape");
+    }
+    eval::VertexMap truth = truth_path.empty() ? eval::identity_truth(int(maps[0].size()), n)
+                                               : eval::read_truth(truth_path, int(maps[0].size()), n, options.truth_base);
     eval::VertexMap sym = sym_path.empty() ? eval::VertexMap() : eval::read_symmetry(sym_path, n, options.sym_base);
 
-    eval::EvalResult result = eval::evaluate(target, map, truth, sym, options);
-    eval::EvalInfo info;
-    info.label = options.label.empty() ? std::filesystem::path(map_path).stem().string() : options.label;
-    info.truth = truth_path.empty() ? "identity" : truth_path;
-    info.symmetry = sym_path;
-    info.method = options.method;
-    log::info(std::to_string(result.vertices.size()) + " of " + std::to_string(result.candidates) +
-              " vertices evaluated (" + (result.sampled ? "seeded sample" : "all") + ") in " +
-              std::to_string(result.seconds) + " s; geodesics: " + eval::geodesics_description(options));
-    report("plain", result.summary);
-    if (!sym.empty()) report("symmetry-aware", result.summary_sym);
-    std::vector<std::string> inputs = {map_path, target_path};
-    if (!truth_path.empty()) inputs.push_back(truth_path);
-    if (!sym_path.empty()) inputs.push_back(sym_path);
-    eval::write_eval(out_path, cli.provenance("eval", inputs), result, options, info);
-    if (!csv_path.empty()) eval::write_eval_csv(csv_path, result);
+    std::vector<eval::EvalResult> results = eval::evaluate_many(target, maps, truth, sym, options);
+    log::info(std::to_string(results[0].vertices.size()) + " of " + std::to_string(results[0].candidates) +
+              " vertices evaluated (" + (results[0].sampled ? "seeded sample" : "all") + ") for " + std::to_string(K) +
+              (K > 1 ? " maps" : " map") + " in " + std::to_string(results[0].seconds) + " s; geodesics: " +
+              eval::geodesics_description(options));
+    // Everything is computed before anything is written, and each artifact is written under a temporary name.
+    for (size_t i = 0; i < K; ++i) {
+      eval::EvalInfo info;
+      info.label = !labels.empty() ? labels[i]
+                   : !options.label.empty() ? options.label
+                                            : std::filesystem::path(map_paths[i]).stem().string();
+      info.truth = truth_path.empty() ? "identity" : truth_path;
+      info.symmetry = sym_path;
+      info.method = options.method;
+      const std::string prefix = K > 1 ? info.label + ": " : "";
+      report(prefix + "plain", results[i].summary);
+      if (!sym.empty()) report(prefix + "symmetry-aware", results[i].summary_sym);
+      std::vector<std::string> inputs = {map_paths[i], target_path};
+      if (!truth_path.empty()) inputs.push_back(truth_path);
+      if (!sym_path.empty()) inputs.push_back(sym_path);
+      eval::EvalOptions recorded = options;
+      recorded.label = info.label;
+      eval::write_eval(out_paths[i], cli.provenance("eval", inputs), results[i], recorded, info);
+    }
+    if (!csv_path.empty()) eval::write_eval_csv(csv_path, results[0]);
   });
 }

@@ -31,82 +31,100 @@ void check_options(const EvalOptions& o) {
   if (o.max_piece_vertices < 0) throw UsageError("eval.max_piece_vertices must be 0 (no limit) or positive");
 }
 
-// One evaluated vertex: the pair(s) whose distances are needed, from f(m) to g(m) and to sym(g(m)).
-struct Pair {
-  int from = -1, truth = -1, mirror = -1;  // mirror = sym(g(m)), -1 without
-  double heat_truth = 0, heat_mirror = 0;
-  double d_truth = 0, d_mirror = 0;
-  Source s_truth = Source::kExact, s_mirror = Source::kExact;
+// The distances one evaluated vertex m needs, for every map f_i: d(f_i(m), g(m)) and d(f_i(m), sym(g(m))).
+// They are solved from the truth side, so that the maps of one test share their sources: one bounded exact
+// solve from g(m) answers all the f_i(m) at once, at about the cost of the farthest of them.
+struct Side {
+  int source = -1;                 // g(m) (side 0) or sym(g(m)) (side 1); -1: no such side
+  std::vector<double> heat, dist;  // per map
+  std::vector<Source> how;         // per map
+};
+struct Vertex {
+  Side side[2];
 };
 
-// Heat distances from every f(m) to g(m) and sym(g(m)), in chunks (a full S x #V block would not fit).
-void heat_distances(const mesh::TriMesh& target, std::vector<Pair>& pairs) {
-  // Pairs with f(m) = g(m) (and = sym(g(m))) need no distance at all.
-  std::vector<size_t> needed;
-  for (size_t k = 0; k < pairs.size(); ++k)
-    if (pairs[k].from != pairs[k].truth || (pairs[k].mirror >= 0 && pairs[k].from != pairs[k].mirror)) needed.push_back(k);
+// Heat distances from every g(m) and sym(g(m)) to the f_i(m), in chunks (a full S x #V block would not fit).
+void heat_distances(const mesh::TriMesh& target, const std::vector<const VertexMap*>& maps,
+                    const std::vector<int>& vertices, std::vector<Vertex>& at) {
+  std::vector<std::pair<size_t, int>> needed;  // (evaluated vertex, side) whose source differs from some f_i(m)
+  for (size_t k = 0; k < at.size(); ++k)
+    for (int w = 0; w < 2; ++w) {
+      const int src = at[k].side[w].source;
+      if (src < 0) continue;
+      bool any = false;
+      for (const VertexMap* f : maps) any = any || (*f)[size_t(vertices[k])] != src;
+      if (any) needed.emplace_back(k, w);
+    }
   if (needed.empty()) return;
   geodesic::HeatSolver heat(target);
   const size_t chunk = 128;
   log::Progress progress("heat distances", long(needed.size()));
   for (size_t first = 0; first < needed.size(); first += chunk) {
-    size_t count = std::min(chunk, needed.size() - first);
+    const size_t count = std::min(chunk, needed.size() - first);
     std::vector<int> sources;
-    for (size_t k = 0; k < count; ++k) sources.push_back(pairs[needed[first + k]].from);
+    for (size_t j = 0; j < count; ++j) sources.push_back(at[needed[first + j].first].side[needed[first + j].second].source);
     Eigen::MatrixXd d = heat.distances(sources);
-    for (size_t k = 0; k < count; ++k) {
-      Pair& p = pairs[needed[first + k]];
-      p.heat_truth = d(p.truth, Eigen::Index(k));
-      p.heat_mirror = p.mirror >= 0 ? d(p.mirror, Eigen::Index(k)) : 0.0;
+    for (size_t j = 0; j < count; ++j) {
+      const auto [k, w] = needed[first + j];
+      Side& s = at[k].side[w];
+      for (size_t i = 0; i < maps.size(); ++i) s.heat[i] = d((*maps[i])[size_t(vertices[k])], Eigen::Index(j));
     }
     progress.advance(long(count));
   }
 }
 
-void exact_distances(const mesh::TriMesh& target, std::vector<Pair>& pairs, double bound, double skip_above,
+void exact_distances(const mesh::TriMesh& target, const std::vector<const VertexMap*>& maps,
+                     const std::vector<int>& vertices, std::vector<Vertex>& at, double bound, double skip_above,
                      int max_piece) {
   geodesic::BoundedExact exact(target);
-  log::Progress progress("exact distances", long(pairs.size()));
+  std::vector<std::pair<size_t, int>> jobs;
+  for (size_t k = 0; k < at.size(); ++k)
+    for (int w = 0; w < 2; ++w)
+      if (at[k].side[w].source >= 0) jobs.emplace_back(k, w);
+  log::Progress progress("exact distances", long(jobs.size()));
   std::exception_ptr failure;
   std::mutex guard;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (size_t k = 0; k < pairs.size(); ++k) {
+  for (size_t j = 0; j < jobs.size(); ++j) {
     try {
-      Pair& p = pairs[k];
-      // Which distances need an exact solve: 0 = to g(m), 1 = to sym(g(m)).
-      std::vector<int> targets, which;
-      double* d[2] = {&p.d_truth, &p.d_mirror};
-      Source* src[2] = {&p.s_truth, &p.s_mirror};
-      const double heat[2] = {p.heat_truth, p.heat_mirror};
-      const int to[2] = {p.truth, p.mirror};
-      const int wanted = p.mirror >= 0 && p.mirror != p.truth ? 2 : 1;
-      for (int w = 0; w < wanted; ++w) {
-        if (to[w] == p.from) {
-          *d[w] = 0, *src[w] = Source::kSame;
-        } else if (heat[w] > skip_above) {
-          *d[w] = heat[w], *src[w] = Source::kHeatBeyond;
-        } else {
-          targets.push_back(to[w]);
-          which.push_back(w);
+      Side& s = at[jobs[j].first].side[jobs[j].second];
+      std::vector<int> targets;
+      std::vector<double> hints;
+      std::vector<size_t> which;
+      for (size_t i = 0; i < maps.size(); ++i) {
+        const int f = (*maps[i])[size_t(vertices[jobs[j].first])];
+        if (f == s.source) {
+          s.dist[i] = 0, s.how[i] = Source::kSame;
+        } else if (s.heat[i] > skip_above) {
+          s.dist[i] = s.heat[i], s.how[i] = Source::kHeatBeyond;
+        } else if (std::find(targets.begin(), targets.end(), f) == targets.end()) {
+          targets.push_back(f);
+          hints.push_back(s.heat[i]);
         }
       }
       if (!targets.empty()) {
-        std::vector<double> hints;
-        for (int w : which) hints.push_back(heat[w]);
-        auto result = exact.distances(p.from, targets, bound, max_piece, nullptr, hints);
-        for (size_t q = 0; q < targets.size(); ++q) {
-          const int w = which[q];
+        auto result = exact.distances(s.source, targets, bound, max_piece, nullptr, hints);
+        // The piece of several targets is the union of theirs: one that is too large together may not be
+        // alone, so that each map gets what it would get evaluated by itself.
+        if (targets.size() > 1)
+          for (size_t q = 0; q < targets.size(); ++q)
+            if (result[q].too_large) result[q] = exact.distances(s.source, {targets[q]}, bound, max_piece, nullptr, {hints[q]})[0];
+        for (size_t i = 0; i < maps.size(); ++i) {
+          const int f = (*maps[i])[size_t(vertices[jobs[j].first])];
+          const size_t q = size_t(std::find(targets.begin(), targets.end(), f) - targets.begin());
+          if (q == targets.size()) continue;  // settled above
           if (result[q].within) {
-            *d[w] = result[q].distance, *src[w] = Source::kExact;
+            s.dist[i] = result[q].distance, s.how[i] = Source::kExact;
           } else if (result[q].too_large) {
-            *d[w] = heat[w], *src[w] = Source::kHeatLargePiece;
+            s.dist[i] = s.heat[i], s.how[i] = Source::kHeatLargePiece;
           } else {
-            // Proved beyond the bound; the heat value says by how much (at least the bound).
-            *d[w] = std::max(heat[w], bound), *src[w] = Source::kHeatBeyond;
+            // Proved beyond the bound; the heat value says by how much. It is kept strictly above the bound:
+            // an error of exactly exact_max would count as within it.
+            s.dist[i] = std::max(s.heat[i], std::nextafter(bound, std::numeric_limits<double>::infinity())),
+            s.how[i] = Source::kHeatBeyond;
           }
         }
       }
-      if (p.mirror >= 0 && p.mirror == p.truth) p.d_mirror = p.d_truth, p.s_mirror = p.s_truth;
     } catch (...) {
       std::lock_guard<std::mutex> lock(guard);
       if (!failure) failure = std::current_exception();
@@ -172,18 +190,23 @@ Summary summarise(const std::vector<double>& errors, const Curve& curve) {
   return s;
 }
 
-EvalResult evaluate(const mesh::TriMesh& target, const VertexMap& map, const VertexMap& truth,
-                    const VertexMap& symmetry, const EvalOptions& options) {
+std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,
+                                      const VertexMap& truth, const VertexMap& symmetry, const EvalOptions& options) {
   check_options(options);
   log::Timer timer;
   const int n = target.num_vertices();
-  if (map.size() != truth.size())
-    throw InputError("evaluation", "", "the map has " + std::to_string(map.size()) + " entries but the ground truth " +
-                                           std::to_string(truth.size()));
-  for (size_t m = 0; m < map.size(); ++m)
-    if (map[m] < 0 || map[m] >= n)
-      throw InputError("map", "entry " + std::to_string(m), "vertex " + std::to_string(map[m]) +
+  if (maps.empty()) throw UsageError("evaluation: no map given");
+  for (size_t i = 0; i < maps.size(); ++i) {
+    const VertexMap& map = maps[i];
+    const std::string which = maps.size() > 1 ? "map " + std::to_string(i + 1) : "map";
+    if (map.size() != truth.size())
+      throw InputError("evaluation", "", "the " + which + " has " + std::to_string(map.size()) +
+                                             " entries but the ground truth " + std::to_string(truth.size()));
+    for (size_t m = 0; m < map.size(); ++m)
+      if (map[m] < 0 || map[m] >= n)
+        throw InputError(which, "entry " + std::to_string(m), "vertex " + std::to_string(map[m]) +
                                                               " is not a vertex of the target (0.." + std::to_string(n - 1) + ")");
+  }
   for (size_t m = 0; m < truth.size(); ++m)
     if (truth[m] >= n)
       throw InputError("ground truth", "entry " + std::to_string(m), "vertex " + std::to_string(truth[m]) +
@@ -191,56 +214,80 @@ EvalResult evaluate(const mesh::TriMesh& target, const VertexMap& map, const Ver
   if (!symmetry.empty() && int(symmetry.size()) != n)
     throw InputError("symmetry map", "", "has " + std::to_string(symmetry.size()) + " entries for " +
                                              std::to_string(n) + " target vertices");
-
-  EvalResult r;
-  r.sqrt_area = std::sqrt(mesh::surface_area(target));
-  r.vertices = sample_vertices(truth, options.num_samples, options.seed);
-  for (int g : truth) r.candidates += g >= 0;
-  r.sampled = long(r.vertices.size()) < r.candidates;
   if (options.exact_max < 0) throw UsageError("eval.exact_max must be 0 (curve_max) or positive");
-  const double bound = (options.exact_max > 0 ? std::min(options.exact_max, options.curve_max) : options.curve_max) * r.sqrt_area;
 
-  std::vector<Pair> pairs(r.vertices.size());
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const int m = r.vertices[k];
-    pairs[k].from = map[size_t(m)];
-    pairs[k].truth = truth[size_t(m)];
-    if (!symmetry.empty()) pairs[k].mirror = symmetry[size_t(truth[size_t(m)])];
-  }
-  heat_distances(target, pairs);
-  if (options.method == "heat") {
-    for (Pair& p : pairs) {
-      p.d_truth = p.from == p.truth ? 0.0 : p.heat_truth;
-      p.s_truth = p.from == p.truth ? Source::kSame : Source::kHeat;
-      p.d_mirror = p.from == p.mirror ? 0.0 : p.heat_mirror;
-      p.s_mirror = p.from == p.mirror ? Source::kSame : Source::kHeat;
+  const double sqrt_area = std::sqrt(mesh::surface_area(target));
+  const std::vector<int> vertices = sample_vertices(truth, options.num_samples, options.seed);
+  long candidates = 0;
+  for (int g : truth) candidates += g >= 0;
+  const double bound = (options.exact_max > 0 ? std::min(options.exact_max, options.curve_max) : options.curve_max) * sqrt_area;
+
+  const size_t K = maps.size();
+  std::vector<const VertexMap*> map_ptrs;
+  for (const auto& m : maps) map_ptrs.push_back(&m);
+  std::vector<Vertex> at(vertices.size());
+  for (size_t k = 0; k < at.size(); ++k) {
+    const int g = truth[size_t(vertices[k])];
+    at[k].side[0].source = g;
+    // sym(g(m)) = g(m) needs no second solve: the mirror distance is the plain one.
+    if (!symmetry.empty() && symmetry[size_t(g)] >= 0 && symmetry[size_t(g)] != g) at[k].side[1].source = symmetry[size_t(g)];
+    for (Side& s : at[k].side) {
+      s.heat.assign(K, 0.0);
+      s.dist.assign(K, 0.0);
+      s.how.assign(K, Source::kExact);
     }
+  }
+  heat_distances(target, map_ptrs, vertices, at);
+  if (options.method == "heat") {
+    for (size_t k = 0; k < at.size(); ++k)
+      for (Side& s : at[k].side)
+        for (size_t i = 0; i < K; ++i) {
+          const bool same = maps[i][size_t(vertices[k])] == s.source;
+          s.dist[i] = same ? 0.0 : s.heat[i];
+          s.how[i] = same ? Source::kSame : Source::kHeat;
+        }
   } else {
-    exact_distances(target, pairs, bound, bound + options.heat_skip_margin * r.sqrt_area,
+    exact_distances(target, map_ptrs, vertices, at, bound, bound + options.heat_skip_margin * sqrt_area,
                     options.max_piece_vertices);
   }
 
   const bool with_sym = !symmetry.empty();
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const Pair& p = pairs[k];
-    r.mapped.push_back(p.from);
-    r.truth.push_back(p.truth);
-    const double e = p.d_truth / r.sqrt_area;
-    r.error.push_back(e);
-    r.source.push_back(p.s_truth);
+  std::vector<EvalResult> results(K);
+  for (size_t i = 0; i < K; ++i) {
+    EvalResult& r = results[i];
+    r.sqrt_area = sqrt_area;
+    r.vertices = vertices;
+    r.candidates = candidates;
+    r.sampled = long(vertices.size()) < candidates;
+    for (size_t k = 0; k < at.size(); ++k) {
+      const Side& plain = at[k].side[0];
+      const Side& mirror = at[k].side[1];
+      r.mapped.push_back(maps[i][size_t(vertices[k])]);
+      r.truth.push_back(plain.source);
+      const double e = plain.dist[i] / sqrt_area;
+      r.error.push_back(e);
+      r.source.push_back(plain.how[i]);
+      if (with_sym) {
+        const bool has_mirror = mirror.source >= 0;
+        r.error_sym.push_back(has_mirror ? std::min(e, mirror.dist[i] / sqrt_area) : e);
+        r.source_sym.push_back(has_mirror ? mirror.how[i] : plain.how[i]);
+      }
+    }
+    r.curve = cumulative_curve(r.error, options.curve_max, options.curve_points);
+    r.summary = summarise(r.error, r.curve);
     if (with_sym) {
-      r.error_sym.push_back(p.mirror >= 0 ? std::min(e, p.d_mirror / r.sqrt_area) : e);
-      r.source_sym.push_back(p.mirror >= 0 ? p.s_mirror : p.s_truth);
+      r.curve_sym = cumulative_curve(r.error_sym, options.curve_max, options.curve_points);
+      r.summary_sym = summarise(r.error_sym, r.curve_sym);
     }
   }
-  r.curve = cumulative_curve(r.error, options.curve_max, options.curve_points);
-  r.summary = summarise(r.error, r.curve);
-  if (with_sym) {
-    r.curve_sym = cumulative_curve(r.error_sym, options.curve_max, options.curve_points);
-    r.summary_sym = summarise(r.error_sym, r.curve_sym);
-  }
-  r.seconds = timer.seconds();
-  return r;
+  const double seconds = timer.seconds();
+  for (EvalResult& r : results) r.seconds = seconds;
+  return results;
+}
+
+EvalResult evaluate(const mesh::TriMesh& target, const VertexMap& map, const VertexMap& truth,
+                    const VertexMap& symmetry, const EvalOptions& options) {
+  return std::move(evaluate_many(target, {map}, truth, symmetry, options).front());
 }
 
 }  // namespace rfcorr::eval

@@ -6,7 +6,8 @@
 //
 // Geodesics (docs/geodesics.md): never an n x n matrix. With method "exact", every error up to the curve's end
 // is exact (geodesic::BoundedExact: CGAL on the piece of N that can hold the path) and larger ones, which are
-// off the curve, come from the heat method; with "heat", all come from the heat method. Vertices of M are
+// off the curve, come from the heat method; with "heat", all come from the heat method. Distances are solved
+// from the truth side (sources g(m) and sym(g(m))), which lets several maps of one test share each solve. Vertices of M are
 // evaluated all, or a seeded sample of them; the output states which.
 #include <cstdint>
 #include <string>
@@ -103,6 +104,19 @@ struct EvalResult {
 /// @throws UsageError for bad options; InputError when the lengths do not fit
 EvalResult evaluate(const mesh::TriMesh& target, const VertexMap& map, const VertexMap& truth,
                     const VertexMap& symmetry, const EvalOptions& options);
+
+/// Evaluates several maps of one test against the same ground truth at once (e.g. the methods of an
+/// experiment): the same vertices are evaluated for every map, and each exact solve starts from g(m) or
+/// sym(g(m)) and answers every map's f(m) together, so that the cost is about that of the worst map rather
+/// than the sum. Each result is what evaluate() gives for that map alone (exact distances to rounding).
+/// @param[in] target  the mesh N
+/// @param[in] maps  f_1..f_K: M -> N
+/// @param[in] truth  g: M -> N, -1 where unknown
+/// @param[in] symmetry  sym: N -> N, or empty
+/// @param[in] options  method, sample, curve
+/// @return one result per map, in order
+std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,
+                                      const VertexMap& truth, const VertexMap& symmetry, const EvalOptions& options);
 
 /// The cumulative curve of `errors` on [0, curve_max] at `points` evenly spaced points (x_0 = 0).
 Curve cumulative_curve(const std::vector<double>& errors, double curve_max, int points);

@@ -79,6 +79,21 @@ class Writer {
     out_ << "\n\t@mkdir -p $(@D)\n\t$(BIN)/rfcorr-" << stage << " --quiet" << configs << " " << args << " --out $@\n\n";
   }
 
+  /// Adds a rule whose one command makes all of `targets` (a grouped target, GNU make >= 4.3).
+  void grouped_rule(const std::vector<std::string>& targets, std::vector<std::string> deps, const std::string& stage,
+                    const std::string& args, const Run* run = nullptr) {
+    if (!done_.insert(targets.front()).second) return;
+    std::string configs;
+    for (const auto& section : stage_sections().at(stage)) {
+      deps.push_back(config_file(section, run));
+      configs += " --config " + config_file(section, run);
+    }
+    for (size_t i = 0; i < targets.size(); ++i) out_ << (i ? " " : "") << quote(targets[i]);
+    out_ << (targets.size() > 1 ? " &:" : ":");
+    for (const auto& d : deps) out_ << " " << quote(d);
+    out_ << "\n\t@mkdir -p $(@D)\n\t$(BIN)/rfcorr-" << stage << " --quiet" << configs << " " << args << "\n\n";
+  }
+
   void text(const std::string& t) { out_ << t; }
   std::string str() const { return out_.str(); }
 
@@ -187,21 +202,38 @@ std::string makefile(const Plan& plan, const MakefileOptions& o) {
     return file;
   };
 
+  // The maps of one matching (one per method) are evaluated by one rfcorr-eval: the same sampled vertices,
+  // and each geodesic solve from the truth side serves every method (about the cost of the worst map instead
+  // of the sum). A changed map therefore re-evaluates its matching's other maps too.
   std::vector<std::pair<std::string, std::string>> evals;  // (curve, eval file)
-  auto eval = [&](const Run& r, const std::string& stem, const std::string& group, const std::string& map_file,
-                  const std::string& dataset, const std::string& target_shape) {
-    std::string file = w.run_file(r, stem + "." + group + ".eval.h5");
-    std::vector<std::string> deps = {map_file, w.shape_file(target_shape, "spectrum")};
-    const std::string label = r.group.empty() ? group : r.group + "/" + group;
-    std::string args = "--map " + map_file + " --map-dataset " + dataset + " --target " +
-                       w.shape_file(target_shape, "spectrum") + " --set eval.label=" + label;
+  struct PendingEval {
+    std::string group, map_file, dataset;
+  };
+  std::vector<PendingEval> pending;
+  auto eval = [&](const std::string& group, const std::string& map_file, const std::string& dataset) {
+    pending.push_back({group, map_file, dataset});
+  };
+  auto flush_evals = [&](const Run& r, const std::string& stem, const std::string& target_shape) {
+    if (pending.empty()) return;
+    std::vector<std::string> outs, deps, maps, datasets, labels;
+    for (const auto& e : pending) {
+      outs.push_back(w.run_file(r, stem + "." + e.group + ".eval.h5"));
+      if (std::find(deps.begin(), deps.end(), e.map_file) == deps.end()) deps.push_back(e.map_file);
+      maps.push_back(e.map_file);
+      datasets.push_back(e.dataset);
+      labels.push_back(r.group.empty() ? e.group : r.group + "/" + e.group);
+      evals.emplace_back(labels.back(), outs.back());
+    }
+    deps.push_back(w.shape_file(target_shape, "spectrum"));
+    std::string args = "--map " + join(maps) + " --map-dataset " + join(datasets) + " --label " + join(labels) +
+                       " --target " + w.shape_file(target_shape, "spectrum");
     std::string sym = symmetry_of(target_shape);
     if (!sym.empty()) {
       deps.push_back(sym);
       args += " --sym " + sym;
     }
-    w.rule(file, deps, "eval", args, &r);
-    evals.emplace_back(label, file);
+    w.grouped_rule(outs, deps, "eval", args + " --out " + join(outs), &r);
+    pending.clear();
   };
 
   for (const auto& r : plan.runs) {
@@ -217,12 +249,12 @@ std::string makefile(const Plan& plan, const MakefileOptions& o) {
       const std::string common = "--test " + M + " --reference " + R + " --prediction " + pred;
       w.rule(matches, {M, R, pred, w.shape_file(m, "fps")}, "gtmatch", common + " --samples " + w.shape_file(m, "fps"), &r);
       w.rule(fmap, {M, R, pred, matches}, "fmap", common + " --matches " + matches, &r);
-      if (has("forest")) eval(r, m, "forest", fmap, w.map_of(r, m, "forest").second, r.reference);
-      if (has("regularized")) eval(r, m, "regularized", fmap, w.map_of(r, m, "regularized").second, r.reference);
+      if (has("forest")) eval("forest", fmap, w.map_of(r, m, "forest").second);
+      if (has("regularized")) eval("regularized", fmap, w.map_of(r, m, "regularized").second);
       if (has("zoomout")) {
         const std::string refined = w.map_of(r, m, "zoomout").first;
         w.rule(refined, {M, R, fmap}, "refine", "--test " + M + " --reference " + R + " --map " + fmap, &r);
-        eval(r, m, "zoomout", refined, "map", r.reference);
+        eval("zoomout", refined, "map");
       }
       if (has("wks")) {
         const std::string aff = w.run_file(r, m + ".affinity.h5");
@@ -232,8 +264,9 @@ std::string makefile(const Plan& plan, const MakefileOptions& o) {
         const std::string wc = "--test " + M + " --reference " + R + " --prediction " + aff;
         w.rule(wm, {M, R, aff, w.shape_file(m, "fps")}, "gtmatch", wc + " --samples " + w.shape_file(m, "fps"), &r);
         w.rule(wf, {M, R, aff, wm}, "fmap", wc + " --matches " + wm, &r);
-        eval(r, m, "wks", wf, "map", r.reference);
+        eval("wks", wf, "map");
       }
+      flush_evals(r, m, r.reference);
     }
     for (const auto& [a, b] : r.pairs) {
       // Matching without a reference: both shapes are predicted, N plays the reference's part.
@@ -245,13 +278,14 @@ std::string makefile(const Plan& plan, const MakefileOptions& o) {
       const std::string matches = w.run_file(r, stem + ".matches.h5"), fmap = w.run_file(r, stem + ".fmap.h5");
       w.rule(matches, {A, B, pa, pb, w.shape_file(a, "fps")}, "gtmatch", common + " --samples " + w.shape_file(a, "fps"), &r);
       w.rule(fmap, {A, B, pa, pb, matches}, "fmap", common + " --matches " + matches, &r);
-      if (has("forest")) eval(r, stem, "forest", fmap, "map_forest", b);
-      if (has("regularized")) eval(r, stem, "regularized", fmap, "map", b);
+      if (has("forest")) eval("forest", fmap, "map_forest");
+      if (has("regularized")) eval("regularized", fmap, "map");
       if (has("zoomout")) {
         const std::string refined = w.run_file(r, stem + ".zoomout.h5");
         w.rule(refined, {A, B, fmap}, "refine", "--test " + A + " --reference " + B + " --map " + fmap, &r);
-        eval(r, stem, "zoomout", refined, "map", b);
+        eval("zoomout", refined, "map");
       }
+      flush_evals(r, stem, b);
     }
   }
 

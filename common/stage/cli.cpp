@@ -26,6 +26,11 @@ void Cli::add_paths(const std::string& flag, std::vector<std::string>* values, c
   files_.push_back({flag, help, nullptr, values, required, false, true});
 }
 
+void Cli::add_values(const std::string& flag, std::vector<std::string>* values, const std::string& help,
+                     bool required) {
+  files_.push_back({flag, help, nullptr, values, required, false, false});
+}
+
 void Cli::add_value(const std::string& flag, std::string* value, const std::string& help, bool required) {
   files_.push_back({flag, help, value, nullptr, required, false, false});
 }
@@ -125,7 +130,8 @@ bool Cli::parse(int argc, char** argv) {
       } else {
         size_t before = f->values->size();
         while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) f->values->push_back(args[++i]);
-        if (f->values->size() == before) throw UsageError(a + " needs at least one file (see --help)");
+        if (f->values->size() == before)
+          throw UsageError(a + " needs at least one " + (f->is_path ? "file" : "value") + " (see --help)");
       }
     } else {
       throw UsageError("unknown option '" + args[i] + "' (see " + program_ + " --help)");
@@ -170,14 +176,14 @@ std::string Cli::help() const {
   std::ostringstream out;
   out << "usage: " << program_;
   for (const auto& f : files_) {
-    std::string arg = f.flag + (f.flag_value ? "" : f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
+    std::string arg = f.flag + (f.flag_value ? "" : f.values ? (f.is_path ? " FILE..." : " VALUE...") : (f.is_path ? " FILE" : " VALUE"));
     out << " " << (f.required ? arg : "[" + arg + "]");
   }
   out << " [options]\n\n" << summary_ << "\n\n";
   if (!files_.empty()) {
     out << "arguments:\n";
     for (const auto& f : files_) {
-      std::string lhs = "  " + f.flag + (f.flag_value ? "" : f.values ? " FILE..." : (f.is_path ? " FILE" : " VALUE"));
+      std::string lhs = "  " + f.flag + (f.flag_value ? "" : f.values ? (f.is_path ? " FILE..." : " VALUE...") : (f.is_path ? " FILE" : " VALUE"));
       out << lhs << std::string(lhs.size() < 28 ? 28 - lhs.size() : 1, ' ') << f.help
           << (f.required ? "" : " (optional)") << "\n";
     }

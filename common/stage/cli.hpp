@@ -24,6 +24,9 @@ class Cli {
   /// A file-list option `--flag A B C` (or repeated `--flag A --flag B`).
   void add_paths(const std::string& flag, std::vector<std::string>* values, const std::string& help,
                  bool required = true);
+  /// A list of plain values `--flag A B C` (or repeated), outside the config.
+  void add_values(const std::string& flag, std::vector<std::string>* values, const std::string& help,
+                  bool required = false);
   /// A plain value option outside the config (e.g. `--label-file`), kept as text.
   void add_value(const std::string& flag, std::string* value, const std::string& help, bool required = false);
 

@@ -163,7 +163,7 @@ TEST_CASE("exact_max keeps the errors below it exact and puts the others beyond 
       CHECK(b.error[q] == Approx(a.error[q]).margin(1e-12));  // the same exact value
       ++below;
     } else {
-      CHECK(b.error[q] >= 0.1 * (1 - 1e-9));  // still counted beyond 0.1
+      CHECK(b.error[q] > 0.1);  // still counted beyond 0.1, also when the heat method says less
       ++above;
     }
   }
@@ -245,4 +245,61 @@ TEST_CASE("evaluations with the same label pool into one curve", "[eval]") {
   CHECK(curves[0].summary_sym.within_005 == Approx(2.0 / 3));
   CHECK_FALSE(curves[1].has_sym);
   CHECK(curves[1].summary.within_010 == 0.0);
+}
+
+TEST_CASE("several maps evaluated together give what each gives alone", "[eval]") {
+  // The grid square with its mirror symmetry; maps at different distances from the truth, one mirrored, so
+  // that a shared solve from g(m) answers targets near and far, on both sides.
+  const int k = 16;
+  auto square = test::grid_square(k);
+  const int n = square.num_vertices();
+  eval::VertexMap sym(static_cast<size_t>(n));
+  for (int j = 0; j <= k; ++j)
+    for (int i = 0; i <= k; ++i) sym[size_t(j * (k + 1) + i)] = j * (k + 1) + (k - i);
+  std::vector<eval::VertexMap> maps;
+  for (int shift : {0, 1, 3}) {
+    eval::VertexMap m(static_cast<size_t>(n));
+    for (int j = 0; j <= k; ++j)
+      for (int i = 0; i <= k; ++i) m[size_t(j * (k + 1) + i)] = j * (k + 1) + std::min(k, i + shift);
+    maps.push_back(m);
+  }
+  maps.push_back(sym);  // the mirrored solution
+  for (const std::string method : {"exact", "heat"}) {
+    eval::EvalOptions o = all_vertices(method);
+    o.exact_max = 0.15;
+    auto together = eval::evaluate_many(square, maps, identity(n), sym, o);
+    REQUIRE(together.size() == maps.size());
+    for (size_t i = 0; i < maps.size(); ++i) {
+      INFO(method << ", map " << i);
+      auto alone = eval::evaluate(square, maps[i], identity(n), sym, o);
+      REQUIRE(together[i].vertices == alone.vertices);
+      CHECK(together[i].mapped == alone.mapped);
+      CHECK(together[i].source == alone.source);
+      CHECK(together[i].source_sym == alone.source_sym);
+      for (size_t q = 0; q < alone.error.size(); ++q) {
+        CHECK(together[i].error[q] == Approx(alone.error[q]).margin(1e-12));
+        CHECK(together[i].error_sym[q] == Approx(alone.error_sym[q]).margin(1e-12));
+      }
+      CHECK(together[i].summary.within_010 == alone.summary.within_010);
+      CHECK(together[i].summary_sym.within_005 == alone.summary_sym.within_005);
+    }
+  }
+  // The shifted maps' exact errors are their shift (unit square, rows of k + 1 vertices; clamped at the edge).
+  auto r = eval::evaluate_many(square, maps, identity(n), sym, all_vertices("exact"));
+  for (size_t q = 0; q < r[2].vertices.size(); ++q) {
+    const int i = r[2].vertices[q] % (k + 1);
+    CHECK(r[2].error[q] == Approx(double(std::min(k, i + 3) - i) / k).margin(1e-9));
+    CHECK(r[0].error[q] == 0.0);
+  }
+}
+
+TEST_CASE("evaluate_many rejects maps that do not fit", "[eval]") {
+  auto square = test::grid_square(4);
+  const int n = square.num_vertices();
+  eval::VertexMap short_map(size_t(n - 1), 0), bad(size_t(n), 0);
+  bad[3] = n;  // not a vertex
+  CHECK_THROWS_AS(eval::evaluate_many(square, {}, identity(n), {}, all_vertices("exact")), UsageError);
+  CHECK_THROWS_AS(eval::evaluate_many(square, {identity(n), short_map}, identity(n), {}, all_vertices("exact")), InputError);
+  CHECK_THROWS_WITH(eval::evaluate_many(square, {identity(n), bad}, identity(n), {}, all_vertices("exact")),
+                    Catch::Contains("map 2") && Catch::Contains("entry 3"));
 }

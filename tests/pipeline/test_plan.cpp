@@ -141,6 +141,31 @@ std::string argument(const std::string& command, const std::string& flag) {
     if (w == flag && in >> w) return w;
   return "";
 }
+
+// The values after `flag` in a command line, up to the next option.
+std::vector<std::string> arguments(const std::string& command, const std::string& flag) {
+  std::istringstream in(command);
+  std::vector<std::string> values;
+  bool on = false;
+  for (std::string w; in >> w;) {
+    if (w.rfind("--", 0) == 0) {
+      on = w == flag;
+      continue;
+    }
+    if (on) values.push_back(w);
+  }
+  return values;
+}
+
+// The value of `flag` that belongs to output `out` of a command writing several (--out A B C).
+std::string argument_for(const std::string& command, const std::string& flag, const std::string& out) {
+  const auto outs = arguments(command, "--out"), values = arguments(command, flag);
+  const auto at = std::find(outs.begin(), outs.end(), out);
+  if (at == outs.end()) return "";
+  if (values.size() == 1) return values[0];
+  const size_t i = size_t(at - outs.begin());
+  return i < values.size() ? values[i] : "";
+}
 }  // namespace
 
 TEST_CASE("an export colours the map its method's evaluation reads, as part of all", "[pipeline]") {
@@ -173,10 +198,12 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
     CHECK(std::count(all.begin(), all.end(), stem + ".reference.ply") == 1);
     CHECK_THAT(rule.recipe, Catch::Contains("rfcorr-colorize"));
     // The same map artifact and dataset as the method's evaluation, made by the method's stage.
-    const auto& eval = rules.at("OUT/work/runs/a/" + e.test + "." + e.method + ".eval.h5");
-    const std::string map = argument(eval.recipe, "--map");
+    const std::string eval_file = "OUT/work/runs/a/" + e.test + "." + e.method + ".eval.h5";
+    const auto& eval = rules.at(eval_file);
+    const std::string map = argument_for(eval.recipe, "--map", eval_file);
     CHECK(argument(rule.recipe, "--map") == map);
-    CHECK(argument(rule.recipe, "--map-dataset") == argument(eval.recipe, "--map-dataset"));
+    CHECK(argument(rule.recipe, "--map-dataset") == argument_for(eval.recipe, "--map-dataset", eval_file));
+    CHECK(argument_for(eval.recipe, "--label", eval_file) == e.method);
     CHECK(std::count(rule.deps.begin(), rule.deps.end(), map) == 1);
     REQUIRE(rules.count(map));
     CHECK_THAT(rules.at(map).recipe, Catch::Contains(stage_of.at(e.method)));
@@ -212,4 +239,39 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
   CHECK_THAT(message(json::array({{{"run", "a"}, {"test", "cat2"}, {"shape", "x"}}})), Catch::Contains("unknown key 'shape'"));
   CHECK_THAT(message(json::object({{"run", "a"}})), Catch::Contains("is a list"));
   CHECK(message(json::array()) == "(no error)");
+}
+
+TEST_CASE("the methods of one matching are evaluated by one command, each map to its own artifact", "[pipeline]") {
+  auto data = fake_dataset("plan_eval_group", {{"cat", 4}});
+  nlohmann::json p = {{"name", "x"},
+                      {"dataset", "tosca"},
+                      {"runs", {{{"id", "a"}, {"train", {"cat0", "cat1"}}, {"tests", {"cat2", "cat3"}}}}},
+                      {"methods", {"forest", "regularized", "zoomout", "wks"}}};
+  auto plan = pipeline::make_plan(p, data.string(), nlohmann::json::object());
+  auto rules = parse_rules(pipeline::makefile(plan, {"BIN", "OUT", "p.json"}));
+  const std::map<std::string, std::pair<std::string, std::string>> expected = {
+      {"forest", {".fmap.h5", "map_forest"}},
+      {"regularized", {".fmap.h5", "map"}},
+      {"zoomout", {".zoomout.h5", "map"}},
+      {"wks", {".wks.fmap.h5", "map"}}};
+  for (const std::string test : {"cat2", "cat3"}) {
+    INFO(test);
+    const std::string first = "OUT/work/runs/a/" + test + ".forest.eval.h5";
+    REQUIRE(rules.count(first));
+    const MakeRule& rule = rules.at(first);
+    CHECK(rule.grouped);
+    CHECK(rule.targets.size() == 4);
+    CHECK(std::count(rule.recipe.begin(), rule.recipe.end(), '\n') == 2);  // mkdir and one rfcorr-eval
+    CHECK(arguments(rule.recipe, "--out") == rule.targets);
+    for (const auto& [method, file] : expected) {
+      const std::string out = "OUT/work/runs/a/" + test + "." + method + ".eval.h5";
+      CHECK(std::count(rule.targets.begin(), rule.targets.end(), out) == 1);
+      const std::string map = argument_for(rule.recipe, "--map", out);
+      CHECK(map == "OUT/work/runs/a/" + test + file.first);
+      CHECK(argument_for(rule.recipe, "--map-dataset", out) == file.second);
+      CHECK(argument_for(rule.recipe, "--label", out) == method);
+      CHECK(std::count(rule.deps.begin(), rule.deps.end(), map) == 1);  // each map once, also when shared
+    }
+    CHECK(argument(rule.recipe, "--target") == "OUT/work/shapes/cat0.spectrum.h5");
+  }
 }
