@@ -37,6 +37,7 @@ bool has_meshes(const fs::path& dir) {
 int main(int argc, char** argv) {
   std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file = "configs/default.json", bin_dir = "build/bin";
   std::string curves;
+  std::string eval_config;
   bool summary = false;
   stage::Cli cli("rfcorr-plan",
                  "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
@@ -51,12 +52,17 @@ int main(int argc, char** argv) {
   cli.add_path("--defaults", &defaults_file, "the default configuration (default configs/default.json)", false);
   cli.add_path("--bin", &bin_dir, "folder of the rfcorr-* executables (default build/bin)", false);
   cli.add_path("--curves", &curves, "summary mode: the curves CSV written by rfcorr-eval --combine", false);
+  cli.add_path("--eval-config", &eval_config,
+               "summary mode: the resolved eval section the evaluations ran with (stated in the summary)", false);
   cli.add_flag("--summary", &summary, "write the summary (to --out) from --curves instead of a plan");
   return stage::run(cli, argc, argv, [&] {
     nlohmann::json pipeline = read_json(pipeline_file);
     if (summary) {
       if (curves.empty()) throw UsageError("--summary needs --curves (the table rfcorr-eval --combine writes)");
-      pipeline::write_summary(pipeline, pipeline_file, curves, out_dir);
+      // The evaluations' settings as they ran: the resolved section the plan wrote (work/config/eval.json).
+      const nlohmann::json eval =
+          eval_config.empty() ? nlohmann::json::object() : read_json(eval_config).value("eval", nlohmann::json::object());
+      pipeline::write_summary(pipeline, pipeline_file, curves, out_dir, eval);
       return;
     }
     if (data_dir.empty()) throw UsageError("missing --data (the data folder)");

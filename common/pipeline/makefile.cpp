@@ -307,8 +307,10 @@ std::string makefile(const Plan& plan, const MakefileOptions& o) {
   w.text(out + "/table.csv: " + join(files) + " " + w.config_file("eval", nullptr) + "\n\t$(BIN)/rfcorr-eval --quiet --config " +
          w.config_file("eval", nullptr) + " --combine $(filter %.eval.h5,$^) --out " + out + "/curves.h5 --csv " + out +
          "/curves.csv --table $@.tmp --plot " + out + "/curves.png --title " + plan.name + " && mv $@.tmp $@\n\n");
-  w.text(out + "/summary.md: " + out + "/table.csv " + o.pipeline + "\n\t$(BIN)/rfcorr-plan --quiet --summary --pipeline " +
-         o.pipeline + " --curves " + out + "/table.csv --out $@\n");
+  const std::string eval_config = w.config_file("eval", nullptr);
+  w.text(out + "/summary.md: " + out + "/table.csv " + o.pipeline + " " + eval_config +
+         "\n\t$(BIN)/rfcorr-plan --quiet --summary --pipeline " + o.pipeline + " --curves " + out +
+         "/table.csv --eval-config " + eval_config + " --out $@\n");
   return w.str();
 }
 

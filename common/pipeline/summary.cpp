@@ -1,5 +1,6 @@
 #include "pipeline/summary.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,18 +37,31 @@ std::vector<CurveRow> read_curve_table(const std::string& path) {
 }
 
 void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_file, const std::string& curves_csv,
-                   const std::string& out_path) {
+                   const std::string& out_path, const nlohmann::json& eval_config) {
   auto rows = read_curve_table(curves_csv);
   const nlohmann::json report = pipeline.value("report", nlohmann::json::object());
   std::ostringstream md;
+  char buf[256];
   md << "# " << pipeline.value("name", "experiment") << "\n\n";
   if (pipeline.contains("description")) md << pipeline["description"].get<std::string>() << "\n\n";
   md << "Pipeline: `" << pipeline_file << "`. Errors are geodesic distances on the target shape divided by the "
      << "square root of its area (paper Eq. 19); *symmetric* counts a match to the left/right mirror of the "
-     << "true point as correct (as the paper does), *plain* does not.\n\n";
+     << "true point as correct (as the paper does), *plain* does not.";
+  if (eval_config.contains("method") && eval_config.contains("num_samples")) {
+    const int samples = eval_config["num_samples"].get<int>();
+    md << " Vertices per matching: " << (samples > 0 ? "a seeded sample of " + std::to_string(samples) : std::string("all"))
+       << ". Geodesics: ";
+    const double curve_max = eval_config.value("curve_max", 0.25), exact_max = eval_config.value("exact_max", 0.0);
+    if (eval_config["method"] == "exact") {
+      std::snprintf(buf, sizeof buf, "%g", exact_max > 0 ? std::min(exact_max, curve_max) : curve_max);
+      md << "exact (CGAL) for errors up to " << buf << ", the heat method's distances beyond.";
+    } else {
+      md << "the heat method's.";
+    }
+  }
+  md << "\n\n";
   md << "| curve | errors | matchings | vertices | mean error | within 0.05 | within 0.10 | area under curve |\n"
      << "|---|---|---:|---:|---:|---:|---:|---:|\n";
-  char buf[256];
   for (const auto& r : rows) {
     std::snprintf(buf, sizeof buf, "| %s | %s | %ld | %ld | %.4f | %.1f%% | %.1f%% | %.4f |\n", r.curve.c_str(),
                   r.errors.c_str(), r.evaluations, r.vertices, r.mean, 100 * r.within_005, 100 * r.within_010, r.auc);

@@ -20,7 +20,9 @@ std::vector<CurveRow> read_curve_table(const std::string& path);
 
 /// Writes the summary: the pipeline's name and description, a table of every curve's figures, the paper's
 /// figures where the pipeline's "report" names them, and the plot (curves.png beside the table).
+/// @param[in] eval_config  the "eval" section the evaluations ran with (defaults + the pipeline's), which the
+///            summary states (vertices per matching, where geodesics are exact); empty: not stated
 void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_file, const std::string& curves_csv,
-                   const std::string& out_path);
+                   const std::string& out_path, const nlohmann::json& eval_config = nlohmann::json::object());
 
 }  // namespace rfcorr::pipeline

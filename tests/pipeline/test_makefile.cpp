@@ -18,8 +18,9 @@ fs::path fake_bin(const fs::path& dir) {
   fs::create_directories(bin);
   const char* script =
       "#!/bin/sh\n"
-      "out=''; csv=''; pair=''; prev=''\n"
-      "for a in \"$@\"; do [ \"$prev\" = --out ] && out=$a; [ \"$prev\" = --table ] && csv=$a;\n"
+      "out=''; csv=''; pair=''; prev=''; in_out=''\n"
+      "for a in \"$@\"; do case \"$a\" in --*) in_out='';; *) [ -n \"$in_out\" ] && out=\"$out $a\";; esac\n"
+      "  [ \"$a\" = --out ] && in_out=1; [ \"$prev\" = --table ] && csv=$a;\n"
       "  case \"$prev\" in --out-test|--out-reference) pair=\"$pair $a\";; esac; prev=$a; done\n"
       "echo \"$(basename $0) $out\" >> \"$(dirname $0)/calls.log\"\n"
       "[ -n \"$FAIL\" ] && case \"$out\" in *$FAIL*) exit 3;; esac\n"
@@ -28,7 +29,7 @@ fs::path fake_bin(const fs::path& dir) {
       "  printf 'curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\\nregularized,symmetric,2,10,0.01,0.9,1,0.2\\n' > $csv\n"
       "  exit 0\n"
       "fi\n"
-      "echo done > \"$out.tmp\" && mv \"$out.tmp\" \"$out\"\n";
+      "for f in $out; do echo done > \"$f.tmp\" && mv \"$f.tmp\" \"$f\"; done\n";
   for (std::string stage : {"spectrum", "wks", "train", "predict", "fps", "symmetry", "gtmatch", "fmap", "refine", "eval", "affinity", "colorize"}) {
     auto p = bin / ("rfcorr-" + stage);
     std::ofstream(p) << script;
@@ -82,7 +83,7 @@ TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only
   CHECK(count_calls(bin, "spectrum") == 4);
   CHECK(count_calls(bin, "train") == 1);
   CHECK(count_calls(bin, "fps") == 2);  // tests only
-  CHECK(count_calls(bin, "eval") == 6 + 1);  // 2 tests x 3 methods, and the combine
+  CHECK(count_calls(bin, "eval") == 2 + 1);  // one per test for its 3 methods, and the combine
   CHECK(count_calls(bin, "symmetry") == 1);
   CHECK(count_calls(bin, "colorize") == 1);  // one call makes both files of the pair
   CHECK(fs::exists(out / "export" / "cat3.regularized.test.ply"));
