@@ -52,7 +52,7 @@ struct Plan {
 };
 
 /// Expands a pipeline description.
-/// @param[in] pipeline  the JSON description (see pipelines/README.md)
+/// @param[in] pipeline  the JSON description (keys: pipelines/README.md)
 /// @param[in] data_dir  folder holding the dataset's meshes (searched as data_dir/<dataset>/ then data_dir/)
 /// @param[in] defaults  configs/default.json
 /// Throws UsageError for a malformed description, InputError when shapes it names are missing.
