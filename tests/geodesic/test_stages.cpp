@@ -109,3 +109,39 @@ TEST_CASE("rfcorr-symmetry and rfcorr-eval on TOPKIDS kid00 and a TOSCA pair", "
   CHECK(header == "x,flip plain,flip symmetric,id plain");
   if (gnuplot) CHECK(std::filesystem::file_size(dir / "curves.png") > 1000);
 }
+
+TEST_CASE("rfcorr-eval evaluates several maps in one call, one artifact each, and rejects counts that do not fit",
+          "[eval][stages]") {
+  auto dir = test::scratch_dir("eval_many_stage");
+  const auto wolf = test::source_file("data/demo/wolf0.off");
+  const int n = 4344;
+  {
+    std::ofstream id(dir / "id.txt"), far(dir / "far.txt");
+    for (int v = 0; v < n; ++v) id << v << "\n", far << (v + n / 2) % n << "\n";
+  }
+  const std::string common = q(test::stage("eval")) + " --quiet --target " + q(wolf) + " --set eval.num_samples=50";
+  REQUIRE(run(common + " --map " + q(dir / "id.txt") + " " + q(dir / "far.txt") + " --label same far --out " +
+              q(dir / "a.h5") + " " + q(dir / "b.h5")) == 0);
+  io::ArtifactReader a((dir / "a.h5").string(), "eval"), b((dir / "b.h5").string(), "eval");
+  CHECK(io::read_attr_string(a.root(), "label") == "same");
+  CHECK(io::read_attr_string(b.root(), "label") == "far");
+  CHECK(io::read_attr_double(a.root(), "mean") == 0.0);
+  CHECK(io::read_attr_double(b.root(), "mean") > 0.0);
+  // The same vertices for both, and the far map alone gives what it gave together.
+  CHECK(io::read_vector<int32_t>(a.root(), "vertices") == io::read_vector<int32_t>(b.root(), "vertices"));
+  REQUIRE(run(common + " --map " + q(dir / "far.txt") + " --out " + q(dir / "c.h5")) == 0);
+  io::ArtifactReader c((dir / "c.h5").string(), "eval");
+  CHECK(io::read_attr_double(c.root(), "within_010") == io::read_attr_double(b.root(), "within_010"));
+  CHECK(io::read_attr_double(c.root(), "mean") == Approx(io::read_attr_double(b.root(), "mean")).epsilon(1e-9));
+
+  // Two maps, one output: a usage error that says what to fix, and nothing written.
+  const auto err = dir / "err.txt";
+  CHECK(run(common + " --map " + q(dir / "id.txt") + " " + q(dir / "far.txt") + " --out " + q(dir / "d.h5") + " 2> " +
+            q(err)) == 1);
+  CHECK(test::slurp(err).find("one --out per --map") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "d.h5"));
+  CHECK(run(common + " --map " + q(dir / "id.txt") + " " + q(dir / "far.txt") + " --label one --out " + q(dir / "d.h5") +
+            " " + q(dir / "e.h5") + " 2> " + q(err)) == 1);
+  CHECK(test::slurp(err).find("--label") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "d.h5"));
+}
