@@ -44,7 +44,7 @@ struct Vertex {
 };
 
 // Heat distances from every g(m) and sym(g(m)) to the f_i(m), in chunks (a full S x #V block would not fit).
-void heat_distances(const mesh::TriMesh& target, const std::vector<const VertexMap*>& maps,
+void heat_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,
                     const std::vector<int>& vertices, std::vector<Vertex>& at) {
   std::vector<std::pair<size_t, int>> needed;  // (evaluated vertex, side) whose source differs from some f_i(m)
   for (size_t k = 0; k < at.size(); ++k)
@@ -52,7 +52,7 @@ void heat_distances(const mesh::TriMesh& target, const std::vector<const VertexM
       const int src = at[k].side[w].source;
       if (src < 0) continue;
       bool any = false;
-      for (const VertexMap* f : maps) any = any || (*f)[size_t(vertices[k])] != src;
+      for (const VertexMap& f : maps) any = any || f[size_t(vertices[k])] != src;
       if (any) needed.emplace_back(k, w);
     }
   if (needed.empty()) return;
@@ -67,13 +67,13 @@ void heat_distances(const mesh::TriMesh& target, const std::vector<const VertexM
     for (size_t j = 0; j < count; ++j) {
       const auto [k, w] = needed[first + j];
       Side& s = at[k].side[w];
-      for (size_t i = 0; i < maps.size(); ++i) s.heat[i] = d((*maps[i])[size_t(vertices[k])], Eigen::Index(j));
+      for (size_t i = 0; i < maps.size(); ++i) s.heat[i] = d(maps[i][size_t(vertices[k])], Eigen::Index(j));
     }
     progress.advance(long(count));
   }
 }
 
-void exact_distances(const mesh::TriMesh& target, const std::vector<const VertexMap*>& maps,
+void exact_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,
                      const std::vector<int>& vertices, std::vector<Vertex>& at, double bound, double skip_above,
                      int max_piece) {
   geodesic::BoundedExact exact(target);
@@ -90,9 +90,8 @@ void exact_distances(const mesh::TriMesh& target, const std::vector<const Vertex
       Side& s = at[jobs[j].first].side[jobs[j].second];
       std::vector<int> targets;
       std::vector<double> hints;
-      std::vector<size_t> which;
       for (size_t i = 0; i < maps.size(); ++i) {
-        const int f = (*maps[i])[size_t(vertices[jobs[j].first])];
+        const int f = maps[i][size_t(vertices[jobs[j].first])];
         if (f == s.source) {
           s.dist[i] = 0, s.how[i] = Source::kSame;
         } else if (s.heat[i] > skip_above) {
@@ -110,7 +109,7 @@ void exact_distances(const mesh::TriMesh& target, const std::vector<const Vertex
           for (size_t q = 0; q < targets.size(); ++q)
             if (result[q].too_large) result[q] = exact.distances(s.source, {targets[q]}, bound, max_piece, nullptr, {hints[q]})[0];
         for (size_t i = 0; i < maps.size(); ++i) {
-          const int f = (*maps[i])[size_t(vertices[jobs[j].first])];
+          const int f = maps[i][size_t(vertices[jobs[j].first])];
           const size_t q = size_t(std::find(targets.begin(), targets.end(), f) - targets.begin());
           if (q == targets.size()) continue;  // settled above
           if (result[q].within) {
@@ -135,6 +134,10 @@ void exact_distances(const mesh::TriMesh& target, const std::vector<const Vertex
 }
 
 }  // namespace
+
+double exact_range(const EvalOptions& options) {
+  return options.exact_max > 0 ? std::min(options.exact_max, options.curve_max) : options.curve_max;
+}
 
 std::vector<int> sample_vertices(const VertexMap& truth, int count, uint64_t seed) {
   std::vector<int> candidates;
@@ -220,11 +223,9 @@ std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::ve
   const std::vector<int> vertices = sample_vertices(truth, options.num_samples, options.seed);
   long candidates = 0;
   for (int g : truth) candidates += g >= 0;
-  const double bound = (options.exact_max > 0 ? std::min(options.exact_max, options.curve_max) : options.curve_max) * sqrt_area;
+  const double bound = exact_range(options) * sqrt_area;
 
   const size_t K = maps.size();
-  std::vector<const VertexMap*> map_ptrs;
-  for (const auto& m : maps) map_ptrs.push_back(&m);
   std::vector<Vertex> at(vertices.size());
   for (size_t k = 0; k < at.size(); ++k) {
     const int g = truth[size_t(vertices[k])];
@@ -237,7 +238,7 @@ std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::ve
       s.how.assign(K, Source::kExact);
     }
   }
-  heat_distances(target, map_ptrs, vertices, at);
+  heat_distances(target, maps, vertices, at);
   if (options.method == "heat") {
     for (size_t k = 0; k < at.size(); ++k)
       for (Side& s : at[k].side)
@@ -247,7 +248,7 @@ std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::ve
           s.how[i] = same ? Source::kSame : Source::kHeat;
         }
   } else {
-    exact_distances(target, map_ptrs, vertices, at, bound, bound + options.heat_skip_margin * sqrt_area,
+    exact_distances(target, maps, vertices, at, bound, bound + options.heat_skip_margin * sqrt_area,
                     options.max_piece_vertices);
   }
 

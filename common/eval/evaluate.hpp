@@ -118,6 +118,10 @@ EvalResult evaluate(const mesh::TriMesh& target, const VertexMap& map, const Ver
 std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,
                                       const VertexMap& truth, const VertexMap& symmetry, const EvalOptions& options);
 
+/// The largest error whose geodesic distance is solved exactly (method exact): exact_max, or curve_max when
+/// exact_max is 0 or beyond it.
+double exact_range(const EvalOptions& options);
+
 /// The cumulative curve of `errors` on [0, curve_max] at `points` evenly spaced points (x_0 = 0).
 Curve cumulative_curve(const std::vector<double>& errors, double curve_max, int points);
 

@@ -62,7 +62,7 @@ std::string geodesics_description(const EvalOptions& o) {
   std::ostringstream s;
   if (o.method == "exact")
     s << "exact (CGAL Surface_mesh_shortest_path on the piece that can hold the path) for errors up to "
-      << (o.exact_max > 0 ? std::min(o.exact_max, o.curve_max) : o.curve_max)
+      << exact_range(o)
       << ", heat method (intrinsic Delaunay) beyond, and where a piece exceeded "
       << o.max_piece_vertices << " vertices";
   else

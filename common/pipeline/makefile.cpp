@@ -65,21 +65,14 @@ class Writer {
     return work_ + "/config/" + section + ".json";
   }
 
-  /// Adds a rule once (shared shapes appear in many runs).
+  /// Adds a rule once (shared shapes appear in many runs); the stage writes its one output to `--out $@`.
   void rule(const std::string& target, std::vector<std::string> deps, const std::string& stage,
             const std::string& args, const Run* run = nullptr) {
-    if (!done_.insert(target).second) return;
-    std::string configs;
-    for (const auto& section : stage_sections().at(stage)) {
-      deps.push_back(config_file(section, run));
-      configs += " --config " + config_file(section, run);
-    }
-    out_ << quote(target) << ":";
-    for (const auto& d : deps) out_ << " " << quote(d);
-    out_ << "\n\t@mkdir -p $(@D)\n\t$(BIN)/rfcorr-" << stage << " --quiet" << configs << " " << args << " --out $@\n\n";
+    grouped_rule({target}, std::move(deps), stage, args + " --out $@", run);
   }
 
-  /// Adds a rule whose one command makes all of `targets` (a grouped target, GNU make >= 4.3).
+  /// Adds a rule once whose one command makes all of `targets` (a grouped target, GNU make >= 4.3); `args`
+  /// name the outputs.
   void grouped_rule(const std::vector<std::string>& targets, std::vector<std::string> deps, const std::string& stage,
                     const std::string& args, const Run* run = nullptr) {
     if (!done_.insert(targets.front()).second) return;

@@ -23,6 +23,14 @@ eval::VertexMap identity(int n) {
   return m;
 }
 
+// A map with errors of every size: each vertex goes to a random vertex among the 200 nearest ids.
+eval::VertexMap nearby_map(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  eval::VertexMap map(static_cast<size_t>(n));
+  for (int v = 0; v < n; ++v) map[size_t(v)] = std::clamp(v + int(rng() % 400) - 200, 0, n - 1);
+  return map;
+}
+
 eval::EvalOptions all_vertices(const std::string& method) {
   eval::EvalOptions o;
   o.method = method;
@@ -118,10 +126,7 @@ TEST_CASE("exact evaluation on a TOSCA shape agrees with full exact distance map
   RFCORR_REQUIRE_DATA("tosca/wolf0.off");
   auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
   const int n = wolf.num_vertices();
-  // A map with errors of every size: each vertex goes to a random vertex among the 200 nearest ids.
-  std::mt19937 rng(2);
-  eval::VertexMap map(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v) map[size_t(v)] = std::clamp(v + int(rng() % 400) - 200, 0, n - 1);
+  const eval::VertexMap map = nearby_map(n, 2);
   eval::EvalOptions o;
   o.num_samples = 24;
   auto r = eval::evaluate(wolf, map, identity(n), {}, o);
@@ -147,9 +152,7 @@ TEST_CASE("exact_max keeps the errors below it exact and puts the others beyond 
   RFCORR_REQUIRE_DATA("tosca/wolf0.off");
   auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
   const int n = wolf.num_vertices();
-  std::mt19937 rng(3);
-  eval::VertexMap map(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v) map[size_t(v)] = std::clamp(v + int(rng() % 400) - 200, 0, n - 1);
+  const eval::VertexMap map = nearby_map(n, 3);
   eval::EvalOptions full;
   full.num_samples = 60;
   eval::EvalOptions partial = full;
