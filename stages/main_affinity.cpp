@@ -35,6 +35,7 @@ fmap::RowMatrixXf standard_wks(const wks::WksTable& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   AffinityOptions options;
   std::string test, reference, out;
   stage::Cli cli("rfcorr-affinity",

@@ -43,6 +43,7 @@ void write_pair(const std::string& out_test, const mesh::TriMesh& M, const std::
 }  // namespace
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   std::string test, reference, map_file, dataset = "map", out_test, out_reference;
   stage::Cli cli(
       "rfcorr-colorize",

@@ -25,6 +25,7 @@ void report(const std::string& what, const eval::Summary& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   stage::Cli cli(
       "rfcorr-eval",
       "Evaluates a map M -> N against the ground truth: per-vertex error d_N(f(m), g(m)) / sqrt(Area(N)),\n"

@@ -11,6 +11,7 @@
 using namespace rfcorr;
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   fmap::RegularizeOptions options;
   geodesic::GeodesicsOptions geodesics;
   std::string test, reference, prediction, matches_file, reference_prediction, out;

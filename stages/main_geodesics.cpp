@@ -14,6 +14,7 @@
 using namespace rfcorr;
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   stage::Cli cli("rfcorr-geodesics",
                  "Distance maps from source vertices to every vertex, exact (CGAL shortest paths) or by the heat\n"
                  "method. Writes a 'geodesics' artifact: /distances float32 [S, #V] (+inf where a vertex cannot\n"

@@ -11,6 +11,7 @@
 using namespace rfcorr;
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   match::SparseMatchingOptions options;
   geodesic::GeodesicsOptions geodesics;
   std::string test, reference, prediction, samples_file, reference_prediction, out;

@@ -35,6 +35,7 @@ bool has_meshes(const fs::path& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file = "configs/default.json", bin_dir = "build/bin";
   std::string curves;
   std::string eval_config;

@@ -13,6 +13,7 @@
 using namespace rfcorr;
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   std::string forest_path, wks_path, out_path;
   forest::PredictOptions options;
   stage::Cli cli("rfcorr-predict",

@@ -9,6 +9,7 @@
 using namespace rfcorr;
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   fmap::ZoomOutOptions options;
   std::string test, reference, map_file, dataset = "map", out;
   stage::Cli cli("rfcorr-refine",

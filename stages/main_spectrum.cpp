@@ -11,7 +11,7 @@
 using namespace rfcorr;
 
 int main(int argc, char** argv) {
-  stage::prefer_passive_openmp_wait(argv);
+  stage::tune_process(argv, /*passive_openmp_wait=*/true);
   std::string mesh_path, out_path, operators_path;
   spectral::SpectrumOptions options;
   stage::Cli cli("rfcorr-spectrum",

@@ -41,6 +41,7 @@ std::string shape_name(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  stage::tune_process(argv);
   std::vector<std::string> wks_paths, label_paths;
   std::string out_path;
   TrainSection section;

@@ -12,7 +12,7 @@
 using namespace rfcorr;
 
 int main(int argc, char** argv) {
-  stage::prefer_passive_openmp_wait(argv);
+  stage::tune_process(argv, /*passive_openmp_wait=*/true);
   std::string spectrum_path, out_path;
   wks::WksOptions options;
   stage::Cli cli("rfcorr-wks",

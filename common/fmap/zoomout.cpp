@@ -18,6 +18,11 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
   s.add("nearest", &nearest,
         "nearest-neighbour backend: auto (exact: kd-tree up to 24 dimensions, brute force above), kdtree, brute, "
         "surface (approximate, fast, can stop in local minima)");
+  s.add("final_nearest", &final_nearest,
+        "the last step's search of every vertex of M among every vertex of R: surface (brute force over a seeded "
+        "sixteenth of R, at least 2,048 vertices, then steepest descent along R's edges from the 8 best; at 52K "
+        "vertices 3x less work than exact, and the targets differ on ~3% of the vertices, by about one edge) or "
+        "exact (the backend of `nearest`)");
   s.add("num_samples", &num_samples,
         "vertices of each shape the intermediate steps use (seeded uniform samples; 0 = all); the last step maps every vertex of M among every vertex of R");
   s.add("seed", &seed, "seed of the vertex sample");
@@ -58,6 +63,8 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
   if (Eigen::Index(T0.size()) != phi_M.rows() || mass_M.size() != phi_M.rows())
     throw Error(ExitCode::kInternal, "zoomout: the map, basis and mass of M differ in size");
   const NearestMethod method = parse_nearest_method(o.nearest);
+  if (o.final_nearest != "surface" && o.final_nearest != "exact")
+    throw UsageError("refine.final_nearest = '" + o.final_nearest + "': expected surface or exact");
   // Both shapes sampled for the intermediate steps (as ZoomOut's authors do): a functional map needs well-spread
   // points, not all of them. The last conversion maps every vertex of M among every vertex of R.
   const std::vector<int> sample = seeded_sample(int(phi_M.rows()), o.num_samples, o.seed);
@@ -100,7 +107,17 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
     for (size_t i = 0; i < nearest.size(); ++i) T_S[i] = sample_R[size_t(nearest[i])];
   }
   RowMatrixXf targets = (phi_R.leftCols(o.k_end) * C.transpose()).cast<float>();
-  std::vector<int> T = nearest_targets(phi_M.leftCols(o.k_end).cast<float>(), std::move(targets), method, faces_R);
+  std::vector<int> T;
+  if (o.final_nearest == "surface" && faces_R) {
+    // The embedding is smooth at the scale of R's edges (the k_end-th eigenfunction's wavelength is tens of
+    // edges), so a descent from the best points of a fine subset lands on the nearest vertex or beside it.
+    SurfaceNearestOptions surface;
+    surface.coarse_points = std::max(2048, int(phi_R.rows() / 16));
+    surface.seeds = 8;
+    T = SurfaceNearest(std::move(targets), *faces_R, surface).query(phi_M.leftCols(o.k_end).cast<float>());
+  } else {
+    T = nearest_targets(phi_M.leftCols(o.k_end).cast<float>(), std::move(targets), method, faces_R);
+  }
   progress.advance();
   if (C_RM) {  // the pull-back of the final map (the loop's last C saw only R's sample)
     for (Eigen::Index i = 0; i < S; ++i) T_S[size_t(i)] = T[size_t(sample[size_t(i)])];

@@ -22,6 +22,7 @@ struct ZoomOutOptions {
   int k_end = 100;   ///< last spectral size (at most the number of eigenpairs)
   int step = 5;      ///< increase of k per iteration
   std::string nearest = "auto";  ///< nearest-neighbour backend: auto (exact), kdtree, brute or surface
+  std::string final_nearest = "surface";  ///< the last step's search among all of R: surface or exact (as `nearest`)
   int num_samples = 8000;  ///< vertices of each shape the intermediate steps use (0 or >= |V|: all)
   uint64_t seed = 1;       ///< seed of the sample
   void declare(config::OptionSet& s);
@@ -33,7 +34,8 @@ struct ZoomOutOptions {
 /// @param[in] mass_M  |M| lumped mass
 /// @param[in] phi_R   |R| x K basis of R
 /// @param[out] C_RM   the last pull-back functional map (k_end x k_end), if not null
-/// @param[in] faces_R  R's faces, used only when options.nearest is surface
+/// @param[in] faces_R  R's faces, for the surface search (options.final_nearest, options.nearest); without them
+///                     every search is exact
 /// @return the refined point map
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                          const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr,

@@ -237,6 +237,8 @@ std::vector<BoundedExact::Result> BoundedExact::distances(int source, const std:
         if (best[q] <= tight[q] * (1 + 1e-12)) {
           out[size_t(open[q])] = {best[q], true};
           done[q] = 1;
+        } else if (tight[q] >= reach[q]) {
+          done[q] = 1;  // its whole ellipsoid was in the piece: proved beyond the reach, as below
         }
     }
   }

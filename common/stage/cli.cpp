@@ -220,11 +220,22 @@ int run(Cli& cli, int argc, char** argv, const std::function<void()>& body) {
   }
 }
 
-void prefer_passive_openmp_wait(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
-  if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+void tune_process(char** argv, bool passive_openmp_wait) {
+  const char* off = std::getenv("RFCORR_NO_TUNING");
+  if (argv == nullptr || argv[0] == nullptr || (off != nullptr && *off != '\0' && std::string(off) != "0")) return;
+  bool changed = false;
+  auto set_unless_given = [&](const char* name, const char* value) {
+    if (std::getenv(name) != nullptr) return;
+    if (setenv(name, value, 1) == 0) changed = true;
+  };
+  set_unless_given("GLIBC_TUNABLES",
+                   "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=4000000000:"
+                   "glibc.malloc.trim_threshold=4000000000");
+  set_unless_given("OPENBLAS_NUM_THREADS", "1");
+  if (passive_openmp_wait && std::getenv("GOMP_SPINCOUNT") == nullptr) set_unless_given("OMP_WAIT_POLICY", "passive");
+  if (!changed) return;
   execv("/proc/self/exe", argv);
-  // Only reached when the exec failed: carry on as we are (the variable is set for any child).
+  // Only reached when the exec failed: carry on as we are (the variables are set for any child).
 }
 
 }  // namespace rfcorr::stage

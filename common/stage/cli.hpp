@@ -72,13 +72,23 @@ class Cli {
 /// @return the process exit code
 int run(Cli& cli, int argc, char** argv, const std::function<void()>& body);
 
-/// Makes idle OpenMP worker threads sleep at once instead of spinning (OMP_WAIT_POLICY=passive), unless the
-/// user set OMP_WAIT_POLICY or GOMP_SPINCOUNT. libgomp reads its environment before main(), so this
-/// re-executes the program once with the variable set; call it first thing in main(). Why (measured on the
-/// eigensolver, about a thousand short parallel regions per run; bench/spectrum/README.md): on a loaded
-/// machine spinning workers take the cores the busy thread needs (5x slower with libgomp's default spin,
-/// 1.4x with a spin 10x shorter), while sleeping keeps two threads as fast as one; on an idle machine it costs
-/// about 12% (waking a thread is slow on this VM). If the re-execution fails the program carries on.
-void prefer_passive_openmp_wait(char** argv);
+/// Gives the process the runtime settings that only the environment can set, unless the user set them:
+/// - glibc's malloc on transparent huge pages, keeping freed memory for reuse
+///   (GLIBC_TUNABLES=glibc.malloc.hugetlb=1:mmap_threshold=4e9:trim_threshold=4e9). The stages allocate and
+///   free blocks of tens of MB per batch of sources; on this VM a first touch of a 4 KB page costs about
+///   10 us, and page faults were a third of rfcorr-gtmatch's CPU time at 52K vertices (164K faults, 13K here).
+/// - OpenBLAS on one thread (OPENBLAS_NUM_THREADS=1): the library parallelises with OpenMP, and OpenBLAS's
+///   own threads inside CHOLMOD's solves spun in sched_yield against those workers (gtmatch 8.5 s of CPU
+///   against 5.3 s for the same result).
+/// - with passive_openmp_wait, idle OpenMP workers sleep at once instead of spinning (OMP_WAIT_POLICY=passive,
+///   unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set). Measured on the eigensolver, about a thousand short
+///   parallel regions per run (bench/spectrum/README.md): on a loaded machine spinning workers take the cores
+///   the busy thread needs (5x slower with libgomp's default spin, 1.4x with a spin 10x shorter), while
+///   sleeping keeps two threads as fast as one; on an idle machine it costs about 12%.
+/// The dynamic loader, libgomp and OpenBLAS read these before main(), so the program re-executes itself once
+/// with them set: every stage's main() calls this first (not run(), which tests call in-process). Results do
+/// not depend on any of it. If the re-execution fails the
+/// program carries on as it is. RFCORR_NO_TUNING=1 turns it off.
+void tune_process(char** argv, bool passive_openmp_wait = false);
 
 }  // namespace rfcorr::stage

@@ -104,9 +104,30 @@ TEST_CASE("ZoomOut keeps the ground truth between two poses of a real shape", "[
   o.k_start = 20;
   o.k_end = 60;
   o.num_samples = 2000;  // fewer than the 4,344 vertices: the sampled path
-  auto refined = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
-  int close = 0;
-  for (int v = 0; v < n; ++v) close += (wolf0.mesh.V.row(refined[size_t(v)]) - wolf0.mesh.V.row(v)).norm() <= 0.05;
-  INFO("within 0.05 of the truth: " << close << " of " << n);
-  CHECK(close >= 0.97 * n);
+  o.final_nearest = "exact";
+  const auto exact = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
+  o.final_nearest = "surface";
+  const auto surface = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
+  for (const auto* refined : {&exact, &surface}) {
+    int close = 0;
+    for (int v = 0; v < n; ++v) close += (wolf0.mesh.V.row((*refined)[size_t(v)]) - wolf0.mesh.V.row(v)).norm() <= 0.05;
+    INFO((refined == &exact ? "exact" : "surface") << " last step: within 0.05 of the truth: " << close << " of " << n);
+    CHECK(close >= 0.97 * n);
+  }
+  // The surface search of the last step finds the exact nearest vertex or one beside it (within two mean
+  // edge lengths) for almost every vertex (measured here: 95.6% the same, 98.1% within two edges; on TOSCA
+  // michael at 52K vertices 97% the same and 99.9% within three edges).
+  double edges = 0;
+  for (Eigen::Index f = 0; f < wolf0.mesh.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c)
+      edges += (wolf0.mesh.V.row(wolf0.mesh.F(f, c)) - wolf0.mesh.V.row(wolf0.mesh.F(f, (c + 1) % 3))).norm();
+  const double mean_edge = edges / (3.0 * double(wolf0.mesh.F.rows()));
+  int same = 0, beside = 0;
+  for (int v = 0; v < n; ++v) {
+    same += exact[size_t(v)] == surface[size_t(v)];
+    beside += (wolf0.mesh.V.row(exact[size_t(v)]) - wolf0.mesh.V.row(surface[size_t(v)])).norm() <= 2 * mean_edge;
+  }
+  INFO("same target: " << same << ", within two edges: " << beside << " of " << n);
+  CHECK(same >= 0.9 * n);
+  CHECK(beside >= 0.97 * n);
 }
