@@ -57,20 +57,19 @@ void heat_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& m
     }
   if (needed.empty()) return;
   geodesic::HeatSolver heat(target);
-  const size_t chunk = 128;
+  std::vector<int> sources;
+  for (const auto& [k, w] : needed) sources.push_back(at[k].side[w].source);
   log::Progress progress("heat distances", long(needed.size()));
-  for (size_t first = 0; first < needed.size(); first += chunk) {
-    const size_t count = std::min(chunk, needed.size() - first);
-    std::vector<int> sources;
-    for (size_t j = 0; j < count; ++j) sources.push_back(at[needed[first + j].first].side[needed[first + j].second].source);
-    Eigen::MatrixXd d = heat.distances(sources);
-    for (size_t j = 0; j < count; ++j) {
-      const auto [k, w] = needed[first + j];
+  std::mutex guard;
+  heat.distances_by_block(sources, [&](int first, const Eigen::Ref<const Eigen::MatrixXd>& d) {
+    for (Eigen::Index j = 0; j < d.cols(); ++j) {
+      const auto [k, w] = needed[size_t(first + j)];
       Side& s = at[k].side[w];
-      for (size_t i = 0; i < maps.size(); ++i) s.heat[i] = d(maps[i][size_t(vertices[k])], Eigen::Index(j));
+      for (size_t i = 0; i < maps.size(); ++i) s.heat[i] = d(maps[i][size_t(vertices[k])], j);
     }
-    progress.advance(long(count));
-  }
+    std::lock_guard<std::mutex> lock(guard);
+    progress.advance(long(d.cols()));
+  });
 }
 
 void exact_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,

@@ -246,4 +246,17 @@ Eigen::MatrixXd HeatSolver::distances(const std::vector<int>& sources) const {
   return out;
 }
 
+void HeatSolver::distances_by_block(const std::vector<int>& sources, const BlockConsumer& consume) const {
+  internal::check_sources(sources, impl_->n);
+  const int S = int(sources.size());
+  const int block = impl_->block;
+  const int blocks = (S + block - 1) / block;
+  internal::parallel_for(blocks, [&](int b) {
+    const int first = b * block, count = std::min(block, S - first);
+    Eigen::MatrixXd out(impl_->n, count);
+    impl_->solve_block(sources.data() + first, count, out);
+    consume(first, out);
+  });
+}
+
 }  // namespace rfcorr::geodesic

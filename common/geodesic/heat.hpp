@@ -24,6 +24,8 @@ class HeatSolver : public DistanceSolver {
   int num_vertices() const override;
   Method method() const override { return Method::kHeat; }
   Eigen::MatrixXd distances(const std::vector<int>& sources) const override;
+  /// Blocks of heat_block_size columns, solved in parallel; each column equals distances()'s.
+  void distances_by_block(const std::vector<int>& sources, const BlockConsumer& consume) const override;
 
   /// The time step t actually used.
   double time_step() const;

@@ -43,11 +43,12 @@ Eigen::MatrixXd distance_maps(const mesh::TriMesh& mesh, const std::vector<int>&
 }
 
 Eigen::MatrixXd pairwise_distances(const DistanceSolver& solver, const std::vector<int>& points, bool symmetrize) {
-  Eigen::MatrixXd maps = solver.distances(points);
   const Eigen::Index S = Eigen::Index(points.size());
   Eigen::MatrixXd d(S, S);
-  for (Eigen::Index i = 0; i < S; ++i)
-    for (Eigen::Index j = 0; j < S; ++j) d(i, j) = maps(points[size_t(j)], i);
+  solver.distances_by_block(points, [&](int first, const Eigen::Ref<const Eigen::MatrixXd>& maps) {
+    for (Eigen::Index c = 0; c < maps.cols(); ++c)
+      for (Eigen::Index j = 0; j < S; ++j) d(first + c, j) = maps(points[size_t(j)], c);
+  });
   if (symmetrize) d = (0.5 * (d + d.transpose())).eval();
   for (Eigen::Index i = 0; i < S; ++i) d(i, i) = 0.0;
   return d;

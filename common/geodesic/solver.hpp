@@ -8,6 +8,7 @@
 // (it lies on another connected component, or on no face at all) gets +infinity, never a finite stand-in;
 // count_unreachable() counts them.
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,6 +56,17 @@ class DistanceSolver {
   /// @return #V x S matrix, column s = d(sources[s], .); +infinity where unreachable
   /// @throws UsageError for a source index out of range
   virtual Eigen::MatrixXd distances(const std::vector<int>& sources) const = 0;
+
+  /// The distance maps of distances(sources), handed over a few columns at a time, so that a caller who keeps
+  /// only some values never holds the whole #V x S matrix (at 52K vertices and 480 sources: 200 MB, whose
+  /// first touch alone was a sixth of rfcorr-gtmatch's time). `consume(first, block)` gets columns
+  /// first .. first + block.cols() - 1 of that matrix, each exactly once; calls may come from several threads
+  /// at once (for disjoint columns), so `consume` must only write what belongs to its columns.
+  /// The default hands over the whole matrix in one call.
+  using BlockConsumer = std::function<void(int first, const Eigen::Ref<const Eigen::MatrixXd>& block)>;
+  virtual void distances_by_block(const std::vector<int>& sources, const BlockConsumer& consume) const {
+    if (!sources.empty()) consume(0, distances(sources));
+  }
 
   /// One distance map.
   Eigen::VectorXd distance(int source) const { return distances({source}).col(0); }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
 
 #include "util/error.hpp"
@@ -24,26 +25,48 @@ std::string temporary_name(const std::string& path) {
   return path + ".tmp." + std::to_string(::getpid());
 }
 
+size_t hash_words(const char* data, size_t size, uint64_t lanes[4]) {
+  // Four interleaved FNV-1a 64 lanes over little-endian 64-bit words: the byte-wise FNV-1a this replaced
+  // spent a dependent multiply per byte (about 0.7 GB/s; a training run hashes 750 MB of WKS tables).
+  constexpr uint64_t kPrime = 1099511628211ull;
+  size_t i = 0;
+  for (; i + 32 <= size; i += 32)
+    for (int l = 0; l < 4; ++l) {
+      uint64_t w;
+      std::memcpy(&w, data + i + 8 * size_t(l), 8);
+      lanes[l] = (lanes[l] ^ w) * kPrime;
+    }
+  return i;  // bytes consumed; the caller keeps the rest for the next buffer or the tail
+}
+
 }  // namespace
 
 nlohmann::json describe_input(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path + ": cannot open for reading");
-  uint64_t hash = 1469598103934665603ull;
+  constexpr uint64_t kBasis = 1469598103934665603ull, kPrime = 1099511628211ull;
+  uint64_t lanes[4] = {kBasis, kBasis ^ 1, kBasis ^ 2, kBasis ^ 3};
   uint64_t bytes = 0;
   std::vector<char> buf(1 << 20);
+  size_t kept = 0;  // bytes of an unfinished 32-byte group at the front of buf
   while (in) {
-    in.read(buf.data(), std::streamsize(buf.size()));
-    std::streamsize n = in.gcount();
-    for (std::streamsize i = 0; i < n; ++i) {
-      hash ^= uint8_t(buf[size_t(i)]);
-      hash *= 1099511628211ull;
-    }
-    bytes += uint64_t(n);
+    in.read(buf.data() + kept, std::streamsize(buf.size() - kept));
+    const size_t n = size_t(in.gcount());
+    bytes += n;
+    const size_t filled = kept + n, used = hash_words(buf.data(), filled, lanes);
+    kept = filled - used;
+    std::memmove(buf.data(), buf.data() + used, kept);
   }
+  uint64_t hash = kBasis;  // FNV-1a 64 over the lanes' bytes, the tail's bytes and the length
+  auto mix = [&](const void* p, size_t count) {
+    for (size_t i = 0; i < count; ++i) hash = (hash ^ static_cast<const uint8_t*>(p)[i]) * kPrime;
+  };
+  mix(lanes, sizeof lanes);
+  mix(buf.data(), kept);
+  mix(&bytes, sizeof bytes);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
-  return {{"path", path}, {"bytes", bytes}, {"fnv1a64", hex}};
+  return {{"path", path}, {"bytes", bytes}, {"hash64", hex}};
 }
 
 ArtifactWriter::ArtifactWriter(std::string path, const Provenance& p)

@@ -11,7 +11,7 @@
 namespace rfcorr::io {
 
 /// What made an artifact: stored as root attributes `kind`, `stage`, `rfcorr_version`, `config` (JSON text),
-/// `inputs` (JSON text: [{path, bytes, fnv1a64}]) and `created` (UTC, ISO 8601).
+/// `inputs` (JSON text: [{path, bytes, hash64}], docs/artifacts.md) and `created` (UTC, ISO 8601).
 struct Provenance {
   std::string kind;            ///< artifact kind, e.g. "spectrum", "wks", "forest" (checked by readers)
   std::string stage;           ///< executable that wrote it, e.g. "rfcorr-spectrum"
@@ -19,7 +19,7 @@ struct Provenance {
   std::vector<std::string> inputs;  ///< input files (sizes and checksums are recorded)
 };
 
-/// Size and FNV-1a 64-bit checksum of a file, as recorded in `inputs`.
+/// Size and 64-bit checksum of a file (hash64, defined in docs/artifacts.md), as recorded in `inputs`.
 nlohmann::json describe_input(const std::string& path);
 
 /// Writes an artifact: open, fill root() with datasets, commit(). Destroying an uncommitted writer removes

@@ -73,10 +73,13 @@ class Cli {
 int run(Cli& cli, int argc, char** argv, const std::function<void()>& body);
 
 /// Gives the process the runtime settings that only the environment can set, unless the user set them:
-/// - glibc's malloc on transparent huge pages, keeping freed memory for reuse
-///   (GLIBC_TUNABLES=glibc.malloc.hugetlb=1:mmap_threshold=4e9:trim_threshold=4e9). The stages allocate and
-///   free blocks of tens of MB per batch of sources; on this VM a first touch of a 4 KB page costs about
-///   10 us, and page faults were a third of rfcorr-gtmatch's CPU time at 52K vertices (164K faults, 13K here).
+/// - glibc's malloc on transparent huge pages, from the heap rather than from separate mappings, keeping
+///   freed memory for reuse (GLIBC_TUNABLES=glibc.malloc.hugetlb=1:mmap_threshold=4e9:trim_threshold=4e9).
+///   The stages allocate and free blocks of tens of MB per batch of sources; on this VM a first touch of a
+///   4 KB page costs about 10 us. rfcorr-gtmatch at 52K vertices, one thread: 93K page faults and 4.7 s of
+///   CPU as glibc comes, 2.7K faults and 4.3 s with all three, 260K faults and 8.6 s with huge pages but the
+///   default mmap threshold (separate mappings get no huge pages); before the heat solver handed its
+///   distances over by blocks, 164K faults and 6.2 s against 4.9 s.
 /// - OpenBLAS on one thread (OPENBLAS_NUM_THREADS=1): the library parallelises with OpenMP, and OpenBLAS's
 ///   own threads inside CHOLMOD's solves spun in sched_yield against those workers (gtmatch 8.5 s of CPU
 ///   against 5.3 s for the same result).
@@ -87,8 +90,8 @@ int run(Cli& cli, int argc, char** argv, const std::function<void()>& body);
 ///   sleeping keeps two threads as fast as one; on an idle machine it costs about 12%.
 /// The dynamic loader, libgomp and OpenBLAS read these before main(), so the program re-executes itself once
 /// with them set: every stage's main() calls this first (not run(), which tests call in-process). Results do
-/// not depend on any of it. If the re-execution fails the
-/// program carries on as it is. RFCORR_NO_TUNING=1 turns it off.
+/// not depend on any of it. If the re-execution fails the program carries on as it is. RFCORR_NO_TUNING=1
+/// turns it off.
 void tune_process(char** argv, bool passive_openmp_wait = false);
 
 }  // namespace rfcorr::stage

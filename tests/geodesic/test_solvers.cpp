@@ -1,7 +1,9 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <random>
 
 #include "geodesic/exact.hpp"
@@ -177,4 +179,35 @@ TEST_CASE("heat against exact on a TOSCA shape", "[geodesic][data]") {
   direct.intrinsic_delaunay = false;
   Eigen::MatrixXd raw = geodesic::distance_maps(wolf, sources, Method::kHeat, direct);
   CHECK((raw - exact).cwiseAbs().mean() > 2 * (heat - exact).cwiseAbs().mean());
+}
+
+TEST_CASE("distances handed over by blocks are the columns of distances(), each once", "[geodesic]") {
+  auto sphere = test::icosphere(3);
+  std::vector<int> sources;
+  for (int s = 0; s < 70; ++s) sources.push_back((s * 37) % sphere.num_vertices());  // 4 blocks of 16 and one of 6
+  for (Method m : {Method::kExact, Method::kHeat}) {
+    INFO(geodesic::method_name(m));
+    geodesic::HeatOptions heat;
+    heat.block_size = 16;
+    auto solver = geodesic::make_solver(sphere, m, heat);
+    const Eigen::MatrixXd whole = solver->distances(sources);
+    Eigen::MatrixXd pieces = Eigen::MatrixXd::Constant(whole.rows(), whole.cols(), -1.0);
+    std::vector<int> times(sources.size(), 0);
+    std::mutex guard;
+    solver->distances_by_block(sources, [&](int first, const Eigen::Ref<const Eigen::MatrixXd>& block) {
+      std::lock_guard<std::mutex> lock(guard);
+      REQUIRE(block.rows() == whole.rows());
+      REQUIRE(first + block.cols() <= whole.cols());
+      pieces.middleCols(first, block.cols()) = block;
+      for (Eigen::Index c = 0; c < block.cols(); ++c) ++times[size_t(first + c)];
+    });
+    CHECK(std::all_of(times.begin(), times.end(), [](int t) { return t == 1; }));
+    CHECK((pieces.array() == whole.array()).all());
+    // pairwise_distances goes through the blocks: the same values as reading the whole matrix.
+    const std::vector<int> points(sources.begin(), sources.begin() + 40);
+    const Eigen::MatrixXd pairs = geodesic::pairwise_distances(*solver, points, false);
+    for (size_t i = 0; i < points.size(); ++i)
+      for (size_t j = 0; j < points.size(); ++j)
+        if (i != j) CHECK(pairs(Eigen::Index(i), Eigen::Index(j)) == whole(points[j], Eigen::Index(i)));
+  }
 }

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <random>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -32,6 +34,27 @@ std::string input_error_of(F&& f) {
     return e.what();
   }
   return "(no InputError thrown)";
+}
+
+// hash64 of docs/artifacts.md, from its definition, over the whole content at once.
+std::string reference_hash64(const std::string& content) {
+  const uint64_t basis = 1469598103934665603ull, prime = 1099511628211ull;
+  uint64_t lanes[4] = {basis, basis ^ 1, basis ^ 2, basis ^ 3};
+  const size_t groups = content.size() / 32;
+  for (size_t w = 0; w < 4 * groups; ++w) {
+    uint64_t word = 0;
+    for (int b = 0; b < 8; ++b) word |= uint64_t(uint8_t(content[8 * w + size_t(b)])) << (8 * b);
+    lanes[w % 4] = (lanes[w % 4] ^ word) * prime;
+  }
+  uint64_t h = basis;
+  for (int l = 0; l < 4; ++l)
+    for (int b = 0; b < 8; ++b) h = (h ^ ((lanes[l] >> (8 * b)) & 0xff)) * prime;
+  for (size_t i = 32 * groups; i < content.size(); ++i) h = (h ^ uint8_t(content[i])) * prime;
+  const uint64_t n = content.size();
+  for (int b = 0; b < 8; ++b) h = (h ^ ((n >> (8 * b)) & 0xff)) * prime;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
+  return hex;
 }
 }  // namespace
 
@@ -166,14 +189,29 @@ TEST_CASE("an artifact appears under its name only when committed, with its prov
   CHECK(io::read_attr_string(r.root(), "stage") == "rfcorr-toy");
   auto inputs = nlohmann::json::parse(io::read_attr_string(r.root(), "inputs"));
   CHECK(inputs[0]["bytes"] == 3);
-  // FNV-1a 64 of "abc", computed by hand from the definition
-  uint64_t h = 1469598103934665603ull;
-  for (char c : std::string("abc")) h = (h ^ uint8_t(c)) * 1099511628211ull;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
-  CHECK(inputs[0]["fnv1a64"] == std::string(hex));
+  CHECK(inputs[0]["hash64"] == reference_hash64("abc"));
   auto m = input_error_of([&] { io::ArtifactReader(target, "spectrum"); });
   CHECK_THAT(m, Catch::Contains("is a 'toy' artifact, expected a 'spectrum' artifact"));
+}
+
+TEST_CASE("the recorded input checksum follows its definition across read buffers", "[io]") {
+  auto dir = test::scratch_dir("artifact_hash");
+  std::mt19937 rng(5);
+  for (size_t size : {size_t(0), size_t(31), size_t(32), size_t(100), (size_t(1) << 20) + 37, size_t(3) << 20}) {
+    std::string content(size, '\0');
+    for (char& c : content) c = char(rng() & 0xff);
+    const fs::path file = dir / ("input" + std::to_string(size));
+    std::ofstream(file, std::ios::binary) << content;
+    INFO("size " << size);
+    const auto d = io::describe_input(file.string());
+    CHECK(d["bytes"] == size);
+    CHECK(d["hash64"] == reference_hash64(content));
+  }
+  // One changed byte changes it.
+  const fs::path a = dir / "a", b = dir / "b";
+  std::ofstream(a, std::ios::binary) << std::string(1000, 'x');
+  std::ofstream(b, std::ios::binary) << std::string(999, 'x') + "y";
+  CHECK(io::describe_input(a.string())["hash64"] != io::describe_input(b.string())["hash64"]);
 }
 
 TEST_CASE("a stage that fails before commit leaves the previous file and no temporary", "[io]") {

@@ -96,3 +96,22 @@ TEST_CASE("gtmatch and fmap reject inputs that do not fit, naming the file", "[m
   CHECK(test::slurp(a.err).find("missing.pred.h5") != std::string::npos);
   CHECK_FALSE(fs::exists(a.dir / "fmap.h5"));
 }
+
+TEST_CASE("the stages' process tuning (huge pages, one OpenBLAS thread, re-execution) changes no result",
+          "[match][stages]") {
+  WolfArtifacts a("tuning");
+  const fs::path tuned = a.dir / "tuned.h5", plain = a.dir / "plain.h5";
+  const fs::path tuned_fmap = a.dir / "tuned.fmap.h5", plain_fmap = a.dir / "plain.fmap.h5";
+  // The heat solves of both stages go through CHOLMOD's supernodal solves, i.e. through BLAS.
+  REQUIRE(run(a.gtmatch(a.fps, tuned), a.err) == 0);
+  REQUIRE(run(a.fmap(tuned, tuned_fmap), a.err) == 0);
+  REQUIRE(run("RFCORR_NO_TUNING=1 " + a.gtmatch(a.fps, plain), a.err) == 0);
+  REQUIRE(run("RFCORR_NO_TUNING=1 " + a.fmap(tuned, plain_fmap), a.err) == 0);
+  io::ArtifactReader t(tuned.string(), ""), p(plain.string(), "");
+  for (const char* name : {"p", "q"})
+    CHECK(io::read_vector<int32_t>(t.root(), name, -1) == io::read_vector<int32_t>(p.root(), name, -1));
+  CHECK(io::read_vector<double>(t.root(), "weight", -1) == io::read_vector<double>(p.root(), "weight", -1));
+  io::ArtifactReader tf(tuned_fmap.string(), ""), pf(plain_fmap.string(), "");
+  for (const char* name : {"map", "map_forest"})
+    CHECK(io::read_vector<int32_t>(tf.root(), name, -1) == io::read_vector<int32_t>(pf.root(), name, -1));
+}
