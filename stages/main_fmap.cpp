@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
                  "Computes the functional map C_MR the prediction induces (Eq. 8; Eq. 18 without a reference), "
                  "regularises it with the weighted matches of rfcorr-gtmatch (Eq. 16, one k x k solve), and "
                  "converts both to point maps M -> R. Writes /C_pred and /C (float64 [k, k]), /map (the "
-                 "regularised point map), /map_pred (C_pred's) and /map_forest (the most likely labels'), "
+                 "regularised point map), /map_pred (C_pred's, unless fmap.pred_map is off) and /map_forest (the most "
+                 "likely labels'), "
                  "int32 [|M|] indices of R.");
   cli.add_path("--test", &test, "spectrum artifact of the test shape M");
   cli.add_path("--reference", &reference, "spectrum artifact of the reference R (or of N)");
@@ -69,7 +70,7 @@ int main(int argc, char** argv) {
     io::write_matrix(root, "C_pred", result.C_pred);
     io::write_matrix(root, "C", result.C_reg);
     io::write_vector(root, "map", as_vector(result.map_reg));
-    io::write_vector(root, "map_pred", as_vector(result.map_pred));
+    if (!result.map_pred.empty()) io::write_vector(root, "map_pred", as_vector(result.map_pred));
     io::write_vector(root, "map_forest", as_vector(forest_map));
     io::write_attr(root, "num_matches", int64_t(p.size()));
     io::write_attr(root, "reference_free", int64_t(problem.reference_free()));

@@ -17,6 +17,9 @@ void RegularizeOptions::declare(config::OptionSet& s) {
   s.add("landmark_function", &landmark_function,
         "functions of the matched points: distance (paper Eq. 13) or gaussian (exp(-d^2 / 2 width^2))");
   s.add("landmark_width", &landmark_width, "width of the gaussian landmark functions (unit-area shapes)");
+  s.add("pred_map", &pred_map,
+        "also convert C_pred to a point map (/map_pred, the before curve of Fig. 2); the experiments evaluate "
+        "the forest's own labels (/map_forest) instead and turn it off (a third of rfcorr-fmap's time)");
 }
 
 namespace {
@@ -70,10 +73,11 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
   }
   r.seconds_solve = timer.seconds();
   timer.reset();
-  r.map_pred = p2p_from_fmap(r.C_pred, phi_M, phi_R, nearest, faces_R);
+  if (o.pred_map || p.empty()) r.map_pred = p2p_from_fmap(r.C_pred, phi_M, phi_R, nearest, faces_R);
   r.seconds_conversion_pred = timer.seconds();
   timer.reset();
   r.map_reg = p.empty() ? r.map_pred : p2p_from_fmap(r.C_reg, phi_M, phi_R, nearest, faces_R);
+  if (!o.pred_map) r.map_pred.clear();
   r.seconds_conversion = timer.seconds();
   return r;
 }

@@ -23,6 +23,7 @@ struct RegularizeOptions {
   /// (exp(-d^2 / (2 width^2)), a bump around p, beyond the paper: see regularize.cpp).
   std::string landmark_function = "gaussian";
   double landmark_width = 0.1;  ///< width of the gaussian landmark functions (unit-area shapes)
+  bool pred_map = true;  ///< also convert C_pred to a point map (RegularizedMap::map_pred)
   void declare(config::OptionSet& s);
 };
 
@@ -30,7 +31,7 @@ struct RegularizeOptions {
 struct RegularizedMap {
   Eigen::MatrixXd C_pred;     ///< k x k, from the prediction (Eq. 8)
   Eigen::MatrixXd C_reg;      ///< k x k, Eq. 16 (equal to C_pred without matches)
-  std::vector<int> map_pred;  ///< point map M -> R of C_pred
+  std::vector<int> map_pred;  ///< point map M -> R of C_pred (empty when options.pred_map is off)
   std::vector<int> map_reg;   ///< point map M -> R of C_reg
   double seconds_distance_maps = 0, seconds_solve = 0;
   double seconds_conversion = 0;       ///< point map of C_reg (the regularisation's own)

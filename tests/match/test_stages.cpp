@@ -115,3 +115,17 @@ TEST_CASE("the stages' process tuning (huge pages, one OpenBLAS thread, re-execu
   for (const char* name : {"map", "map_forest"})
     CHECK(io::read_vector<int32_t>(tf.root(), name, -1) == io::read_vector<int32_t>(pf.root(), name, -1));
 }
+
+TEST_CASE("fmap.pred_map=false skips C_pred's point map and changes nothing else", "[match][stages]") {
+  WolfArtifacts a("pred_map");
+  const fs::path matches = a.dir / "matches.h5", with = a.dir / "with.fmap.h5", without = a.dir / "without.fmap.h5";
+  REQUIRE(run(a.gtmatch(a.fps, matches), a.err) == 0);
+  REQUIRE(run(a.fmap(matches, with), a.err) == 0);
+  REQUIRE(run(a.fmap(matches, without) + " --set fmap.pred_map=false", a.err) == 0);
+  io::ArtifactReader w(with.string(), "fmap"), wo(without.string(), "fmap");
+  CHECK(w.root().has("map_pred"));
+  CHECK_FALSE(wo.root().has("map_pred"));
+  for (const char* name : {"map", "map_forest"})
+    CHECK(io::read_vector<int32_t>(w.root(), name, -1) == io::read_vector<int32_t>(wo.root(), name, -1));
+  CHECK(io::read_matrix<double>(w.root(), "C") == io::read_matrix<double>(wo.root(), "C"));
+}
