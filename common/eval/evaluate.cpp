@@ -74,7 +74,7 @@ void heat_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& m
 
 void exact_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,
                      const std::vector<int>& vertices, std::vector<Vertex>& at, double bound, double skip_above,
-                     int max_piece) {
+                     double margin, int max_piece) {
   geodesic::BoundedExact exact(target);
   std::vector<std::pair<size_t, int>> jobs;
   for (size_t k = 0; k < at.size(); ++k)
@@ -87,12 +87,17 @@ void exact_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& 
   for (size_t j = 0; j < jobs.size(); ++j) {
     try {
       Side& s = at[jobs[j].first].side[jobs[j].second];
+      const Side& plain = at[jobs[j].first].side[0];
       std::vector<int> targets;
       std::vector<double> hints;
       for (size_t i = 0; i < maps.size(); ++i) {
         const int f = maps[i][size_t(vertices[jobs[j].first])];
         if (f == s.source) {
           s.dist[i] = 0, s.how[i] = Source::kSame;
+        } else if (&s != &plain && s.heat[i] > plain.heat[i] + margin) {
+          // Only min(d(f, g), d(f, sym g)) is reported on this side: the plain distance decides it. (Both
+          // sides run in parallel, so the test uses the heat distances of both, known before any solve.)
+          s.dist[i] = std::numeric_limits<double>::infinity(), s.how[i] = Source::kMirrorFarther;
         } else if (s.heat[i] > skip_above) {
           s.dist[i] = s.heat[i], s.how[i] = Source::kHeatBeyond;
         } else if (std::find(targets.begin(), targets.end(), f) == targets.end()) {
@@ -248,7 +253,7 @@ std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::ve
         }
   } else {
     exact_distances(target, maps, vertices, at, bound, bound + options.heat_skip_margin * sqrt_area,
-                    options.max_piece_vertices);
+                    options.heat_skip_margin * sqrt_area, options.max_piece_vertices);
   }
 
   const bool with_sym = !symmetry.empty();

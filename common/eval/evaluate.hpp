@@ -46,7 +46,8 @@ struct EvalOptions {
     s.add("max_piece_vertices", &max_piece_vertices,
           "exact: a pair whose piece of N would exceed this many vertices gets the heat distance (counted)");
     s.add("heat_skip_margin", &heat_skip_margin,
-          "exact: pairs whose heat distance exceeds curve_max + this margin are not solved exactly");
+          "exact: pairs whose heat distance exceeds curve_max + this margin are not solved exactly, nor the "
+          "distance to sym(g(m)) when its heat distance exceeds the one to g(m) by this margin");
     s.add("map_base", &map_base, "index base of a text map (0 or 1)");
     s.add("truth_base", &truth_base, "index base of a text ground truth (the datasets use 1)");
     s.add("sym_base", &sym_base, "index base of a text symmetry map (the datasets use 1; base - 1 = none)");
@@ -61,6 +62,8 @@ enum class Source : uint8_t {
   kHeatLargePiece = 2, ///< heat, because the exact piece was larger than max_piece_vertices
   kHeat = 3,           ///< method "heat"
   kSame = 4,           ///< f(m) = g(m): zero without any solve
+  kMirrorFarther = 5,  ///< sym(g(m)) side only: not solved, the heat distance to it exceeds the one to g(m) by
+                       ///< more than heat_skip_margin, so the symmetric error is the plain one
 };
 
 /// Summary figures of one set of errors (normalised by sqrt(Area(N))).

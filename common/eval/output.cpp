@@ -99,7 +99,7 @@ void write_eval(const std::string& path, const io::Provenance& provenance, const
   io::write_attr(g, "sqrt_area", r.sqrt_area);
   io::write_attr(g, "curve_max", options.curve_max);
   io::write_attr(g, "seconds", r.seconds);
-  long counts[5] = {0, 0, 0, 0, 0};
+  long counts[6] = {0, 0, 0, 0, 0, 0};
   for (Source s : r.source) ++counts[int(s)];
   io::write_attr(g, "num_exact", int64_t(counts[int(Source::kExact)] + counts[int(Source::kSame)]));
   io::write_attr(g, "num_heat_beyond", int64_t(counts[int(Source::kHeatBeyond)]));

@@ -122,6 +122,38 @@ TEST_CASE("a symmetric flip has zero symmetry-aware error", "[eval]") {
   CHECK(r.summary.within_005 < 0.2);
 }
 
+TEST_CASE("the symmetric error is the smaller of both exact distances, also where the mirror is skipped", "[eval]") {
+  // Unit square mirrored across x = 0.5 (geodesics are Euclidean); a map with errors of every size, some of
+  // its images near the mirror point.
+  const int k = 20;
+  auto square = test::grid_square(k);
+  const int n = square.num_vertices();
+  eval::VertexMap sym(static_cast<size_t>(n));
+  for (int j = 0; j <= k; ++j)
+    for (int i = 0; i <= k; ++i) sym[size_t(j * (k + 1) + i)] = j * (k + 1) + (k - i);
+  eval::VertexMap map = nearby_map(n, 7);
+  for (int v = 0; v < n; v += 3) map[size_t(v)] = sym[size_t(v)];  // a third mapped to (near) the mirror
+  auto r = eval::evaluate(square, map, identity(n), sym, all_vertices("exact"));
+  int skipped = 0, solved = 0;
+  for (size_t q = 0; q < r.vertices.size(); ++q) {
+    const int f = r.mapped[q], g = r.truth[q];
+    const double plain = (square.V.row(f) - square.V.row(g)).norm();
+    const double mirror = (square.V.row(f) - square.V.row(sym[size_t(g)])).norm();
+    const double expected = std::min(plain, mirror);
+    INFO("vertex " << r.vertices[q] << ": plain " << plain << ", mirror " << mirror);
+    if (expected <= 0.25) CHECK(r.error_sym[q] == Approx(expected).margin(1e-9));
+    else CHECK(r.error_sym[q] >= 0.25);
+    if (r.source_sym[q] == eval::Source::kMirrorFarther) {
+      ++skipped;
+      CHECK(mirror > plain);  // only a mirror that is farther may be skipped
+    } else if (r.source_sym[q] == eval::Source::kExact) {
+      ++solved;
+    }
+  }
+  CHECK(skipped > 0);
+  CHECK(solved > 0);
+}
+
 TEST_CASE("exact evaluation on a TOSCA shape agrees with full exact distance maps", "[eval][data]") {
   RFCORR_REQUIRE_DATA("tosca/wolf0.off");
   auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
