@@ -232,16 +232,9 @@ long HeatSolver::factor_nonzeros() const {
 }
 
 Eigen::MatrixXd HeatSolver::distances(const std::vector<int>& sources) const {
-  internal::check_sources(sources, impl_->n);
-  const int S = int(sources.size());
-  Eigen::MatrixXd out(impl_->n, S);
-  const int block = impl_->block;
-  const int blocks = (S + block - 1) / block;
-  // Blocks are fixed by the block size, not by the thread count, so every column is computed the same way
-  // whatever the number of threads.
-  internal::parallel_for(blocks, [&](int b) {
-    const int first = b * block, count = std::min(block, S - first);
-    impl_->solve_block(sources.data() + first, count, out.middleCols(first, count));
+  Eigen::MatrixXd out(impl_->n, Eigen::Index(sources.size()));
+  distances_by_block(sources, [&](int first, const Eigen::Ref<const Eigen::MatrixXd>& block) {
+    out.middleCols(first, block.cols()) = block;
   });
   return out;
 }
@@ -251,6 +244,8 @@ void HeatSolver::distances_by_block(const std::vector<int>& sources, const Block
   const int S = int(sources.size());
   const int block = impl_->block;
   const int blocks = (S + block - 1) / block;
+  // Blocks are fixed by the block size, not by the thread count, so every column is computed the same way
+  // whatever the number of threads.
   internal::parallel_for(blocks, [&](int b) {
     const int first = b * block, count = std::min(block, S - first);
     Eigen::MatrixXd out(impl_->n, count);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "eval/evaluate.hpp"
 #include "pipeline/makefile.hpp"
 #include "util/error.hpp"
 
@@ -51,9 +52,11 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
     const int samples = eval_config["num_samples"].get<int>();
     md << " Vertices per matching: " << (samples > 0 ? "a seeded sample of " + std::to_string(samples) : std::string("all"))
        << ". Geodesics: ";
-    const double curve_max = eval_config.value("curve_max", 0.25), exact_max = eval_config.value("exact_max", 0.0);
+    eval::EvalOptions range;
+    range.curve_max = eval_config.value("curve_max", range.curve_max);
+    range.exact_max = eval_config.value("exact_max", range.exact_max);
     if (eval_config["method"] == "exact") {
-      std::snprintf(buf, sizeof buf, "%g", exact_max > 0 ? std::min(exact_max, curve_max) : curve_max);
+      std::snprintf(buf, sizeof buf, "%g", eval::exact_range(range));
       md << "exact (CGAL) for errors up to " << buf << ", the heat method's distances beyond.";
     } else {
       md << "the heat method's.";

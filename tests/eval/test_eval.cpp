@@ -31,6 +31,14 @@ eval::VertexMap nearby_map(int n, unsigned seed) {
   return map;
 }
 
+// The mirror symmetry of test::grid_square(k) across x = 0.5: (i, j) -> (k - i, j).
+eval::VertexMap mirror_of_grid_square(int k) {
+  eval::VertexMap sym(static_cast<size_t>((k + 1) * (k + 1)));
+  for (int j = 0; j <= k; ++j)
+    for (int i = 0; i <= k; ++i) sym[size_t(j * (k + 1) + i)] = j * (k + 1) + (k - i);
+  return sym;
+}
+
 eval::EvalOptions all_vertices(const std::string& method) {
   eval::EvalOptions o;
   o.method = method;
@@ -98,10 +106,7 @@ TEST_CASE("a symmetric flip has zero symmetry-aware error", "[eval]") {
   const int k = 16;
   auto square = test::grid_square(k);
   const int n = square.num_vertices();
-  eval::VertexMap sym(static_cast<size_t>(n)), flipped(static_cast<size_t>(n));
-  for (int j = 0; j <= k; ++j)
-    for (int i = 0; i <= k; ++i) sym[size_t(j * (k + 1) + i)] = j * (k + 1) + (k - i);
-  for (int v = 0; v < n; ++v) flipped[size_t(v)] = sym[size_t(v)];
+  const eval::VertexMap sym = mirror_of_grid_square(k), flipped = sym;
   auto r = eval::evaluate(square, flipped, identity(n), sym, all_vertices("exact"));
   REQUIRE(r.error_sym.size() == size_t(n));
   double plain_sum = 0;
@@ -128,9 +133,7 @@ TEST_CASE("the symmetric error is the smaller of both exact distances, also wher
   const int k = 20;
   auto square = test::grid_square(k);
   const int n = square.num_vertices();
-  eval::VertexMap sym(static_cast<size_t>(n));
-  for (int j = 0; j <= k; ++j)
-    for (int i = 0; i <= k; ++i) sym[size_t(j * (k + 1) + i)] = j * (k + 1) + (k - i);
+  const eval::VertexMap sym = mirror_of_grid_square(k);
   eval::VertexMap map = nearby_map(n, 7);
   for (int v = 0; v < n; v += 3) map[size_t(v)] = sym[size_t(v)];  // a third mapped to (near) the mirror
   auto r = eval::evaluate(square, map, identity(n), sym, all_vertices("exact"));
@@ -288,9 +291,7 @@ TEST_CASE("several maps evaluated together give what each gives alone", "[eval]"
   const int k = 16;
   auto square = test::grid_square(k);
   const int n = square.num_vertices();
-  eval::VertexMap sym(static_cast<size_t>(n));
-  for (int j = 0; j <= k; ++j)
-    for (int i = 0; i <= k; ++i) sym[size_t(j * (k + 1) + i)] = j * (k + 1) + (k - i);
+  const eval::VertexMap sym = mirror_of_grid_square(k);
   std::vector<eval::VertexMap> maps;
   for (int shift : {0, 1, 3}) {
     eval::VertexMap m(static_cast<size_t>(n));
