@@ -6,6 +6,7 @@
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "wks/wks.hpp"
 #include "wks/wks_io.hpp"
 
 using namespace rfcorr;
@@ -21,11 +22,12 @@ struct AffinityOptions {
   }
 };
 
-// The standard WKS (all eigenpairs: the table's largest k), one L2-normalised descriptor per vertex.
-fmap::RowMatrixXf standard_wks(const wks::WksTable& t) {
+// The standard WKS (all eigenpairs: the table's largest k, Aubry's per-energy form whatever the table's),
+// one L2-normalised descriptor per vertex.
+fmap::RowMatrixXf standard_wks(const wks::WksTable& t, const std::string& name) {
   const int ik = t.num_k() - 1;
   fmap::RowMatrixXf d(t.num_vertices(), t.num_energies());
-  for (int e = 0; e < t.num_energies(); ++e) d.col(e) = t.values.row(t.feature_index(ik, e)).transpose();
+  for (int e = 0; e < t.num_energies(); ++e) d.col(e) = wks::per_energy_row(t, t.feature_index(ik, e), name);
   for (Eigen::Index v = 0; v < d.rows(); ++v) {
     float n = d.row(v).norm();
     if (n > 0) d.row(v) /= n;
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
     if (tm.num_energies() != tr.num_energies() || !tm.energies.isApprox(tr.energies, 1e-9))
       throw InputError(reference, "", "its WKS energies differ from " + test + "'s (compute both tables alike)");
     double explained = 1;
-    auto X = match::descriptor_affinity(standard_wks(tm), standard_wks(tr), options.neighbours, options.dimensions,
+    auto X = match::descriptor_affinity(standard_wks(tm, test), standard_wks(tr, reference), options.neighbours, options.dimensions,
                                         &explained);
     io::ArtifactWriter w(out, cli.provenance("prediction", {test, reference}));
     match::write_prediction(w.root(), X);

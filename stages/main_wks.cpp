@@ -26,9 +26,10 @@ int main(int argc, char** argv) {
     const Eigen::VectorXi ks =
         wks::resolve_k_values(options, spectrum.num_eigenpairs(), spectrum.num_components, spectrum_path);
     const wks::EnergyGrid grid = wks::resolve_energy_grid(options, spectrum.eigenvalues, spectrum.num_components);
+    const wks::Normalisation normalisation = wks::resolve_normalisation(options);
     log::Timer timer;
     const wks::WksTable table = wks::compute_wks_table(spectrum.eigenvalues, spectrum.eigenvectors,
-                                                       spectrum.num_components, grid, ks);
+                                                       spectrum.num_components, grid, ks, normalisation);
     std::ostringstream m;
     m << spectrum_path << ": " << table.num_features() << " features (" << table.num_k() << " k x "
       << table.num_energies() << " energies) x " << table.num_vertices() << " vertices in " << timer.seconds()

@@ -10,6 +10,7 @@
 // of a forest are the forest of t trees.
 #include <omp.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -47,6 +48,27 @@ nlohmann::json evaluate(const forest::Forest& full, const wks::WksTable& table, 
       ++support[it.col()];
       if (it.row() == it.col()) hit[it.col()] = 1;
     }
+  // Expected hit ratio of the k most likely labels (ties broken at random): the support pruned to k.
+  const std::vector<int> ks = {1, 2, 3, 5, 8, 10, 12, 14, 15, 20, 30, 42};
+  std::vector<float> truth_p(n, -1.0f);
+  std::vector<int> greater(n, 0), equal(n, 0);
+  for (int l = 0; l < p.X.outerSize(); ++l)
+    for (forest::LabelMatrix::InnerIterator it(p.X, l); it; ++it)
+      if (it.row() == it.col()) truth_p[it.col()] = it.value();
+  for (int l = 0; l < p.X.outerSize(); ++l)
+    for (forest::LabelMatrix::InnerIterator it(p.X, l); it; ++it) {
+      const float t = truth_p[it.col()];
+      if (t < 0) continue;
+      greater[it.col()] += it.value() > t;
+      equal[it.col()] += it.value() == t;
+    }
+  nlohmann::json hit_at = nlohmann::json::object();
+  for (int k : ks) {
+    double h = 0;
+    for (int v = 0; v < n; ++v)
+      if (truth_p[v] >= 0) h += std::clamp(double(k - greater[v]) / double(equal[v]), 0.0, 1.0);
+    hit_at[std::to_string(k)] = h / n;
+  }
   long hits = 0, map_hits = 0, max_support = 0;
   double mean_support = 0;
   for (int v = 0; v < n; ++v) {
@@ -60,7 +82,8 @@ nlohmann::json evaluate(const forest::Forest& full, const wks::WksTable& table, 
           {"map_accuracy", double(map_hits) / n},
           {"max_support", max_support},
           {"mean_support", mean_support / n},
-          {"nnz", p.X.nonZeros()}};
+          {"nnz", p.X.nonZeros()},
+          {"hit_at", hit_at}};
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ std::string describe(const FeatureGrid& g) {
   if (g.k_values.size() > 0) s << " (" << g.k_values(0) << ".." << g.k_values(g.k_values.size() - 1) << ")";
   s << " x " << g.energies.size() << " energies";
   if (g.energies.size() > 0) s << " (" << g.energies(0) << ".." << g.energies(g.energies.size() - 1) << ")";
-  s << ", sigma " << g.sigma;
+  s << ", sigma " << g.sigma << ", normalisation " << wks::to_string(g.normalisation);
   return s.str();
 }
 
@@ -93,12 +93,14 @@ void PredictOptions::declare(config::OptionSet& s) {
         "use the first num_trees trees only (0 = all): the forest of that many trees with the same seed");
 }
 
-FeatureGrid grid_of(const wks::WksTable& table) { return {table.energies, table.k_values, table.sigma}; }
+FeatureGrid grid_of(const wks::WksTable& table) {
+  return {table.energies, table.k_values, table.sigma, table.normalisation};
+}
 
 void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std::string& table_name) {
   const FeatureGrid own = grid_of(table);
   bool same = own.k_values.size() == grid.k_values.size() && own.energies.size() == grid.energies.size() &&
-              close(relative_width(own), relative_width(grid));
+              close(relative_width(own), relative_width(grid)) && own.normalisation == grid.normalisation;
   for (Eigen::Index i = 0; same && i < own.k_values.size(); ++i) same = own.k_values(i) == grid.k_values(i);
   if (!same)
     throw InputError(table_name, "WKS grid",

@@ -57,6 +57,7 @@ struct FeatureGrid {
   Eigen::VectorXd energies;  ///< as in wks::WksTable
   Eigen::VectorXi k_values;  ///< as in wks::WksTable
   double sigma = 0;          ///< as in wks::WksTable
+  wks::Normalisation normalisation = wks::Normalisation::kPerEnergy;  ///< as in wks::WksTable
   int num_features() const { return int(energies.size() * k_values.size()); }
 };
 
@@ -64,7 +65,7 @@ struct FeatureGrid {
 FeatureGrid grid_of(const wks::WksTable& table);
 
 /// Checks that `table` can be read as `grid`: the same k values and number of energies, the same filter width
-/// relative to the energy spacing, as many rows as the grid has pairs, and finite values. Energies themselves
+/// relative to the energy spacing, the same normalisation, as many rows as the grid has pairs, and finite values. Energies themselves
 /// may differ: with wks.log_energy_range empty the WKS stage follows each shape's own eigenvalues (Aubry's
 /// recipe), and row f then means "energy index ie of the shape's spectrum" (the default is one grid for all
 /// shapes, identical energies); a warning is printed when the energy ranges differ by more than a factor e

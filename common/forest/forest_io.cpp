@@ -94,6 +94,7 @@ void write_forest(const io::Group& root, const Forest& forest) {
     io::write_vector(grid, "energies", forest.grid.energies);
     io::write_vector(grid, "k_values", forest.grid.k_values);
     io::write_attr(grid, "sigma", forest.grid.sigma);
+    io::write_attr(grid, "normalisation", wks::to_string(forest.grid.normalisation));
   }
   {
     nlohmann::json shapes = nlohmann::json::array();
@@ -140,6 +141,13 @@ Forest read_forest(const io::Group& root) {
     forest.grid.energies = io::read_vector<double>(grid, "energies");
     forest.grid.k_values = io::read_vector<std::int32_t>(grid, "k_values");
     forest.grid.sigma = io::read_attr_double(grid, "sigma");
+    if (io::has_attr(grid, "normalisation")) {  // forests written before the option: per_energy
+      try {
+        forest.grid.normalisation = wks::parse_normalisation(io::read_attr_string(grid, "normalisation"));
+      } catch (const std::invalid_argument& e) {
+        throw InputError(file, "grid/normalisation", e.what());
+      }
+    }
   }
   for (const auto& s : nlohmann::json::parse(io::read_attr_string(root, "training_shapes"))) {
     forest.training_shapes.push_back(s.at("name").get<std::string>());

@@ -34,6 +34,22 @@ void check_grid_arguments(int num_energies, double variance) {
 
 }  // namespace
 
+std::string to_string(Normalisation n) { return n == Normalisation::kNone ? "none" : "per_energy"; }
+
+Normalisation parse_normalisation(const std::string& name) {
+  if (name == "per_energy") return Normalisation::kPerEnergy;
+  if (name == "none") return Normalisation::kNone;
+  throw std::invalid_argument("unknown WKS normalisation '" + name + "' (expected per_energy or none)");
+}
+
+Normalisation resolve_normalisation(const WksOptions& options) {
+  try {
+    return parse_normalisation(options.normalisation);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("wks.normalisation: ") + e.what());
+  }
+}
+
 EnergyGrid aubry_energy_grid(const Eigen::VectorXd& eigenvalues, int num_zero_modes, int num_energies,
                              double variance) {
   check_grid_arguments(num_energies, variance);
@@ -62,12 +78,13 @@ EnergyGrid fixed_energy_grid(double log_min, double log_max, int num_energies, d
 }
 
 Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
-                              int num_zero_modes, double energy, int k, double sigma) {
+                              int num_zero_modes, double energy, int k, double sigma,
+                              Normalisation normalisation) {
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(eigenvectors.rows());
   double total = 0;
-  // Weights relative to the largest one: the ratio is unchanged and nothing underflows.
-  double peak = -INFINITY;
-  for (int i = num_zero_modes; i <= k; ++i) {
+  // Normalised: weights relative to the largest one, so that the ratio is unchanged and nothing underflows.
+  double peak = normalisation == Normalisation::kNone ? 0.0 : -INFINITY;
+  for (int i = num_zero_modes; normalisation == Normalisation::kPerEnergy && i <= k; ++i) {
     const double d = std::log(energy) - log_eigenvalue(eigenvalues(i));
     peak = std::max(peak, -d * d / (2 * sigma * sigma));
   }
@@ -77,11 +94,12 @@ Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::M
     sum += w * eigenvectors.col(i).cwiseAbs2();
     total += w;
   }
-  return sum / total;
+  return normalisation == Normalisation::kNone ? sum : Eigen::VectorXd(sum / total);
 }
 
 WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
-                           int num_zero_modes, const EnergyGrid& grid, const Eigen::VectorXi& k_values) {
+                           int num_zero_modes, const EnergyGrid& grid, const Eigen::VectorXi& k_values,
+                           Normalisation normalisation) {
   const int n = int(eigenvectors.rows()), K = int(eigenvalues.size()), c = num_zero_modes;
   const int ne = int(grid.energies.size()), nk = int(k_values.size());
   if (eigenvectors.cols() != K) throw std::invalid_argument("compute_wks_table: eigenvalues and eigenvectors disagree");
@@ -90,10 +108,10 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
       throw std::invalid_argument("compute_wks_table: k_values must be ascending in num_zero_modes..K-1");
   const int terms = nk ? k_values(nk - 1) - c + 1 : 0;
 
-  // Normalised weights, one row per feature (ik, ie), one column per term i = c..k_max; zero beyond k. Each
-  // row is scaled by its largest weight before normalising, so that no energy far from the spectrum
-  // underflows to 0 / 0.
+  // Weights, one row per feature (ik, ie), one column per term i = c..k_max; zero beyond k. Normalised rows
+  // are scaled by their largest weight first, so that no energy far from the spectrum underflows to 0 / 0.
   Eigen::MatrixXd weights = Eigen::MatrixXd::Zero(nk * ne, terms);
+  Eigen::VectorXd weight_sums(nk * ne);
   for (int ik = 0; ik < nk; ++ik) {
     for (int ie = 0; ie < ne; ++ie) {
       const double log_e = std::log(grid.energies(ie));
@@ -102,8 +120,13 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
         const double d = log_e - log_eigenvalue(eigenvalues(i));
         exponent(i - c) = -d * d / (2 * grid.sigma * grid.sigma);
       }
-      const Eigen::VectorXd w = (exponent.array() - exponent.maxCoeff()).exp().matrix();
-      weights.row(ik * ne + ie).head(w.size()) = w.transpose() / w.sum();
+      weight_sums(ik * ne + ie) = exponent.array().exp().sum();
+      if (normalisation == Normalisation::kNone) {
+        weights.row(ik * ne + ie).head(exponent.size()) = exponent.array().exp().matrix().transpose();
+      } else {
+        const Eigen::VectorXd w = (exponent.array() - exponent.maxCoeff()).exp().matrix();
+        weights.row(ik * ne + ie).head(w.size()) = w.transpose() / w.sum();
+      }
     }
   }
 
@@ -111,6 +134,8 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
   table.energies = grid.energies;
   table.k_values = k_values;
   table.sigma = grid.sigma;
+  table.normalisation = normalisation;
+  table.weight_sums = weight_sums;
   table.values.resize(nk * ne, n);
   // Over fixed vertex blocks, each with a single-threaded product: the same bits for any thread count.
   constexpr int kBlock = 512;
@@ -127,6 +152,15 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
     table.values.middleCols(lo, len) = block.cast<float>();
   }
   return table;
+}
+
+Eigen::VectorXf per_energy_row(const WksTable& table, int feature, const std::string& table_name) {
+  Eigen::VectorXf row = table.values.row(feature).transpose();
+  if (table.normalisation == Normalisation::kPerEnergy) return row;
+  if (table.weight_sums.size() != table.num_features())
+    throw InputError(table_name, "weight_sums", "an unnormalised WKS table needs its weight sums (recompute it with rfcorr-wks)");
+  const double sum = table.weight_sums(feature);
+  return sum > 0 ? Eigen::VectorXf(row / float(sum)) : Eigen::VectorXf(Eigen::VectorXf::Zero(row.size()));
 }
 
 Eigen::VectorXi resolve_k_values(const WksOptions& options, int num_eigenpairs, int num_zero_modes,

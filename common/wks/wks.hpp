@@ -1,9 +1,11 @@
 #pragma once
-// The wave kernel signature family of paper Eq. 5 (Aubry, Schlickewei, Cremers 2011), normalised as in
-// docs/REFERENCE.md Sec. 2:
+// The wave kernel signature family of paper Eq. 5 (Aubry, Schlickewei, Cremers 2011), by default normalised
+// as in docs/REFERENCE.md Sec. 2:
 //
 //   p(x; e, k) = sum_{i=c..k} w_e(lambda_i) phi_i(x)^2 / sum_{i=c..k} w_e(lambda_i),
 //   w_e(lambda) = exp(-(log e - log lambda)^2 / (2 sigma^2)),
+//
+// or, with wks.normalisation = "none", Eq. 5 as the paper writes it: the numerator alone.
 //
 // where c is the number of zero eigenvalues skipped (1 for a connected shape: lambda_0 = 0 has no
 // logarithm) and k counts eigenpairs from index 1. The weight w_e is the paper's f_e^2: sigma here is the
@@ -28,6 +30,8 @@ struct WksOptions {
   /// log lambda_1 from 1.4 (humans) to 1.9 (cats, wolves): the range holds Aubry's per-shape range of every
   /// TOSCA class.
   std::vector<double> log_energy_range = {1.0, 6.95};
+  /// See Normalisation; measured on TOSCA cats in bench/forest/README.md.
+  std::string normalisation = "none";
 
   void declare(config::OptionSet& s) {
     s.add("num_energies", &num_energies, "energies e of the grid (Aubry: 100)");
@@ -38,6 +42,9 @@ struct WksOptions {
     s.add("log_energy_range", &log_energy_range,
           "[log e_min, log e_max] of a grid shared by all shapes (needed to compare features across shapes); "
           "empty = Aubry's recipe from each shape's own eigenvalues");
+    s.add("normalisation", &normalisation,
+          "per_energy: weights divided by their sum (Aubry's WKS, every feature integrates to 1); none: "
+          "paper Eq. 5 as written, the weighted sum alone");
   }
 };
 
@@ -67,9 +74,11 @@ EnergyGrid fixed_energy_grid(double log_min, double log_max, int num_energies, d
 /// @param[in] energy          e > 0
 /// @param[in] k               c <= k < K
 /// @param[in] sigma           filter width in log-energy
+/// @param[in] normalisation   see Normalisation
 /// @return #V values
 Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
-                              int num_zero_modes, double energy, int k, double sigma);
+                              int num_zero_modes, double energy, int k, double sigma,
+                              Normalisation normalisation = Normalisation::kPerEnergy);
 
 /// The table of p(x; e, k) over an energy grid and a k grid, in WksTable's feature-major layout.
 /// @param[in] eigenvalues     K, ascending
@@ -77,9 +86,19 @@ Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::M
 /// @param[in] num_zero_modes  c >= 1
 /// @param[in] grid            energies and sigma
 /// @param[in] k_values        ascending, distinct, each in c..K-1
+/// @param[in] normalisation   see Normalisation (kNone: energies far from the spectrum give 0)
 /// Deterministic: computed over fixed vertex blocks, whatever the number of threads.
 WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
-                           int num_zero_modes, const EnergyGrid& grid, const Eigen::VectorXi& k_values);
+                           int num_zero_modes, const EnergyGrid& grid, const Eigen::VectorXi& k_values,
+                           Normalisation normalisation = Normalisation::kPerEnergy);
+
+/// Row `feature` of the table in the per_energy form (Aubry's WKS), whatever the table's own form: the
+/// descriptor baselines compare in (e.g. the WKS-affinity baseline). Rows whose weight sum underflowed are 0.
+/// Throws InputError (naming `table_name`) for an unnormalised table without weight sums.
+Eigen::VectorXf per_energy_row(const WksTable& table, int feature, const std::string& table_name);
+
+/// The normalisation the options ask for (UsageError naming wks.normalisation otherwise).
+Normalisation resolve_normalisation(const WksOptions& options);
 
 /// The grid and k values the options ask for on a spectrum of K eigenpairs with c zero modes: checks the
 /// options (UsageError naming the key), sorts and deduplicates k_values and adds K - 1.

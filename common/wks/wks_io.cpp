@@ -14,9 +14,13 @@ void write_wks_table(const io::Group& root, const WksTable& t) {
   io::write_attr(root, "num_energies", int64_t(t.num_energies()));
   io::write_attr(root, "num_k", int64_t(t.num_k()));
   io::write_attr(root, "layout", std::string("feature-major: values[ik * num_energies + ie, vertex]"));
+  io::write_attr(root, "normalisation", to_string(t.normalisation));
+  if (t.weight_sums.size() > 0) io::write_vector(root, "weight_sums", t.weight_sums);
   io::write_attr(root, "formula",
-                 std::string("p(x;e,k) = sum_{i=c..k} w_e(l_i) phi_i(x)^2 / sum_{i=c..k} w_e(l_i), "
-                             "w_e(l) = exp(-(log e - log l)^2 / (2 sigma^2)), c = number of zero eigenvalues"));
+                 std::string(t.normalisation == Normalisation::kNone
+                                 ? "p(x;e,k) = sum_{i=c..k} w_e(l_i) phi_i(x)^2, "
+                                 : "p(x;e,k) = sum_{i=c..k} w_e(l_i) phi_i(x)^2 / sum_{i=c..k} w_e(l_i), ") +
+                     "w_e(l) = exp(-(log e - log l)^2 / (2 sigma^2)), c = number of zero eigenvalues");
   io::write_array<float>(root, "values", t.values.data(), {hsize_t(t.values.rows()), hsize_t(t.values.cols())});
 }
 
@@ -27,6 +31,19 @@ WksTable read_wks_table(const std::string& path) {
   t.energies = io::read_vector<double>(root, "energies");
   t.k_values = io::read_vector<int32_t>(root, "k_values");
   t.sigma = io::read_attr_double(root, "sigma");
+  if (io::has_attr(root, "normalisation")) {  // tables written before the option are per_energy
+    const std::string name = io::read_attr_string(root, "normalisation");
+    try {
+      t.normalisation = parse_normalisation(name);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, "normalisation", e.what());
+    }
+  }
+  if (root.has("weight_sums")) {
+    t.weight_sums = io::read_vector<double>(root, "weight_sums");
+    if (t.weight_sums.size() != long(t.energies.size()) * long(t.k_values.size()))
+      throw InputError(path, "/weight_sums", "expected one entry per feature row (num_k x num_energies)");
+  }
   const auto dims = io::dataset_dims(root, "values");
   if (dims.size() != 2)
     throw InputError(path, "/values", "expected a 2-D dataset [num_k * num_energies, num_vertices]");

@@ -3,8 +3,20 @@
 // from: one row per (k, e) pair of a grid, one column per vertex. Feature-major so that the forest, which
 // evaluates one feature over many samples at a time, reads contiguous memory.
 #include <Eigen/Core>
+#include <string>
 
 namespace rfcorr::wks {
+
+/// How the weights of p(x; e, k) are scaled (docs/artifacts.md). kPerEnergy: divided by their sum over
+/// i = c..k (Aubry's WKS: every feature integrates to 1 over the surface). kNone: paper Eq. 5 as written,
+/// sum_i w_e(lambda_i) phi_i(x)^2 (a feature integrates to that sum of weights, which carries how much of the
+/// spectrum lies near e).
+enum class Normalisation { kPerEnergy, kNone };
+
+/// "per_energy" or "none".
+std::string to_string(Normalisation n);
+/// Inverse of to_string; std::invalid_argument for anything else.
+Normalisation parse_normalisation(const std::string& name);
 
 using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -12,6 +24,10 @@ struct WksTable {
   Eigen::VectorXd energies;  ///< n_e energies e (not log e), ascending
   Eigen::VectorXi k_values;  ///< n_k eigenpair counts, ascending, each in 1..(#eigenpairs - 1)
   double sigma = 0;          ///< width of the log-normal filter, in log-energy units
+  Normalisation normalisation = Normalisation::kPerEnergy;
+  /// Per feature row: sum_{i=c..k} w_e(lambda_i), the per_energy divisor, so that either form of a row can be
+  /// had from the other (0 where it underflows; empty in tables written before it was stored).
+  Eigen::VectorXd weight_sums;
   FeatureMatrix values;      ///< (n_k * n_e) x #V; row feature_index(ik, ie) holds p(.; energies[ie], k_values[ik])
 
   int num_energies() const { return int(energies.size()); }

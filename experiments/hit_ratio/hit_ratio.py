@@ -7,10 +7,13 @@ Trains one forest on 9 TOSCA cats and predicts the tenth with its first 1..15 tr
   hit ratio       fraction of test vertices whose true label (identity: same vertex index) is in the support
                   of their column of X_M
   max support     the largest support size over the test vertices (the paper's x axis)
-  kNN hit ratio   the same for the k nearest neighbours in standard-WKS space (the table's rows of the largest
-                  k, all energies; Euclidean), k = max support: "ref" = the k nearest vertices of one training
-                  shape, averaged over the 9 training shapes as reference; "union" = the k nearest samples among
-                  all 9 training shapes (their labels).
+  kNN hit ratio   the same for the k nearest neighbours in WKS space (Euclidean), k = max support:
+                  "ref" = the k nearest vertices of one training shape in the table's rows of the largest k (all
+                  eigenpairs, every energy: the standard WKS in the form the forest reads), averaged over the 9
+                  training shapes as reference; "aubry" = the same in Aubry's own WKS descriptor computed from the
+                  spectra (100 energies from log lambda_1 to log lambda_max / 1.02, variance 6, normalised per
+                  energy), the descriptor the paper compares with; "union" = the k nearest samples among all 9
+                  training shapes in the table's rows (their labels).
 
 Writes OUT/hit_ratio.csv, OUT/hit_ratio.png (gnuplot) and OUT/summary.md.
 
@@ -62,6 +65,19 @@ def standard_wks(path):
         n_e = len(h['energies'])
         n_k = len(h['k_values'])
         return h['values'][(n_k - 1) * n_e:n_k * n_e, :].T.astype(np.float64)
+
+
+def aubry_wks(path, num_energies=100, variance=6.0):
+    """Aubry's standard WKS from a spectrum artifact: vertices x energies, every eigenpair but lambda_0."""
+    with h5py.File(path, 'r') as h:
+        lam = h['eigenvalues'][:]
+        phi2 = h['eigenvectors'][:].astype(np.float64) ** 2
+        c = int(h.attrs.get('num_components', 1))
+    log_lam = np.log(np.maximum(lam[c:], 1e-6))
+    log_e = np.linspace(log_lam[0], log_lam[-1] / 1.02, num_energies)
+    sigma = variance * (log_e[1] - log_e[0])
+    w = np.exp(-(log_e[:, None] - log_lam[None, :]) ** 2 / (2 * sigma ** 2))
+    return (phi2[:, c:] @ w.T) / w.sum(1)[None, :]
 
 
 def knn_ranks(reference, queries, kmax, labels=None):
@@ -129,12 +145,16 @@ def main():
     q = standard_wks(os.path.join(work, test + '.wks.h5'))
     refs = [standard_wks(os.path.join(work, n + '.wks.h5')) for n in train]
     per_ref = [knn_ranks(r, q, kmax) for r in refs]
+    qa = aubry_wks(os.path.join(work, test + '.spectrum.h5'))
+    per_ref_aubry = [knn_ranks(aubry_wks(os.path.join(work, n + '.spectrum.h5')), qa, kmax) for n in train]
     union = knn_ranks(np.concatenate(refs), q, kmax, labels=np.tile(np.arange(len(q)), len(refs)))
     for r in rows:
         k = r['max_support']
         r['knn_ref'] = float(np.mean([knn_hit(p, k) for p in per_ref]))
+        r['knn_aubry'] = float(np.mean([knn_hit(p, k) for p in per_ref_aubry]))
         r['knn_union'] = knn_hit(union, k)
         r['ratio_ref'] = r['hit_ratio'] / r['knn_ref'] if r['knn_ref'] > 0 else float('inf')
+        r['ratio_aubry'] = r['hit_ratio'] / r['knn_aubry'] if r['knn_aubry'] > 0 else float('inf')
         r['ratio_union'] = r['hit_ratio'] / r['knn_union'] if r['knn_union'] > 0 else float('inf')
 
     csv_path = os.path.join(a.out, 'hit_ratio.csv')
@@ -148,7 +168,8 @@ def main():
     data = os.path.join(a.out, 'hit_ratio.dat')
     with open(data, 'w') as f:
         for r in rows:
-            f.write(f"{r['trees']} {r['max_support']} {r['hit_ratio']} {r['knn_ref']} {r['knn_union']}\n")
+            f.write(f"{r['trees']} {r['max_support']} {r['hit_ratio']} {r['knn_ref']} {r['knn_aubry']} "
+                    f"{r['knn_union']}\n")
     script = f"""set terminal pngcairo size 900,520 noenhanced
 set output '{png}'
 set title 'Hit ratio, {len(train)} training cats, test {test} (paper Fig. 5 left)'
@@ -161,8 +182,9 @@ set style histogram clustered gap 1
 set style fill solid 0.8 border -1
 set key left top
 plot '{data}' using 3:xtic(sprintf('%d (%d)', $1, $2)) title 'forest', \\
-     '' using 4 title 'WKS kNN, k = max support (one reference)', \\
-     '' using 5 title 'WKS kNN, k = max support samples of all training shapes'
+     '' using 4 title 'WKS kNN, k = max support (one reference, the table)', \\
+     '' using 5 title 'WKS kNN (one reference, Aubry WKS)', \\
+     '' using 6 title 'WKS kNN, k = max support samples of all training shapes'
 """
     subprocess.run(['gnuplot'], input=script.encode(), check=True)
 
@@ -170,14 +192,16 @@ plot '{data}' using 3:xtic(sprintf('%d (%d)', $1, $2)) title 'forest', \\
     with open(os.path.join(a.out, 'summary.md'), 'w') as f:
         f.write(f"# Hit ratio (paper Fig. 5 left)\n\nTrain: {', '.join(train)}; test: {test}; forest trained in "
                 f"{train_seconds:.1f} s ({a.trees} trees{', ' + ' '.join(a.set + a.wks_set) if a.set or a.wks_set else ''}).\n\n")
-        f.write('| trees | max support | mean support | forest hit | kNN hit (ref) | kNN hit (union) | ratio (ref) |\n')
-        f.write('|---:|---:|---:|---:|---:|---:|---:|\n')
+        f.write('| trees | max support | mean support | forest hit | kNN hit (ref) | kNN hit (Aubry) | '
+                'kNN hit (union) | ratio (ref) | ratio (Aubry) |\n')
+        f.write('|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n')
         for r in rows:
             f.write(f"| {r['trees']} | {r['max_support']} | {r['mean_support']:.1f} | {r['hit_ratio']:.3f} | "
-                    f"{r['knn_ref']:.3f} | {r['knn_union']:.3f} | {r['ratio_ref']:.2f} |\n")
+                    f"{r['knn_ref']:.3f} | {r['knn_aubry']:.3f} | {r['knn_union']:.3f} | {r['ratio_ref']:.2f} | "
+                    f"{r['ratio_aubry']:.2f} |\n")
         f.write(f"\nWith {last['trees']} trees: {last['hit_ratio']:.1%} of the vertices hit "
                 f"(target >= 45%, paper: about half), {last['ratio_ref']:.2f}x the WKS kNN hit ratio at equal "
-                f"support (target >= 2x).\n")
+                f"support in the table's form, {last['ratio_aubry']:.2f}x in Aubry's (target >= 2x).\n")
     print(open(os.path.join(a.out, 'summary.md')).read())
 
 

@@ -261,6 +261,13 @@ TEST_CASE("per-shape energy grids are accepted, other grids rejected", "[forest]
   other.k_values(1) += 1;
   CHECK_THROWS_MESSAGE(predict(forest, other, {}, "cat10.h5"), InputError,
                        Catch::Matchers::Contains("cat10.h5") && Catch::Matchers::Contains("grid"));
+  auto unnormalised = p.tables[0];  // same grid, the other form of Eq. 5: thresholds would not mean the same
+  unnormalised.normalisation = wks::Normalisation::kNone;
+  CHECK_THROWS_MESSAGE(predict(forest, unnormalised, {}, "cat11.h5"), InputError,
+                       Catch::Matchers::Contains("cat11.h5") && Catch::Matchers::Contains("normalisation none"));
+  std::vector<TrainingShape> mixed = p.shapes();
+  mixed[1].table = &unnormalised;
+  CHECK_THROWS_AS(train(mixed, 60, o), InputError);
   PredictOptions bad;
   bad.max_support = -1;
   CHECK_THROWS_AS(predict(forest, p.tables[0], bad), UsageError);

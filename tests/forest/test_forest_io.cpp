@@ -46,6 +46,7 @@ TEST_CASE("a forest survives the round trip through its artifact", "[forest][io]
   CHECK(back.grid.energies == forest.grid.energies);
   CHECK(back.grid.k_values == forest.grid.k_values);
   CHECK(back.grid.sigma == forest.grid.sigma);
+  CHECK(back.grid.normalisation == forest.grid.normalisation);
   CHECK(back.training_shapes == std::vector<std::string>{"cat0", "cat1", "cat2"});
   CHECK(back.training_labellings == std::vector<std::string>{"identity", "identity", "cat2_to_cat0.txt"});
   CHECK(back.training_vertices == std::vector<int>{80, 80, 80});

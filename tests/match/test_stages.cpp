@@ -129,3 +129,27 @@ TEST_CASE("fmap.pred_map=false skips C_pred's point map and changes nothing else
     CHECK(io::read_vector<int32_t>(w.root(), name, -1) == io::read_vector<int32_t>(wo.root(), name, -1));
   CHECK(io::read_matrix<double>(w.root(), "C") == io::read_matrix<double>(wo.root(), "C"));
 }
+
+TEST_CASE("rfcorr-affinity compares Aubry's per-energy WKS whatever the tables' normalisation", "[match][stages]") {
+  WolfArtifacts a("affinity_normalisation");  // its tables are unnormalised (wks.normalisation = none)
+  auto affinity = [&](const fs::path& test, const fs::path& reference, const fs::path& out) {
+    return q(test::stage("affinity")) + " --quiet --test " + q(test) + " --reference " + q(reference) + " --out " + q(out);
+  };
+  fs::path per_energy[3];
+  for (int i : {1, 2}) {
+    per_energy[i] = a.dir / ("wolf" + std::to_string(i) + ".per_energy.wks.h5");
+    REQUIRE(run(q(test::stage("wks")) + " --quiet --spectrum " + q(a.spectrum(i)) +
+                    " --set wks.normalisation=per_energy --out " + q(per_energy[i]), a.err) == 0);
+  }
+  const fs::path from_none = a.dir / "none.affinity.h5", from_per_energy = a.dir / "per_energy.affinity.h5";
+  REQUIRE(run(affinity(a.wks(1), a.wks(2), from_none), a.err) == 0);
+  REQUIRE(run(affinity(per_energy[1], per_energy[2], from_per_energy), a.err) == 0);
+  io::ArtifactReader n(from_none.string(), "prediction"), p(from_per_energy.string(), "prediction");
+  const io::CsrMatrix xn = io::read_csr(n.root(), "X"), xp = io::read_csr(p.root(), "X");
+  REQUIRE(xn.indptr == xp.indptr);
+  // The same descriptors up to float rounding (divided here, computed divided there): neighbours may swap
+  // only where two distances tie to rounding.
+  std::int64_t same = 0;
+  for (std::size_t i = 0; i < xn.indices.size(); ++i) same += xn.indices[i] == xp.indices[i];
+  CHECK(double(same) >= 0.995 * double(xn.indices.size()));
+}

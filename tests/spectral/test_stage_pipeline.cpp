@@ -55,8 +55,12 @@ TEST_CASE("rfcorr-spectrum then rfcorr-wks on an icosphere: artifacts read back 
   REQUIRE(t.num_features() == 75);
   REQUIRE(t.num_vertices() == 642);
   CHECK(t.energies(0) == Approx(s.eigenvalues(1)));  // Aubry's per-shape recipe, asked for with the empty range
+  // The default form is paper Eq. 5 as written: a feature integrates to its sum of weights (1 per energy
+  // once divided by it, Aubry's form).
+  CHECK(t.normalisation == wks::Normalisation::kNone);
+  REQUIRE(t.weight_sums.size() == t.num_features());
   for (int f = 0; f < t.num_features(); ++f)
-    CHECK(double(t.values.row(f).cast<double>().dot(s.mass.transpose())) == Approx(1).epsilon(1e-5));
+    CHECK(double(t.values.row(f).cast<double>().dot(s.mass.transpose())) == Approx(t.weight_sums(f)).epsilon(1e-5));
 }
 
 TEST_CASE("a failing stage exits with the bad-input code, names the file and leaves no output", "[spectral][stages]") {

@@ -112,6 +112,52 @@ TEST_CASE("the area integral of every WKS feature is 1, and the table equals the
     }
 }
 
+TEST_CASE("unnormalised WKS (paper Eq. 5 as written) integrates to its sum of weights and equals the formula",
+          "[wks]") {
+  const auto s = spectrum_of(test::perturbed(test::icosphere(3), 0.05, 21), 40);
+  wks::WksOptions o;
+  o.k_values = {2, 10, 25};
+  o.num_energies = 20;
+  o.normalisation = "none";
+  const auto k_values = wks::resolve_k_values(o, s.num_eigenpairs(), s.num_components, "test.h5");
+  const auto grid = wks::resolve_energy_grid(o, s.eigenvalues, s.num_components);
+  const auto t = wks::compute_wks_table(s.eigenvalues, s.eigenvectors, s.num_components, grid, k_values,
+                                        wks::resolve_normalisation(o));
+  const auto normalised = wks::compute_wks_table(s.eigenvalues, s.eigenvectors, s.num_components, grid, k_values);
+  CHECK(t.normalisation == wks::Normalisation::kNone);
+  CHECK(normalised.normalisation == wks::Normalisation::kPerEnergy);
+  const Eigen::VectorXf mass = s.mass.cast<float>();
+  for (int ik = 0; ik < t.num_k(); ++ik)
+    for (int ie = 0; ie < t.num_energies(); ++ie) {
+      INFO("k " << t.k_values(ik) << ", energy " << ie);
+      // With A-orthonormal phi the integral of phi_i^2 is 1: what is left is the sum of the weights.
+      double weights = 0;
+      for (int i = 1; i <= t.k_values(ik); ++i) {
+        const double d = std::log(t.energies(ie)) - std::log(s.eigenvalues(i));
+        weights += std::exp(-d * d / (2 * t.sigma * t.sigma));
+      }
+      const int f = t.feature_index(ik, ie);
+      CHECK(double(t.values.row(f).dot(mass.transpose())) == Approx(weights).epsilon(1e-5));
+      // ... and the normalised feature is this one divided by that sum, which the table keeps.
+      CHECK(max_relative_difference(t.values.row(f) / float(weights), normalised.values.row(f)) < 1e-5);
+      CHECK(t.weight_sums(f) == Approx(weights).epsilon(1e-12));
+      CHECK(max_relative_difference(wks::per_energy_row(t, f, "t.h5").transpose(), normalised.values.row(f)) < 1e-5);
+      CHECK(wks::per_energy_row(normalised, f, "n.h5") == normalised.values.row(f).transpose());
+      if (ie % 7 == 0) {
+        const Eigen::VectorXd direct = wks::wks_signature(s.eigenvalues, s.eigenvectors, 1, t.energies(ie),
+                                                          t.k_values(ik), t.sigma, wks::Normalisation::kNone);
+        const Eigen::VectorXd tabled = t.values.row(f).transpose().cast<double>();
+        CHECK(((tabled - direct).cwiseAbs().array() / direct.cwiseAbs().array()).maxCoeff() < 1e-6);
+      }
+    }
+  auto without_sums = t;
+  without_sums.weight_sums.resize(0);
+  CHECK_THAT(input_error_of([&] { wks::per_energy_row(without_sums, 0, "old.h5"); }),
+             Catch::Contains("old.h5") && Catch::Contains("weight sums"));
+  o.normalisation = "aubry";
+  CHECK_THROWS_MATCHES(wks::resolve_normalisation(o), UsageError, Catch::Message("wks.normalisation: unknown WKS normalisation 'aubry' (expected per_energy or none)"));
+}
+
 TEST_CASE("Aubry's energy grid: log-spaced from lambda_1 to lambda_max^(1/1.02), sigma = 6 x spacing", "[wks]") {
   Eigen::VectorXd lambda(5);
   lambda << 1e-12, 3, 10, 50, 200;
@@ -205,6 +251,15 @@ TEST_CASE("a WKS table survives writing and reading; malformed files are input e
   CHECK(r.k_values == t.k_values);
   CHECK(r.sigma == t.sigma);
   CHECK(r.values == t.values);
+  CHECK(r.normalisation == wks::Normalisation::kPerEnergy);
+  auto unnormalised = t;
+  unnormalised.normalisation = wks::Normalisation::kNone;
+  const auto none = wks::read_wks_table(write("none.h5", "wks", unnormalised));
+  CHECK(none.normalisation == wks::Normalisation::kNone);
+  CHECK(none.weight_sums == t.weight_sums);
+  auto no_sums = t;  // tables written before the weight sums were stored
+  no_sums.weight_sums.resize(0);
+  CHECK(wks::read_wks_table(write("old.h5", "wks", no_sums)).weight_sums.size() == 0);
   CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("kind.h5", "spectrum", t)); }),
              Catch::Contains("kind.h5") && Catch::Contains("wks"));
   auto short_table = t;
