@@ -5,7 +5,8 @@
 //
 // Tables are WKS artifacts (rfcorr-wks; bench/forest/stage_tables.sh makes them). Labels are the identity
 // (shapes sharing connectivity). For
-// every test table it reports the hit ratio (true label in the support), the MAP accuracy and the largest
+// every test table it reports the hit ratio (true label in the support), the MAP accuracy, the hit ratio of the
+// k most likely labels ("hit_at", ties split at random) and the largest
 // and mean support for every forest prefix 1..T: trees depend only on (seed, tree index), so the first t trees
 // of a forest are the forest of t trees.
 #include <omp.h>
