@@ -55,8 +55,8 @@ int main(int argc, char** argv) {
     if (tm.num_energies() != tr.num_energies() || !tm.energies.isApprox(tr.energies, 1e-9))
       throw InputError(reference, "", "its WKS energies differ from " + test + "'s (compute both tables alike)");
     double explained = 1;
-    auto X = match::descriptor_affinity(standard_wks(tm, test), standard_wks(tr, reference), options.neighbours, options.dimensions,
-                                        &explained);
+    auto X = match::descriptor_affinity(standard_wks(tm, test), standard_wks(tr, reference), options.neighbours,
+                                        options.dimensions, &explained);
     io::ArtifactWriter w(out, cli.provenance("prediction", {test, reference}));
     match::write_prediction(w.root(), X);
     io::write_attr(w.root(), "source", std::string("wks-affinity"));

@@ -65,11 +65,12 @@ struct FeatureGrid {
 FeatureGrid grid_of(const wks::WksTable& table);
 
 /// Checks that `table` can be read as `grid`: the same k values and number of energies, the same filter width
-/// relative to the energy spacing, the same normalisation, as many rows as the grid has pairs, and finite values. Energies themselves
-/// may differ: with wks.log_energy_range empty the WKS stage follows each shape's own eigenvalues (Aubry's
-/// recipe), and row f then means "energy index ie of the shape's spectrum" (the default is one grid for all
-/// shapes, identical energies); a warning is printed when the energy ranges differ by more than a factor e
-/// (a shape that was not scaled to unit area). Throws InputError naming `table_name`.
+/// relative to the energy spacing, the same normalisation, as many rows as the grid has pairs, and finite
+/// values. Energies themselves may differ: with wks.log_energy_range empty the WKS stage follows each shape's
+/// own eigenvalues (Aubry's recipe), and row f then means "energy index ie of the shape's spectrum" (the
+/// default is one grid for all shapes, identical energies); a warning is printed when the energy ranges
+/// differ by more than a factor e (a shape that was not scaled to unit area). Throws InputError naming
+/// `table_name`.
 void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std::string& table_name);
 
 /// A tree node. Internal nodes send a vertex with feature vector x to `child` when x[feature] > threshold

@@ -83,10 +83,13 @@ Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::M
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(eigenvectors.rows());
   double total = 0;
   // Normalised: weights relative to the largest one, so that the ratio is unchanged and nothing underflows.
-  double peak = normalisation == Normalisation::kNone ? 0.0 : -INFINITY;
-  for (int i = num_zero_modes; normalisation == Normalisation::kPerEnergy && i <= k; ++i) {
-    const double d = std::log(energy) - log_eigenvalue(eigenvalues(i));
-    peak = std::max(peak, -d * d / (2 * sigma * sigma));
+  double peak = 0;
+  if (normalisation == Normalisation::kPerEnergy) {
+    peak = -INFINITY;
+    for (int i = num_zero_modes; i <= k; ++i) {
+      const double d = std::log(energy) - log_eigenvalue(eigenvalues(i));
+      peak = std::max(peak, -d * d / (2 * sigma * sigma));
+    }
   }
   for (int i = num_zero_modes; i <= k; ++i) {
     const double d = std::log(energy) - log_eigenvalue(eigenvalues(i));
@@ -120,9 +123,10 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
         const double d = log_e - log_eigenvalue(eigenvalues(i));
         exponent(i - c) = -d * d / (2 * grid.sigma * grid.sigma);
       }
-      weight_sums(ik * ne + ie) = exponent.array().exp().sum();
+      const Eigen::VectorXd raw = exponent.array().exp().matrix();
+      weight_sums(ik * ne + ie) = raw.sum();
       if (normalisation == Normalisation::kNone) {
-        weights.row(ik * ne + ie).head(exponent.size()) = exponent.array().exp().matrix().transpose();
+        weights.row(ik * ne + ie).head(raw.size()) = raw.transpose();
       } else {
         const Eigen::VectorXd w = (exponent.array() - exponent.maxCoeff()).exp().matrix();
         weights.row(ik * ne + ie).head(w.size()) = w.transpose() / w.sum();

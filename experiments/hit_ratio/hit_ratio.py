@@ -10,9 +10,9 @@ Trains one forest on 9 TOSCA cats and predicts the tenth with its first 1..15 tr
   kNN hit ratio   the same for the k nearest neighbours in WKS space (Euclidean), k = max support:
                   "ref" = the k nearest vertices of one training shape in the table's rows of the largest k (all
                   eigenpairs, every energy: the standard WKS in the form the forest reads), averaged over the 9
-                  training shapes as reference; "aubry" = the same in Aubry's own WKS descriptor computed from the
-                  spectra (100 energies from log lambda_1 to log lambda_max / 1.02, variance 6, normalised per
-                  energy), the descriptor the paper compares with; "union" = the k nearest samples among all 9
+                  training shapes as reference; "aubry" = the same in Aubry's own WKS descriptor (rfcorr-wks with
+                  his recipe: 100 energies from log lambda_1 to log lambda_max / 1.02 per shape, variance 6,
+                  normalised per energy), the descriptor the paper compares with; "union" = the k nearest samples among all 9
                   training shapes in the table's rows (their labels).
 
 Writes OUT/hit_ratio.csv, OUT/hit_ratio.png (gnuplot) and OUT/summary.md.
@@ -67,19 +67,6 @@ def standard_wks(path):
         return h['values'][(n_k - 1) * n_e:n_k * n_e, :].T.astype(np.float64)
 
 
-def aubry_wks(path, num_energies=100, variance=6.0):
-    """Aubry's standard WKS from a spectrum artifact: vertices x energies, every eigenpair but lambda_0."""
-    with h5py.File(path, 'r') as h:
-        lam = h['eigenvalues'][:]
-        phi2 = h['eigenvectors'][:].astype(np.float64) ** 2
-        c = int(h.attrs.get('num_components', 1))
-    log_lam = np.log(np.maximum(lam[c:], 1e-6))
-    log_e = np.linspace(log_lam[0], log_lam[-1] / 1.02, num_energies)
-    sigma = variance * (log_e[1] - log_e[0])
-    w = np.exp(-(log_e[:, None] - log_lam[None, :]) ** 2 / (2 * sigma ** 2))
-    return (phi2[:, c:] @ w.T) / w.sum(1)[None, :]
-
-
 def knn_ranks(reference, queries, kmax, labels=None):
     """For each query, its first kmax neighbours' labels in increasing distance (labels[index] or index)."""
     rn = (reference ** 2).sum(1)
@@ -125,6 +112,10 @@ def main():
         if not os.path.exists(wks):
             run([stage('wks'), '--quiet', '--spectrum', spectrum, '--out', wks] +
                 sum((['--set', x] for x in a.wks_set), []))
+        aubry = os.path.join(work, f'{name}.aubry.wks.h5')
+        if not os.path.exists(aubry):  # Aubry's own recipe: per-shape energy grid, per-energy normalisation
+            run([stage('wks'), '--quiet', '--spectrum', spectrum, '--set', 'wks.log_energy_range=[]',
+                 '--set', 'wks.normalisation=per_energy', '--set', 'wks.k_values=[]', '--out', aubry])
     forest = os.path.join(work, 'forest.h5')
     sets = sum((['--set', s] for s in a.set), [])
     train_seconds = run([stage('train'), '--quiet', '--wks'] + [os.path.join(work, n + '.wks.h5') for n in train] +
@@ -145,8 +136,8 @@ def main():
     q = standard_wks(os.path.join(work, test + '.wks.h5'))
     refs = [standard_wks(os.path.join(work, n + '.wks.h5')) for n in train]
     per_ref = [knn_ranks(r, q, kmax) for r in refs]
-    qa = aubry_wks(os.path.join(work, test + '.spectrum.h5'))
-    per_ref_aubry = [knn_ranks(aubry_wks(os.path.join(work, n + '.spectrum.h5')), qa, kmax) for n in train]
+    qa = standard_wks(os.path.join(work, test + '.aubry.wks.h5'))
+    per_ref_aubry = [knn_ranks(standard_wks(os.path.join(work, n + '.aubry.wks.h5')), qa, kmax) for n in train]
     union = knn_ranks(np.concatenate(refs), q, kmax, labels=np.tile(np.arange(len(q)), len(refs)))
     for r in rows:
         k = r['max_support']
