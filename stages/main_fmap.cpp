@@ -66,8 +66,11 @@ int main(int argc, char** argv) {
     auto forest_map = match::forest_point_map(problem);
     fmap::SideDecision side;
     log::Timer side_timer;
-    if (!sym_file.empty() && options.orientation.mode != "none") {
-      const auto sym = eval::read_symmetry(sym_file, problem.R.num_vertices(), 0);
+    const auto sym = !sym_file.empty() && options.orientation.mode != "none"
+                         ? eval::read_trusted_symmetry(sym_file, problem.R.num_vertices(),
+                                                       options.orientation.max_symmetry_residual)
+                         : eval::VertexMap();
+    if (!sym.empty()) {
       side = fmap::choose_side(result.map_reg, problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh,
                                sym, options.orientation);
       log::info("orientation " + std::to_string(side.score_before) + " -> " + std::to_string(side.score_after) +
@@ -75,7 +78,7 @@ int main(int argc, char** argv) {
                 "% of the area on the mirror side");
     }
     // Without a symmetry map the score still says whether the map came out mirrored (negative).
-    if (sym_file.empty() || options.orientation.mode == "none")
+    if (sym.empty())
       side.score_before = side.score_after =
           fmap::orientation_score(problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh,
                                   result.map_reg, options.orientation.smoothing).global;

@@ -40,9 +40,10 @@ int main(int argc, char** argv) {
     const std::string& at = options.orientation_at;
     if (at != "before" && at != "after" && at != "both")
       throw UsageError("refine.orientation_at = '" + at + "': expected before, after or both");
-    const bool orient = !sym_file.empty() && options.orientation.mode != "none";
     std::vector<int> sym;
-    if (orient) sym = eval::read_symmetry(sym_file, R.num_vertices(), 0);
+    if (!sym_file.empty() && options.orientation.mode != "none")
+      sym = eval::read_trusted_symmetry(sym_file, R.num_vertices(), options.orientation.max_symmetry_residual);
+    const bool orient = !sym.empty();
     fmap::SideDecision before, after;
     auto decide = [&](std::vector<int>& map, const char* when) {
       fmap::SideDecision d = fmap::choose_side(map, M.mesh, M.eigenvectors, M.mass, R.mesh, sym, options.orientation);

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     const wks::WksTable table = api::wks_table(spectrum, options, spectrum_path);
     std::ostringstream m;
     m << spectrum_path << ": " << table.num_features() << " features (" << table.num_k() << " k x "
-      << table.num_energies() << " energies) x " << table.num_vertices() << " vertices in " << timer.seconds()
+      << table.num_energies() << " energies + " << table.num_orientation_features() << " orientation) x " << table.num_vertices() << " vertices in " << timer.seconds()
       << " s";
     log::info(m.str());
     io::ArtifactWriter out(out_path, cli.provenance("wks", {spectrum_path}));

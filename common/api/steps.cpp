@@ -1,5 +1,8 @@
 #include "api/steps.hpp"
 
+#include <algorithm>
+
+#include "fmap/orientation.hpp"
 #include "forest/labelling.hpp"
 #include "geodesic/solver.hpp"
 #include "io/output.hpp"
@@ -22,11 +25,34 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
   const Eigen::VectorXi ks = wks::resolve_k_values(options, spectrum.num_eigenpairs(), spectrum.num_components, name);
   const wks::EnergyGrid grid = wks::resolve_energy_grid(options, spectrum.eigenvalues, spectrum.num_components);
   const wks::Normalisation normalisation = wks::resolve_normalisation(options);
-  io::check_output_size(4.0 * double(ks.size()) * double(grid.energies.size()) * double(spectrum.num_vertices()),
+  const auto pairs = wks::resolve_orientation_pairs(options, int(grid.energies.size()));
+  const double rows = double(ks.size()) * double(grid.energies.size()) + double(pairs.rows());
+  io::check_output_size(4.0 * rows * double(spectrum.num_vertices()),
                         "the WKS table (" + std::to_string(ks.size()) + " k x " + std::to_string(grid.energies.size()) +
-                            " energies x " + std::to_string(spectrum.num_vertices()) + " vertices, float32)");
-  return wks::compute_wks_table(spectrum.eigenvalues, spectrum.eigenvectors, spectrum.num_components, grid, ks,
-                                normalisation);
+                            " energies + " + std::to_string(pairs.rows()) + " orientation rows, x " +
+                            std::to_string(spectrum.num_vertices()) + " vertices, float32)");
+  wks::WksTable table = wks::compute_wks_table(spectrum.eigenvalues, spectrum.eigenvectors, spectrum.num_components,
+                                               grid, ks, normalisation);
+  // Without faces (a spectrum given as bare eigenpairs, e.g. rfcorr.wks in Python) there is no orientation.
+  if (pairs.rows() == 0 || spectrum.mesh.num_faces() == 0) return table;
+  const int ik = table.num_k() - 1;  // the standard WKS: every eigenpair
+  std::vector<int> energies(pairs.data(), pairs.data() + pairs.size());  // the energies the pairs use
+  std::sort(energies.begin(), energies.end());
+  energies.erase(std::unique(energies.begin(), energies.end()), energies.end());
+  Eigen::MatrixXd functions(table.num_vertices(), Eigen::Index(energies.size()));
+  Eigen::Matrix<int, Eigen::Dynamic, 2> columns(pairs.rows(), 2);
+  for (size_t c = 0; c < energies.size(); ++c)
+    functions.col(Eigen::Index(c)) = wks::per_energy_row(table, table.feature_index(ik, energies[c]), name).cast<double>();
+  for (Eigen::Index j = 0; j < pairs.size(); ++j)
+    columns.data()[j] = int(std::lower_bound(energies.begin(), energies.end(), pairs.data()[j]) - energies.begin());
+  const int smoothing = std::min(options.orientation_smoothing, spectrum.num_eigenpairs());
+  const Eigen::MatrixXd orientation =
+      fmap::pseudo_scalar_rows(spectrum.mesh, functions, columns, spectrum.eigenvectors, spectrum.mass, smoothing);
+  table.values.conservativeResize(table.num_wks_features() + pairs.rows(), Eigen::NoChange);
+  table.values.bottomRows(pairs.rows()) = orientation.cast<float>();
+  table.orientation_pairs = pairs;
+  table.orientation_smoothing = smoothing;
+  return table;
 }
 
 sampling::FpsResult farthest_points(const mesh::TriMesh& mesh, const sampling::FpsOptions& options) {

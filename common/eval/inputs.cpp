@@ -6,6 +6,7 @@
 #include "io/hdf5.hpp"
 #include "sampling/index_list.hpp"
 #include "util/error.hpp"
+#include "util/log.hpp"
 
 namespace rfcorr::eval {
 
@@ -78,6 +79,21 @@ VertexMap read_symmetry(const std::string& path, int num_vertices, int base) {
   if (int(s.size()) != num_vertices)
     throw InputError(path, "", "has " + std::to_string(s.size()) + " entries, but the target has " +
                                    std::to_string(num_vertices) + " vertices");
+  return s;
+}
+
+VertexMap read_trusted_symmetry(const std::string& path, int num_vertices, double max_residual) {
+  VertexMap s = read_symmetry(path, num_vertices, 0);
+  if (!geodesic::is_hdf5_path(path)) return s;
+  io::ArtifactReader reader(path, "symmetry");
+  if (!io::has_attr(reader.root(), "mean_residual")) return s;
+  const double residual = io::read_attr_double(reader.root(), "mean_residual");
+  if (!(residual <= max_residual)) {
+    log::warn(path + ": the reflected surface lies " + std::to_string(residual) +
+              " sqrt(area) from the surface on average (orientation_max_residual " + std::to_string(max_residual) +
+              "): this symmetry map is not used, and no side is decided");
+    return {};
+  }
   return s;
 }
 

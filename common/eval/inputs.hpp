@@ -42,6 +42,11 @@ VertexMap identity_truth(int num_source, int num_target);
 /// @throws InputError when the length is not #V_N or an index is out of range
 VertexMap read_symmetry(const std::string& path, int num_vertices, int base);
 
+/// The symmetry map (0-based, as read_symmetry) for a side decision, or an empty map with a warning naming the
+/// file when it is not to be trusted: an rfcorr-symmetry artifact whose `mean_residual` attribute is above
+/// `max_residual`. Text maps and artifacts without the attribute are trusted.
+VertexMap read_trusted_symmetry(const std::string& path, int num_vertices, double max_residual);
+
 /// Reads a ground truth of point pairs: "m n" per line (vertex m of M corresponds to n of N; m may repeat,
 /// every line is one evaluation point), `base` as the file counts. No mirror.
 /// @throws InputError "FILE: line N: ..." for a malformed line or an index out of range

@@ -15,6 +15,11 @@ void OrientationOptions::declare(config::OptionSet& s, const std::string& prefix
         "orientation score is negative goes to its mirror side); docs/orientation.md");
   s.add(prefix + "orientation_smoothing", &smoothing,
         "eigenpairs of the test shape on which the mapped positions and the local orientation score are smoothed");
+  s.add(prefix + "orientation_max_residual", &max_symmetry_residual,
+        "skip the side decision when the symmetry artifact's mean residual (sqrt(area) units: how far the "
+        "reflected surface lies from the surface) is above this: a plane symmetry of a pose that is not "
+        "mirror-symmetric pairs points that do not correspond")
+      .above(0);
 }
 
 void face_normals(const mesh::TriMesh& mesh, Eigen::MatrixXd& normals, Eigen::VectorXd& areas) {
@@ -118,6 +123,27 @@ Eigen::SparseMatrix<double> orientation_operator(const mesh::TriMesh& mesh, cons
   Eigen::SparseMatrix<double> O(mesh.num_vertices(), mesh.num_vertices());
   O.setFromTriplets(entries.begin(), entries.end());
   return O;
+}
+
+Eigen::MatrixXd pseudo_scalar_rows(const mesh::TriMesh& mesh, const Eigen::MatrixXd& functions,
+                                   const Eigen::Matrix<int, Eigen::Dynamic, 2>& pairs, const Basis& phi,
+                                   const Eigen::VectorXd& mass, int smoothing) {
+  const Eigen::Index nv = mesh.num_vertices();
+  if (functions.rows() != nv || phi.rows() != nv || mass.size() != nv || smoothing < 1 || phi.cols() < smoothing)
+    throw Error(ExitCode::kInternal, "pseudo_scalar_rows: sizes do not fit");
+  for (Eigen::Index j = 0; j < pairs.size(); ++j)
+    if (pairs.data()[j] < 0 || pairs.data()[j] >= functions.cols())
+      throw Error(ExitCode::kInternal, "pseudo_scalar_rows: a pair names a function that does not exist");
+  Eigen::MatrixXd raw(nv, pairs.rows());
+  std::vector<Eigen::SparseMatrix<double>> operators(size_t(functions.cols()));
+  for (Eigen::Index j = 0; j < pairs.rows(); ++j) {
+    auto& O = operators[size_t(pairs(j, 1))];
+    if (O.size() == 0) O = orientation_operator(mesh, face_gradients(mesh, functions.col(pairs(j, 1))));
+    raw.col(j) = O * functions.col(pairs(j, 0));
+  }
+  const auto basis = phi.leftCols(smoothing);
+  const Eigen::MatrixXd coefficients = basis.transpose() * mass.asDiagonal() * raw;  // K x P
+  return (basis * coefficients).transpose();
 }
 
 Eigen::MatrixXd reduced_orientation_operator(const mesh::TriMesh& mesh, const Eigen::VectorXd& mass,

@@ -36,6 +36,8 @@ std::string describe(const FeatureGrid& g) {
   s << " x " << g.energies.size() << " energies";
   if (g.energies.size() > 0) s << " (" << g.energies(0) << ".." << g.energies(g.energies.size() - 1) << ")";
   s << ", sigma " << g.sigma << ", normalisation " << wks::to_string(g.normalisation);
+  s << ", " << g.orientation_pairs.rows() << " orientation rows";
+  if (g.orientation_pairs.rows() > 0) s << " (smoothed on " << g.orientation_smoothing << " eigenpairs)";
   return s.str();
 }
 
@@ -99,7 +101,8 @@ void PredictOptions::declare(config::OptionSet& s) {
 }
 
 FeatureGrid grid_of(const wks::WksTable& table) {
-  return {table.energies, table.k_values, table.sigma, table.normalisation};
+  return {table.energies, table.k_values, table.sigma, table.normalisation, table.orientation_pairs,
+          table.orientation_smoothing};
 }
 
 void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std::string& table_name) {
@@ -107,6 +110,9 @@ void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std:
   bool same = own.k_values.size() == grid.k_values.size() && own.energies.size() == grid.energies.size() &&
               close(relative_width(own), relative_width(grid)) && own.normalisation == grid.normalisation;
   for (Eigen::Index i = 0; same && i < own.k_values.size(); ++i) same = own.k_values(i) == grid.k_values(i);
+  same = same && own.orientation_pairs.rows() == grid.orientation_pairs.rows() &&
+         own.orientation_smoothing == grid.orientation_smoothing &&
+         (own.orientation_pairs.rows() == 0 || own.orientation_pairs == grid.orientation_pairs);
   if (!same)
     throw InputError(table_name, "WKS grid",
                      "the table's grid (" + describe(own) + ") differs from the forest's (" + describe(grid) + ")");
@@ -118,7 +124,7 @@ void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std:
   if (table.num_features() != grid.num_features())
     throw InputError(table_name, "WKS values",
                      "the table has " + std::to_string(table.num_features()) + " feature rows, its grid " +
-                         std::to_string(grid.num_features()) + " (k values x energies)");
+                         std::to_string(grid.num_features()) + " (k values x energies + orientation rows)");
   if (table.num_features() == 0) throw InputError(table_name, "WKS values", "the table has no features");
   std::int64_t bad = 0;
   const float* v = table.values.data();

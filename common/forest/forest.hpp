@@ -58,7 +58,9 @@ struct FeatureGrid {
   Eigen::VectorXi k_values;  ///< as in wks::WksTable
   double sigma = 0;          ///< as in wks::WksTable
   wks::Normalisation normalisation = wks::Normalisation::kPerEnergy;  ///< as in wks::WksTable
-  int num_features() const { return int(energies.size() * k_values.size()); }
+  Eigen::Matrix<int, Eigen::Dynamic, 2> orientation_pairs;  ///< as in wks::WksTable
+  int orientation_smoothing = 0;                            ///< as in wks::WksTable
+  int num_features() const { return int(energies.size() * k_values.size() + orientation_pairs.rows()); }
 };
 
 /// Extracts the grid of a table.

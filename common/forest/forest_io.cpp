@@ -101,6 +101,10 @@ void write_forest(const io::Group& root, const Forest& forest) {
     io::write_vector(grid, "k_values", forest.grid.k_values);
     io::write_attr(grid, "sigma", forest.grid.sigma);
     io::write_attr(grid, "normalisation", wks::to_string(forest.grid.normalisation));
+    if (forest.grid.orientation_pairs.rows() > 0) {
+      io::write_matrix(grid, "orientation_pairs", forest.grid.orientation_pairs);
+      io::write_attr(grid, "orientation_smoothing", std::int64_t(forest.grid.orientation_smoothing));
+    }
   }
   {
     nlohmann::json shapes = nlohmann::json::array();
@@ -161,6 +165,13 @@ Forest read_forest(const io::Group& root) {
       } catch (const std::invalid_argument& e) {
         throw InputError(file, "grid/normalisation", e.what());
       }
+    }
+    if (grid.has("orientation_pairs")) {  // forests trained before orientation rows have none
+      forest.grid.orientation_pairs = io::read_matrix<std::int32_t>(grid, "orientation_pairs", -1, 2);
+      forest.grid.orientation_smoothing = int(io::read_attr_int(grid, "orientation_smoothing"));
+      const Eigen::Index ne = forest.grid.energies.size();
+      if ((forest.grid.orientation_pairs.array() < 0).any() || (forest.grid.orientation_pairs.array() >= ne).any())
+        throw InputError(file, "grid/orientation_pairs", "names an energy index outside 0.." + std::to_string(ne - 1));
     }
   }
   try {

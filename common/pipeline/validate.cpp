@@ -87,7 +87,8 @@ void validate_plan(const Plan& plan, const nlohmann::json& defaults, const std::
   for (const auto& r : plan.runs) {
     plain(r.id, "run id");
     if (!r.group.empty()) plain(r.group, "run '" + r.id + "': group");
-    if (!defaults.empty()) check_config(r.config, defaults, origin + ": run '" + r.id + "'");
+    // Runs the protocol expands (per_class) carry no config of their own.
+    if (!defaults.empty() && !r.config.is_null()) check_config(r.config, defaults, origin + ": run '" + r.id + "'");
   }
 }
 

@@ -161,7 +161,7 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
 Eigen::VectorXf per_energy_row(const WksTable& table, int feature, const std::string& table_name) {
   Eigen::VectorXf row = table.values.row(feature).transpose();
   if (table.normalisation == Normalisation::kPerEnergy) return row;
-  if (table.weight_sums.size() != table.num_features())
+  if (table.weight_sums.size() != table.num_wks_features())
     throw InputError(table_name, "weight_sums", "an unnormalised WKS table needs its weight sums (recompute it with rfcorr-wks)");
   const double sum = table.weight_sums(feature);
   return sum > 0 ? Eigen::VectorXf(row / float(sum)) : Eigen::VectorXf(Eigen::VectorXf::Zero(row.size()));
@@ -184,6 +184,23 @@ Eigen::VectorXi resolve_k_values(const WksOptions& options, int num_eigenpairs, 
   std::sort(ks.begin(), ks.end());
   ks.erase(std::unique(ks.begin(), ks.end()), ks.end());
   return Eigen::Map<const Eigen::VectorXi>(ks.data(), Eigen::Index(ks.size()));
+}
+
+Eigen::Matrix<int, Eigen::Dynamic, 2> resolve_orientation_pairs(const WksOptions& options, int num_energies) {
+  std::vector<int> index;
+  for (double p : options.orientation_energies) {
+    if (!(p >= 0 && p <= 1))
+      throw UsageError("wks.orientation_energies: " + std::to_string(p) + " is not a position in [0, 1]");
+    index.push_back(int(std::lround(p * (num_energies - 1))));
+  }
+  std::sort(index.begin(), index.end());
+  index.erase(std::unique(index.begin(), index.end()), index.end());
+  const int n = int(index.size());
+  Eigen::Matrix<int, Eigen::Dynamic, 2> pairs(n * (n - 1) / 2, 2);
+  int j = 0;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) pairs.row(j++) << index[a], index[b];
+  return pairs;
 }
 
 EnergyGrid resolve_energy_grid(const WksOptions& options, const Eigen::VectorXd& eigenvalues, int num_zero_modes) {

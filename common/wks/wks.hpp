@@ -32,6 +32,10 @@ struct WksOptions {
   std::vector<double> log_energy_range = {1.0, 6.95};
   /// See Normalisation; measured on TOSCA cats in bench/forest/README.md.
   std::string normalisation = "none";
+  /// Measured on FAUST_r (20 training shapes, 5 test shapes, the forest's own labels): within 0.05 of the true
+  /// point 52.2% without these rows, 81.7% with them (docs/orientation.md).
+  std::vector<double> orientation_energies = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
+  int orientation_smoothing = 40;
 
   void declare(config::OptionSet& s) {
     s.add("num_energies", &num_energies, "energies e of the grid (Aubry: 100)").at_least(2);
@@ -52,6 +56,15 @@ struct WksOptions {
           "per_energy: weights divided by their sum (Aubry's WKS, every feature integrates to 1); none: "
           "paper Eq. 5 as written, the weighted sum alone")
         .one_of({"none", "per_energy"});
+    s.add("orientation_energies", &orientation_energies,
+          "positions in the energy grid (0 = lowest energy, 1 = highest) of the WKS functions f whose pairwise "
+          "pseudo-scalars <n, grad f_a x grad f_b> are added as orientation rows (they tell left from right, "
+          "which the WKS cannot; docs/orientation.md); empty = none")
+        .at_least(0)
+        .at_most(1);
+    s.add("orientation_smoothing", &orientation_smoothing,
+          "eigenpairs on which the orientation rows are low-passed (at most the spectrum's)")
+        .at_least(1);
   }
 };
 
@@ -112,6 +125,9 @@ Normalisation resolve_normalisation(const WksOptions& options);
 /// @param[in] what  the spectrum's file name, for messages about k values that do not fit it (InputError)
 Eigen::VectorXi resolve_k_values(const WksOptions& options, int num_eigenpairs, int num_zero_modes,
                                  const std::string& what);
+/// The energy-index pairs (a < b) of the orientation rows the options ask for on a grid of num_energies:
+/// every pair of the distinct indices round(position x (num_energies - 1)).
+Eigen::Matrix<int, Eigen::Dynamic, 2> resolve_orientation_pairs(const WksOptions& options, int num_energies);
 EnergyGrid resolve_energy_grid(const WksOptions& options, const Eigen::VectorXd& eigenvalues, int num_zero_modes);
 
 }  // namespace rfcorr::wks

@@ -21,6 +21,14 @@ void write_wks_table(const io::Group& root, const WksTable& t) {
                                  ? "p(x;e,k) = sum_{i=c..k} w_e(l_i) phi_i(x)^2, "
                                  : "p(x;e,k) = sum_{i=c..k} w_e(l_i) phi_i(x)^2 / sum_{i=c..k} w_e(l_i), ") +
                      "w_e(l) = exp(-(log e - log l)^2 / (2 sigma^2)), c = number of zero eigenvalues");
+  if (t.num_orientation_features() > 0) {
+    io::write_matrix(root, "orientation_pairs", t.orientation_pairs);
+    io::write_attr(root, "orientation_smoothing", int64_t(t.orientation_smoothing));
+    io::write_attr(root, "orientation_rows",
+                   std::string("values[num_k * num_energies + j] = <n, grad f_a x grad f_b>, (a, b) = "
+                               "orientation_pairs[j] energy indices, f = the per_energy WKS at the largest k, "
+                               "low-passed on orientation_smoothing eigenpairs"));
+  }
   io::write_array<float>(root, "values", t.values.data(), {hsize_t(t.values.rows()), hsize_t(t.values.cols())});
 }
 
@@ -47,9 +55,20 @@ WksTable read_wks_table(const std::string& path) {
   const auto dims = io::dataset_dims(root, "values");
   if (dims.size() != 2)
     throw InputError(path, "/values", "expected a 2-D dataset [num_k * num_energies, num_vertices]");
-  const long features = long(t.energies.size()) * long(t.k_values.size());
+  if (root.has("orientation_pairs")) {  // tables written before orientation rows have none
+    t.orientation_pairs = io::read_matrix<int32_t>(root, "orientation_pairs", -1, 2);
+    t.orientation_smoothing = int(io::read_attr_int(root, "orientation_smoothing"));
+    for (Eigen::Index j = 0; j < t.orientation_pairs.rows(); ++j)
+      if (t.orientation_pairs(j, 0) < 0 || t.orientation_pairs(j, 1) < 0 ||
+          t.orientation_pairs(j, 0) >= t.energies.size() || t.orientation_pairs(j, 1) >= t.energies.size())
+        throw InputError(path, "/orientation_pairs", "row " + std::to_string(j) + " names an energy index outside 0.." +
+                                                          std::to_string(t.energies.size() - 1));
+    if (t.orientation_smoothing < 1) throw InputError(path, "orientation_smoothing", "must be positive");
+  }
+  const long features = long(t.energies.size()) * long(t.k_values.size()) + long(t.orientation_pairs.rows());
   if (long(dims[0]) != features)
-    throw InputError(path, "/values", "has " + std::to_string(dims[0]) + " rows, expected num_k x num_energies = " +
+    throw InputError(path, "/values", "has " + std::to_string(dims[0]) +
+                                          " rows, expected num_k x num_energies + orientation rows = " +
                                           std::to_string(features));
   // Straight into the table's memory: a table is hundreds of MB, and io::read_matrix would hold it twice.
   t.values.resize(Eigen::Index(dims[0]), Eigen::Index(dims[1]));

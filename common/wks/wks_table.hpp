@@ -28,11 +28,21 @@ struct WksTable {
   /// Per feature row: sum_{i=c..k} w_e(lambda_i), the per_energy divisor, so that either form of a row can be
   /// had from the other (0 where it underflows; empty in tables written before it was stored).
   Eigen::VectorXd weight_sums;
-  FeatureMatrix values;      ///< (n_k * n_e) x #V; row feature_index(ik, ie) holds p(.; energies[ie], k_values[ik])
+  /// Orientation rows (docs/orientation.md): row n_k * n_e + j holds <n, grad f_a x grad f_b> for the pair
+  /// (a, b) = orientation_pairs.row(j) of energy indices, f the per_energy WKS at the largest k, low-passed on
+  /// the first orientation_smoothing eigenpairs. A pseudo-scalar: it changes sign on a mirror image, so these
+  /// are the rows that tell a point from its mirror point (the WKS rows cannot). Empty: no such rows.
+  Eigen::Matrix<int, Eigen::Dynamic, 2> orientation_pairs;
+  int orientation_smoothing = 0;
+  /// (n_k * n_e + #orientation_pairs) x #V; row feature_index(ik, ie) holds p(.; energies[ie], k_values[ik])
+  FeatureMatrix values;
 
   int num_energies() const { return int(energies.size()); }
   int num_k() const { return int(k_values.size()); }
   int num_features() const { return int(values.rows()); }
+  /// The WKS rows, without the orientation rows after them.
+  int num_wks_features() const { return num_k() * num_energies(); }
+  int num_orientation_features() const { return int(orientation_pairs.rows()); }
   int num_vertices() const { return int(values.cols()); }
   /// Row of the table holding p(.; energies[ie], k_values[ik]).
   int feature_index(int ik, int ie) const { return ik * num_energies() + ie; }

@@ -275,3 +275,21 @@ TEST_CASE("the methods of one matching are evaluated by one command, each map to
     CHECK(argument(rule.recipe, "--target") == "OUT/work/shapes/cat0.spectrum.h5");
   }
 }
+
+TEST_CASE("the TOSCA pipelines of pipelines/ plan against the shipped defaults", "[pipeline]") {
+  // Runs that a protocol expands carry no config of their own; validating them against configs/default.json
+  // once rejected every per_class pipeline.
+  auto data = fake_dataset("plan_shipped",
+                           {{"cat", 11}, {"centaur", 6}, {"david", 7}, {"dog", 9}, {"horse", 8}, {"michael", 20},
+                            {"victoria", 12}, {"wolf", 3}, {"gorilla", 4}});
+  std::ifstream d(test::source_file("configs/default.json"));
+  const nlohmann::json defaults = nlohmann::json::parse(d);
+  for (const std::string name : {"tosca", "tosca-quick", "cats", "sensitivity"}) {
+    INFO(name);
+    std::ifstream in(test::source_file("pipelines/" + name + ".json"));
+    const nlohmann::json p = nlohmann::json::parse(in);
+    pipeline::Plan plan;
+    REQUIRE_NOTHROW(plan = pipeline::make_plan(p, data.string(), defaults));
+    CHECK(!plan.runs.empty());
+  }
+}

@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include "api/steps.hpp"
+#include "fmap/orientation.hpp"
+#include "forest/forest.hpp"
 #include "io/artifact.hpp"
 #include "spectral/spectrum.hpp"
 #include "spectral/spectral_test_util.hpp"
@@ -274,4 +277,87 @@ TEST_CASE("a WKS table survives writing and reading; malformed files are input e
   nan.values(2, 3) = NAN;
   CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("nan.h5", "wks", nan)); }),
              Catch::Contains("nan.h5") && Catch::Contains("values"));
+}
+
+TEST_CASE("orientation rows: the WKS rows are the same on a mirror image, the orientation rows change sign",
+          "[wks][orientation]") {
+  // A shape without symmetries and its mirror image (x -> -x, faces reversed to stay outward): the same
+  // Laplacian, so the same WKS, but the opposite orientation.
+  const mesh::TriMesh m = test::perturbed(test::icosphere(3), 0.08, 31);
+  mesh::TriMesh w = m;
+  w.V.col(0) *= -1;
+  for (int f = 0; f < w.num_faces(); ++f) std::swap(w.F(f, 1), w.F(f, 2));
+  spectral::SpectrumOptions so;
+  so.num_eigenpairs = 30;
+  wks::WksOptions o;
+  o.k_values = {9};
+  o.log_energy_range = {};
+  o.num_energies = 20;
+  o.orientation_energies = {0.1, 0.3, 0.5};
+  o.orientation_smoothing = 20;
+  const auto tm = api::wks_table(api::stored_spectrum(m, so, "m.off"), o, "m");
+  const auto tw = api::wks_table(api::stored_spectrum(w, so, "w.off"), o, "w");
+  REQUIRE(tm.num_orientation_features() == 3);  // pairs of the energy indices 2, 6, 10 (0.1, 0.3, 0.5 of 19)
+  CHECK(tm.orientation_pairs(0, 0) == 2);
+  CHECK(tm.orientation_pairs(2, 1) == 10);
+  CHECK(tm.num_features() == tm.num_wks_features() + 3);
+  const int n = tm.num_wks_features();
+  const wks::FeatureMatrix wm = tm.values.topRows(n), ww = tw.values.topRows(n);
+  const wks::FeatureMatrix om = tm.values.bottomRows(3), ow = tw.values.bottomRows(3);
+  CHECK((wm - ww).norm() < 1e-4 * wm.norm());
+  CHECK(om.norm() > 1e-3 * wm.norm());  // not trivially zero
+  CHECK((om + ow).norm() < 1e-3 * om.norm());
+  // The same rows from the orientation operator by hand: O_{f_b} f_a, projected on 20 eigenpairs.
+  const auto s = api::stored_spectrum(m, so, "m.off");
+  const int ik = tm.num_k() - 1;
+  const Eigen::VectorXd fa = wks::per_energy_row(tm, tm.feature_index(ik, 2), "m").cast<double>();
+  const Eigen::VectorXd fb = wks::per_energy_row(tm, tm.feature_index(ik, 6), "m").cast<double>();
+  const Eigen::VectorXd raw = fmap::orientation_operator(s.mesh, fmap::face_gradients(s.mesh, fb)) * fa;
+  const Eigen::MatrixXd phi = s.eigenvectors.leftCols(20);
+  const Eigen::VectorXd peer = phi * (phi.transpose() * s.mass.asDiagonal() * raw);
+  CHECK((om.row(0).transpose().cast<double>() - peer).norm() < 1e-4 * peer.norm());
+  // Off: no rows; a spectrum without faces (bare eigenpairs): no rows either.
+  o.orientation_energies = {};
+  CHECK(api::wks_table(s, o, "m").num_orientation_features() == 0);
+}
+
+TEST_CASE("orientation rows survive writing and reading; a forest's grid tells tables with and without them apart",
+          "[wks][orientation]") {
+  const mesh::TriMesh m = test::perturbed(test::icosphere(2), 0.05, 26);
+  spectral::SpectrumOptions so;
+  so.num_eigenpairs = 20;
+  wks::WksOptions o;
+  o.k_values = {8};
+  o.log_energy_range = {};
+  o.num_energies = 12;
+  o.orientation_energies = {0.2, 0.5, 0.8};
+  o.orientation_smoothing = 15;
+  const auto t = api::wks_table(api::stored_spectrum(m, so, "m.off"), o, "m");
+  const auto dir = test::scratch_dir("wks_orientation_io");
+  auto write = [&](const std::string& name, const wks::WksTable& table) {
+    const std::string path = (dir / name).string();
+    io::ArtifactWriter wr(path, {"wks", "rfcorr-test", nlohmann::json::object(), {}});
+    wks::write_wks_table(wr.root(), table);
+    wr.commit();
+    return path;
+  };
+  const auto r = wks::read_wks_table(write("t.h5", t));
+  CHECK(r.orientation_pairs == t.orientation_pairs);
+  CHECK(r.orientation_smoothing == 15);
+  CHECK(r.values == t.values);
+  auto bad = t;
+  bad.orientation_pairs(1, 1) = 12;  // one past the last energy index
+  CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("bad.h5", bad)); }),
+             Catch::Contains("bad.h5") && Catch::Contains("orientation_pairs"));
+  auto plain = t;  // the rows without their pairs: the row count no longer fits
+  plain.orientation_pairs.resize(0, 2);
+  CHECK_THAT(input_error_of([&] { wks::read_wks_table(write("rows.h5", plain)); }),
+             Catch::Contains("rows.h5") && Catch::Contains("values"));
+  const forest::FeatureGrid with = forest::grid_of(t);
+  CHECK(with.num_features() == t.num_features());
+  o.orientation_energies = {};
+  const auto without = api::wks_table(api::stored_spectrum(m, so, "m.off"), o, "m");
+  CHECK_THAT(input_error_of([&] { forest::check_table(without, with, "without.h5"); }),
+             Catch::Contains("without.h5") && Catch::Contains("orientation rows"));
+  CHECK_NOTHROW(forest::check_table(t, with, "t.h5"));
 }
