@@ -55,7 +55,8 @@ struct TrainSection {
   void declare(config::OptionSet& s) {
     forest.declare(s);
     s.add("num_labels", &num_labels,
-          "size of the label set L; 0 = the vertex count of the first training shape (the canonical shape)");
+          "size of the label set L; 0 = the vertex count of the first training shape (the canonical shape)")
+        .at_least(0);
     s.add("label_base", &label_base, "index base (0 or 1) of the numbers in --labels files").base();
     s.add("pieces", &pieces,
           "for rfcorr-plan: train each forest in this many calls of --trees ranges (e.g. on several cluster "

@@ -129,10 +129,25 @@ std::string OptionSet::violation(const Entry& e, const nlohmann::json& value) co
   return "";
 }
 
+void OptionSet::relation(const std::string& description, std::function<std::string()> rule) {
+  relations_.push_back({description, std::move(rule)});
+}
+
+void OptionSet::check_relations(const std::string& origin) const {
+  for (const auto& r : relations_) {
+    const std::string why = r.rule();
+    if (!why.empty()) throw UsageError(origin + ": " + section_ + ": " + why);
+  }
+}
+
 std::string OptionSet::check_defaults() const {
   for (const auto& e : entries_) {
     std::string why = violation(e, e.default_value);
     if (!why.empty()) return section_ + "." + e.key + " = " + e.default_value.dump() + ": " + why;
+  }
+  for (const auto& r : relations_) {
+    std::string why = r.rule();
+    if (!why.empty()) return section_ + ": " + why;
   }
   return "";
 }
@@ -202,6 +217,7 @@ std::string OptionSet::help() const {
     for (const auto& r : e.rules) out << "; " << r;
     out << ")\n";
   }
+  for (const auto& r : relations_) out << "  and " << r.description << "\n";
   return out.str();
 }
 

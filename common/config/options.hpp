@@ -45,8 +45,20 @@ class OptionSet {
   template <class T>
   Checks add(const std::string& key, T* field, const std::string& help);
 
-  /// Every default against its own checks: the empty string, or the first that fails (a test runs it over
-  /// every stage's options).
+  /// A rule between options of the section (e.g. k_start <= k_end), which no single value can be checked
+  /// for: `rule` reads the bound fields and returns an empty string when they agree, else what is wrong
+  /// (naming the keys). Checked by check_relations once every value is read, not value by value, so that
+  /// `--set refine.k_start=30 --set refine.k_end=40` may pass through k_start > k_end on the way.
+  /// @param[in] description  the rule for --help, e.g. "k_start <= k_end"
+  void relation(const std::string& description, std::function<std::string()> rule);
+
+  /// Runs the relations on the current values: a UsageError "origin: section: what is wrong" for the first
+  /// that fails. Cli::parse calls it after the config files and --set, the pipeline check after a section's
+  /// values, Python after the keywords.
+  void check_relations(const std::string& origin) const;
+
+  /// Every default against its own checks, and the relations on the current values (the defaults, for a set
+  /// just bound): the empty string, or the first that fails (a test runs it over every stage's options).
   std::string check_defaults() const;
 
   const std::string& section() const { return section_; }
@@ -84,6 +96,11 @@ class OptionSet {
 
   std::string section_;
   std::vector<Entry> entries_;
+  struct Relation {
+    std::string description;
+    std::function<std::string()> rule;
+  };
+  std::vector<Relation> relations_;
 };
 
 /// Names of every config section any stage binds; a config file naming another section is rejected, so

@@ -35,19 +35,25 @@ struct EvalOptions {
   std::string label = "";
 
   void declare(config::OptionSet& s) {
-    s.add("method", &method, "exact (exact up to curve_max, heat beyond) | heat");
-    s.add("num_samples", &num_samples, "vertices of M evaluated (a seeded sample); 0 or >= #V_M: all of them");
+    s.add("method", &method, "exact (exact up to curve_max, heat beyond) | heat").one_of({"exact", "heat"});
+    s.add("num_samples", &num_samples, "vertices of M evaluated (a seeded sample); 0 or >= #V_M: all of them")
+        .at_least(0);
     s.add("seed", &seed, "chooses the sample");
-    s.add("curve_max", &curve_max, "end of the cumulative curve (normalised error); exact geodesics up to it");
+    s.add("curve_max", &curve_max, "end of the cumulative curve (normalised error); exact geodesics up to it")
+        .above(0);
     s.add("exact_max", &exact_max,
           "exact: exact geodesics for errors up to this (0 = curve_max), the heat method's distance beyond; "
-          "0.1 keeps the reported fractions within 0.05 and 0.1 exact at a fraction of the cost on poor maps");
-    s.add("curve_points", &curve_points, "points of the curve on [0, curve_max]");
+          "0.1 keeps the reported fractions within 0.05 and 0.1 exact at a fraction of the cost on poor maps")
+        .at_least(0);
+    s.add("curve_points", &curve_points, "points of the curve on [0, curve_max]").at_least(2);
     s.add("max_piece_vertices", &max_piece_vertices,
-          "exact: a pair whose piece of N would exceed this many vertices gets the heat distance (counted)");
+          "exact: a pair whose piece of N would exceed this many vertices gets the heat distance (counted)")
+        .at_least(0);
+    // A negative margin would skip exact solves of errors within the curve and report heat distances there.
     s.add("heat_skip_margin", &heat_skip_margin,
           "exact: pairs whose heat distance exceeds curve_max + this margin are not solved exactly, nor the "
-          "distance to sym(g(m)) when its heat distance exceeds the one to g(m) by this margin");
+          "distance to sym(g(m)) when its heat distance exceeds the one to g(m) by this margin")
+        .at_least(0);
     s.add("map_base", &map_base, "index base of a text map (0 or 1)").base();
     s.add("truth_base", &truth_base, "index base of a text ground truth (the datasets use 1)").base();
     s.add("sym_base", &sym_base, "index base of a text symmetry map (the datasets use 1; base - 1 = none)").base();
@@ -146,6 +152,7 @@ double exact_range(const EvalOptions& options);
 
 /// The cumulative curve of `errors` on [0, curve_max] at `points` evenly spaced points (x_0 = 0).
 Curve cumulative_curve(const std::vector<double>& errors, double curve_max, int points);
+
 
 /// Mean, fractions and area under the curve of `errors`.
 Summary summarise(const std::vector<double>& errors, const Curve& curve);

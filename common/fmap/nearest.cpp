@@ -15,6 +15,11 @@ struct NearestNeighbors::KdTree {
   KdTree(int dim, const RowMatrixXf& points) : index(dim, std::cref(points), 16) { index.index->buildIndex(); }
 };
 
+const std::vector<std::string>& nearest_method_names() {
+  static const std::vector<std::string> names = {"auto", "kdtree", "brute", "prefix", "approx", "surface"};
+  return names;
+}
+
 NearestMethod parse_nearest_method(const std::string& name) {
   if (name == "auto") return NearestMethod::kAuto;
   if (name == "kdtree") return NearestMethod::kKdTree;

@@ -23,6 +23,9 @@ enum class NearestMethod { kAuto, kKdTree, kBruteForce, kPrefixKdTree, kApproxim
 /// Parses "auto", "kdtree", "brute", "prefix", "approx" or "surface" (UsageError otherwise).
 NearestMethod parse_nearest_method(const std::string& name);
 
+/// The names parse_nearest_method accepts, for the options' one_of checks.
+const std::vector<std::string>& nearest_method_names();
+
 /// Index over fixed target points that answers nearest-neighbour queries, built once, queried many times.
 class NearestNeighbors {
  public:

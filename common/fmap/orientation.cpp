@@ -12,9 +12,11 @@ void OrientationOptions::declare(config::OptionSet& s, const std::string& prefix
   s.add(prefix + "orientation", &mode,
         "keep the side the surface orientation says is right, with the reference's symmetry map (--sym): none, "
         "global (the map or its mirror, whichever scores higher) or local (also every region whose smoothed "
-        "orientation score is negative goes to its mirror side); docs/orientation.md");
+        "orientation score is negative goes to its mirror side); docs/orientation.md")
+      .one_of({"none", "global", "local"});
   s.add(prefix + "orientation_smoothing", &smoothing,
-        "eigenpairs of the test shape on which the mapped positions and the local orientation score are smoothed");
+        "eigenpairs of the test shape on which the mapped positions and the local orientation score are smoothed")
+      .at_least(1);
 }
 
 void face_normals(const mesh::TriMesh& mesh, Eigen::MatrixXd& normals, Eigen::VectorXd& areas) {

@@ -9,22 +9,29 @@
 namespace rfcorr::fmap {
 
 void RegularizeOptions::declare(config::OptionSet& s) {
-  s.add("num_eigenpairs", &num_eigenpairs, "size k of the functional map (0 = all eigenpairs of the spectra)");
+  s.add("num_eigenpairs", &num_eigenpairs, "size k of the functional map (0 = all eigenpairs of the spectra)")
+      .at_least(0);
+  // mu < 0 would make I + mu D_p W D_p^T indefinite: the solve of Eq. 16 needs it positive definite.
   s.add("match_weight", &match_weight,
-        "weight mu of the matches' distance-map term of Eq. 16 on unit-area shapes (the paper's 1 in its units)");
+        "weight mu of the matches' distance-map term of Eq. 16 on unit-area shapes (the paper's 1 in its units)")
+      .at_least(0);
   s.add("nearest", &nearest,
-        "point-map conversion: auto (surface search above 24 dimensions), kdtree, brute (exact), surface");
+        "point-map conversion: auto (surface search above 24 dimensions), kdtree, brute (exact), surface")
+      .one_of(nearest_method_names());
   s.add("landmark_function", &landmark_function,
-        "functions of the matched points: distance (paper Eq. 13) or gaussian (exp(-d^2 / 2 width^2))");
-  s.add("landmark_width", &landmark_width, "width of the gaussian landmark functions (unit-area shapes)");
+        "functions of the matched points: distance (paper Eq. 13) or gaussian (exp(-d^2 / 2 width^2))")
+      .one_of({"distance", "gaussian"});
+  s.add("landmark_width", &landmark_width, "width of the gaussian landmark functions (unit-area shapes)").above(0);
   s.add("pred_map", &pred_map,
         "also convert C_pred to a point map (/map_pred, the before curve of Fig. 2); the experiments evaluate "
         "the forest's own labels (/map_forest) instead and turn it off (a third of rfcorr-fmap's time)");
   orientation.declare(s, "");
   s.add("orientation_weight", &orientation_weight,
         "rho of the orientation-preserving term (Ren et al. 2018): C commutes with the orientation operators of "
-        "the matched landmark functions (0 = off; docs/orientation.md)");
-  s.add("orientation_eigenpairs", &orientation_eigenpairs, "the k_o x k_o block of C the orientation term acts on");
+        "the matched landmark functions (0 = off; docs/orientation.md)")
+      .at_least(0);
+  s.add("orientation_eigenpairs", &orientation_eigenpairs, "the k_o x k_o block of C the orientation term acts on")
+      .at_least(1);
 }
 
 namespace {

@@ -12,23 +12,31 @@
 namespace rfcorr::fmap {
 
 void ZoomOutOptions::declare(config::OptionSet& s) {
-  s.add("k_start", &k_start, "first spectral size of ZoomOut");
-  s.add("k_end", &k_end, "last spectral size of ZoomOut (at most the number of eigenpairs)");
-  s.add("step", &step, "increase of the spectral size per ZoomOut iteration");
+  s.add("k_start", &k_start, "first spectral size of ZoomOut").at_least(1);
+  s.add("k_end", &k_end, "last spectral size of ZoomOut (at most the number of eigenpairs)").at_least(1);
+  s.add("step", &step, "increase of the spectral size per ZoomOut iteration").at_least(1);
+  s.relation("k_start <= k_end", [this]() -> std::string {
+    if (k_start <= k_end) return "";
+    return "k_start = " + std::to_string(k_start) + " must be at most k_end = " + std::to_string(k_end);
+  });
   s.add("nearest", &nearest,
         "nearest-neighbour backend: auto (exact: kd-tree up to 24 dimensions, brute force above), kdtree, brute, "
-        "surface (approximate, fast, can stop in local minima)");
+        "surface (approximate, fast, can stop in local minima)")
+      .one_of(nearest_method_names());
   s.add("final_nearest", &final_nearest,
         "the last step's search of every vertex of M among every vertex of R: surface (brute force over a seeded "
         "sixteenth of R, at least 2,048 vertices, then steepest descent along R's edges from the 8 best; at 52K "
         "vertices 3x less work than exact, and the targets differ on ~3% of the vertices, by about one edge) or "
-        "exact (the backend of `nearest`)");
+        "exact (the backend of `nearest`)")
+      .one_of({"surface", "exact"});
   s.add("num_samples", &num_samples,
-        "vertices of each shape the intermediate steps use (seeded uniform samples; 0 = all); the last step maps every vertex of M among every vertex of R");
+        "vertices of each shape the intermediate steps use (seeded uniform samples; 0 = all); the last step maps every vertex of M among every vertex of R")
+      .at_least(0);
   s.add("seed", &seed, "seed of the vertex sample");
   orientation.declare(s, "");
   s.add("orientation_at", &orientation_at,
-        "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it, or both");
+        "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it, or both")
+      .one_of({"before", "after", "both"});
 }
 
 namespace {

@@ -30,6 +30,12 @@ struct SpectrumOptions {
         .at_least(2);
     s.add("shift", &shift, "shift-invert shift sigma < 0, in unit-area eigenvalue units").below(0);
     s.add("ncv", &ncv, "Lanczos subspace dimension; 0 = 2k + 1").at_least(0);
+    // The eigensolver refuses a subspace that cannot hold the k eigenpairs, but only after the factorisation.
+    s.relation("ncv = 0 or ncv > num_eigenpairs", [this]() -> std::string {
+      if (ncv == 0 || ncv > num_eigenpairs) return "";
+      return "ncv = " + std::to_string(ncv) + " must exceed num_eigenpairs = " + std::to_string(num_eigenpairs) +
+             " (or be 0: 2k + 1)";
+    });
     s.add("tolerance", &tolerance, "relative tolerance on the Ritz residual").above(0).below(1);
     s.add("max_restarts", &max_restarts, "implicit restarts before giving up").at_least(0);
     s.add("mass", &mass, "lumped mass: barycentric | voronoi (mixed Voronoi, Meyer et al. 2003)")

@@ -165,6 +165,8 @@ bool Cli::parse(int argc, char** argv) {
     }
     set->apply_text(key, value, "--set");
   }
+  // Rules between options once every value is in (a --set may mend what the config file set).
+  for (const auto& s : sections_) s->check_relations(config_files.empty() ? "--set" : "--config/--set");
   if (print_config) {
     std::cout << resolved_config().dump(2) << "\n";
     return false;

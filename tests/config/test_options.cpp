@@ -124,6 +124,9 @@ TEST_CASE("every stage prints the defaults configs/default.json holds for its se
   std::cout << "checked " << stages << " stages\n";
 }
 
+#include <set>
+
+#include "api/sections.hpp"
 #include "eval/evaluate.hpp"
 #include "fmap/regularize.hpp"
 #include "fmap/zoomout.hpp"
@@ -184,24 +187,100 @@ TEST_CASE("declared checks refuse values when they are read, naming option, valu
 }
 
 TEST_CASE("every stage option's default passes its own declared checks", "[config]") {
-  using namespace rfcorr;
-  using config::bind;
-  spectral::SpectrumOptions spectrum;
-  wks::WksOptions wks;
-  forest::TrainOptions train;
-  forest::PredictOptions predict;
-  sampling::FpsOptions fps;
-  geodesic::GeodesicsOptions geodesics;
-  symmetry::SymmetryOptions sym;
-  match::SparseMatchingOptions gtmatch;
-  fmap::RegularizeOptions fmap;
-  fmap::ZoomOutOptions refine;
-  eval::EvalOptions eval;
-  for (const auto& set : {bind("spectrum", &spectrum), bind("wks", &wks), bind("train", &train),
-                          bind("predict", &predict), bind("fps", &fps), bind("geodesics", &geodesics),
-                          bind("symmetry", &sym), bind("gtmatch", &gtmatch), bind("fmap", &fmap),
-                          bind("refine", &refine), bind("eval", &eval)}) {
-    INFO(set.section());
-    CHECK(set.check_defaults() == "");
+  rfcorr::api::AllSections all;
+  int sections = 0;
+  all.for_each_section([&](const char* name, auto& options) {
+    INFO(name);
+    CHECK(rfcorr::config::bind(name, &options).check_defaults() == "");
+    ++sections;
+  });
+  CHECK(sections == int(rfcorr::config::known_sections().size()));
+}
+
+TEST_CASE("the list of all sections is the list of known sections, with configs/default.json's defaults",
+          "[config]") {
+  std::vector<std::string> names;
+  rfcorr::api::AllSections all;
+  all.for_each_section([&](const char* name, auto&) { names.push_back(name); });
+  CHECK(names == rfcorr::config::known_sections());
+  std::ifstream in(rfcorr::test::source_file("configs/default.json"));
+  auto defaults = nlohmann::json::parse(in);
+  for (const auto& name : names) {
+    INFO("section " << name);
+    REQUIRE(defaults.contains(name));
+    nlohmann::json file = defaults[name];
+    for (auto it = file.begin(); it != file.end();)
+      it = it.key()[0] == '_' ? file.erase(it) : std::next(it);
+    CHECK(rfcorr::api::section_defaults(name) == file);
   }
+  CHECK_THAT(message_of([] { rfcorr::api::section_defaults("wsk"); }), Catch::Contains("no config section 'wsk'"));
+}
+
+TEST_CASE("a rule between keys is checked once every value is read", "[config]") {
+  rfcorr::fmap::ZoomOutOptions o;
+  auto set = rfcorr::config::bind("refine", &o);
+  // k_start above the default k_end on the way to a consistent pair: no error until the end.
+  set.apply_text("k_start", "150", "--set");
+  CHECK_THAT(message_of([&] { set.check_relations("--set"); }),
+             Catch::Contains("--set: refine: k_start = 150 must be at most k_end = 100"));
+  set.apply_text("k_end", "160", "--set");
+  CHECK_NOTHROW(set.check_relations("--set"));
+  CHECK_THAT(set.help(), Catch::Contains("and k_start <= k_end"));
+  rfcorr::spectral::SpectrumOptions sp;
+  auto spectrum = rfcorr::config::bind("spectrum", &sp);
+  spectrum.apply_text("ncv", "100", "--set");  // = num_eigenpairs: cannot hold them
+  CHECK_THAT(message_of([&] { spectrum.check_relations("f.json"); }), Catch::Contains("ncv = 100 must exceed"));
+  spectrum.apply_text("ncv", "0", "--set");
+  CHECK_NOTHROW(spectrum.check_relations("f.json"));
+}
+
+TEST_CASE("check_config_values refuses what each section's declaration refuses, naming origin, key and rule",
+          "[config]") {
+  using rfcorr::api::check_config_values;
+  auto msg = [](const nlohmann::json& config) {
+    return message_of([&] { check_config_values(config, "p.json: config"); });
+  };
+  // One value out of range, or a choice that does not exist, per section.
+  const std::vector<std::pair<nlohmann::json, std::string>> bad = {
+      {{{"spectrum", {{"ncv", 5}}}}, "p.json: config: spectrum: ncv = 5 must exceed num_eigenpairs = 100"},
+      {{{"wks", {{"variance", 0}}}}, "p.json: config: wks.variance = 0: must be > 0"},
+      {{{"train", {{"num_labels", -1}}}}, "train.num_labels = -1: must be >= 0"},
+      {{{"predict", {{"min_probability", 1.5}}}}, "predict.min_probability = 1.5: must be <= 1"},
+      {{{"affinity", {{"neighbours", 0}}}}, "affinity.neighbours = 0: must be >= 1"},
+      {{{"fps", {{"metric", "manhattan"}}}}, "fps.metric = \"manhattan\": must be one of euclidean | geodesic"},
+      {{{"geodesics", {{"heat_time_factor", 0}}}}, "geodesics.heat_time_factor = 0: must be > 0"},
+      {{{"symmetry", {{"trim", 0}}}}, "symmetry.trim = 0: must be > 0"},
+      {{{"gtmatch", {{"distortion_scale", -1}}}}, "gtmatch.distortion_scale = -1: must be > 0"},
+      {{{"fmap", {{"match_weight", -1}}}}, "fmap.match_weight = -1: must be >= 0"},
+      {{{"fmap", {{"orientation", "sideways"}}}}, "fmap.orientation = \"sideways\": must be one of none | global | local"},
+      {{{"fmap", {{"nearest", "fast"}}}}, "must be one of auto | kdtree | brute | prefix | approx | surface"},
+      {{{"fmap", {{"landmark_width", 0}}}}, "fmap.landmark_width = 0: must be > 0"},
+      {{{"fmap", {{"orientation_eigenpairs", 0}}}}, "fmap.orientation_eigenpairs = 0: must be >= 1"},
+      {{{"refine", {{"step", 0}}}}, "refine.step = 0: must be >= 1"},
+      {{{"refine", {{"k_start", 30}, {"k_end", 20}}}}, "refine: k_start = 30 must be at most k_end = 20"},
+      {{{"refine", {{"final_nearest", "close"}}}}, "must be one of surface | exact"},
+      {{{"refine", {{"orientation_at", "never"}}}}, "must be one of before | after | both"},
+      {{{"refine", {{"orientation_smoothing", 0}}}}, "refine.orientation_smoothing = 0: must be >= 1"},
+      {{{"eval", {{"curve_points", 1}}}}, "eval.curve_points = 1: must be >= 2"},
+      {{{"eval", {{"method", "guess"}}}}, "must be one of exact | heat"},
+      {{{"eval", {{"heat_skip_margin", -0.01}}}}, "eval.heat_skip_margin = -0.01: must be >= 0"},
+      {{{"eval", {{"curve_max", 0}}}}, "eval.curve_max = 0: must be > 0"},
+      {{{"labels", {{"base", 2}}}}, "labels.base = 2: must be 0 or 1"},
+      {{{"labels", {{"uncovered", "drop"}}}}, "must be one of nearest | exclude"},
+      {{{"wsk", nlohmann::json::object()}}, "unknown section 'wsk'"},
+      {{{"eval", {{"curve_pts", 3}}}}, "unknown key 'eval.curve_pts'"},
+  };
+  std::set<std::string> sections;
+  for (const auto& [config, fragment] : bad) {
+    INFO(config.dump());
+    CHECK_THAT(msg(config), Catch::Contains(fragment));
+    sections.insert(config.begin().key());
+  }
+  CHECK(sections.size() == rfcorr::config::known_sections().size() + 1);  // every section, and a misspelt one
+  // What the declarations accept passes, defaults and comments included.
+  nlohmann::json good = {{"refine", {{"k_start", 10}, {"k_end", 10}, {"_comment", "x"}}},
+                         {"fmap", {{"match_weight", 0}, {"nearest", "prefix"}}},
+                         {"eval", {{"exact_max", 0.1}}},
+                         {"_comment", "sections of every stage"}};
+  CHECK_NOTHROW(check_config_values(good, "p.json"));
 }

@@ -270,6 +270,34 @@ std::vector<Case> cases() {
          "must be 0 or 1");
   config("set_num_trees_0", bin("train") + " --wks @F/w.h5 --out @OUT", "train.num_trees=0", "must be >= 1");
   config("set_fps_samples_0", bin("fps") + " --mesh @F/s.h5 --out @OUT", "fps.num_samples=0", "must be >= 1");
+  // One refused value of each other section, at the stage that reads it (refused when the config is read).
+  const std::string fmap = bin("fmap") + " --test @F/s.h5 --reference @F/s.h5 --prediction @F/p.h5 --out @OUT";
+  const std::string refine = bin("refine") + " --test @F/s.h5 --reference @F/s.h5 --map @F/s.h5 --out @OUT";
+  const std::string gtmatch =
+      bin("gtmatch") + " --test @F/s.h5 --reference @F/s.h5 --prediction @F/p.h5 --samples @F/fps.h5 --out @OUT";
+  const std::string eval = bin("eval") + " --map @F/map.txt --target @F/s.h5 --out @OUT";
+  config("set_ncv_too_small", spectrum, "spectrum.ncv=10", "spectrum: ncv = 10 must exceed num_eigenpairs = 100");
+  config("set_num_labels_negative", bin("train") + " --wks @F/w.h5 --out @OUT", "train.num_labels=-1", "must be >= 0");
+  config("set_predict_max_support_negative", bin("predict") + " --forest @F/f.h5 --wks @F/w.h5 --out @OUT",
+         "predict.max_support=-1", "predict.max_support = -1: must be >= 0");
+  config("set_affinity_neighbours_0", bin("affinity") + " --test @F/w.h5 --reference @F/w.h5 --out @OUT",
+         "affinity.neighbours=0", "affinity.neighbours = 0: must be >= 1");
+  config("set_geodesics_time_factor_0", bin("geodesics") + " --mesh @F/s.h5 --sources @F/fps.h5 --out @OUT",
+         "geodesics.heat_time_factor=0", "must be > 0");
+  config("set_symmetry_trim_0", bin("symmetry") + " --mesh @F/mesh.off --out @OUT", "symmetry.trim=0", "must be > 0");
+  config("set_gtmatch_support_threshold_1", gtmatch, "gtmatch.support_threshold=1", "must be < 1");
+  config("set_fmap_match_weight_negative", fmap, "fmap.match_weight=-1", "fmap.match_weight = -1: must be >= 0");
+  config("set_fmap_orientation_unknown", fmap, "fmap.orientation=sideways", "must be one of none | global | local");
+  config("set_fmap_landmark_function", fmap, "fmap.landmark_function=bump", "must be one of distance | gaussian");
+  config("set_fmap_nearest_unknown", fmap, "fmap.nearest=fast", "must be one of auto | kdtree | brute");
+  config("set_refine_k_start_above_k_end", refine, "refine.k_start=120", "refine: k_start = 120 must be at most k_end = 100");
+  config("set_refine_step_0", refine, "refine.step=0", "refine.step = 0: must be >= 1");
+  config("set_refine_final_nearest", refine, "refine.final_nearest=close", "must be one of surface | exact");
+  config("set_eval_curve_points_1", eval, "eval.curve_points=1", "eval.curve_points = 1: must be >= 2");
+  config("set_eval_method_unknown", eval, "eval.method=guess", "must be one of exact | heat");
+  config("set_eval_skip_margin_negative", eval, "eval.heat_skip_margin=-0.1", "must be >= 0");
+  config("set_labels_base_2", bin("labels") + " --mesh @F/mesh.off --reference @F/mesh.off --out @OUT", "labels.base=2",
+         "labels.base = 2: must be 0 or 1");
   config("set_unknown_key", wks, "wks.energies=3", "unknown key 'wks.energies'");
   config("set_wrong_type", wks, "wks.num_energies=ten", "wks.num_energies");
   c.push_back({"config_unknown_section", [](const fs::path& d) { write_text(d / "c.json", R"({"wsk": {}})"); },
