@@ -82,13 +82,11 @@ int main(int argc, char** argv) {
       if (std::system(cmd.c_str()) != 0) throw IoError("cannot unpack " + dataset + ": " + cmd + " failed");
       data = dest;
     }
-    auto plan = pipeline::make_plan(pipeline, data.string(), read_json(defaults_file));
-    pipeline::MakefileOptions options{bin_dir, out_dir, pipeline_file};
-    pipeline::write_config_files(plan, options);
+    // Everything is checked before anything is written: the command line, then the whole pipeline.
     if (format != "make" && format != "snakemake")
       throw UsageError("--format '" + format + "': expected 'make' or 'snakemake'");
+    pipeline::SnakefileOptions snake;
     if (format == "snakemake") {
-      pipeline::SnakefileOptions snake;
       try {
         snake.threads = std::stoi(stage_threads);
       } catch (const std::exception&) {
@@ -96,6 +94,11 @@ int main(int argc, char** argv) {
       }
       if (snake.threads < 1 || std::to_string(snake.threads) != stage_threads)
         throw UsageError("--stage-threads '" + stage_threads + "': expected a positive integer");
+    }
+    auto plan = pipeline::make_plan(pipeline, data.string(), read_json(defaults_file), pipeline_file);
+    pipeline::MakefileOptions options{bin_dir, out_dir, pipeline_file};
+    pipeline::write_config_files(plan, options);
+    if (format == "snakemake") {
       if (makefile_path.empty()) makefile_path = (fs::path(out_dir) / "Snakefile").string();
       pipeline::write_if_changed(makefile_path,
                                  pipeline::snakefile(plan, options, pipeline::shape_vertices(plan), snake));

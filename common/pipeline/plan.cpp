@@ -239,8 +239,10 @@ void resolve_correspondence(Plan& plan, const std::string& origin) {
 
 }  // namespace
 
-Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohmann::json& defaults) {
-  const std::string origin = "pipeline " + get_or<std::string>(p, "name", "(unnamed)", "pipeline");
+Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohmann::json& defaults,
+               const std::string& file) {
+  const std::string origin = (file.empty() ? "" : file + ": ") + "pipeline " +
+                             get_or<std::string>(p, "name", "(unnamed)", file.empty() ? "pipeline" : file);
   if (!p.is_object()) throw UsageError("a pipeline is a JSON object");
   static const std::set<std::string> known = {"name", "description", "dataset", "classes", "protocol", "train_count",
                                               "min_class_size", "seed", "methods", "symmetry", "config", "runs",

@@ -81,8 +81,10 @@ struct Plan {
 /// @param[in] pipeline  the JSON description (keys: pipelines/README.md)
 /// @param[in] data_dir  folder holding the dataset's meshes (searched as data_dir/<dataset>/ then data_dir/)
 /// @param[in] defaults  configs/default.json
+/// @param[in] file      the description's file, which every message names first (empty: the name alone)
 /// Throws UsageError for a malformed description, InputError when shapes it names are missing.
-Plan make_plan(const nlohmann::json& pipeline, const std::string& data_dir, const nlohmann::json& defaults);
+Plan make_plan(const nlohmann::json& pipeline, const std::string& data_dir, const nlohmann::json& defaults,
+               const std::string& file = "");
 
 /// The class of a shape file name: the name without its trailing digits ("cat10" -> "cat").
 std::string class_of(const std::string& name);

@@ -2,6 +2,8 @@
 
 #include <cctype>
 
+#include "api/sections.hpp"
+#include "pipeline/makefile.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::pipeline {
@@ -83,11 +85,19 @@ void validate_plan(const Plan& plan, const nlohmann::json& defaults, const std::
   };
   if (!plan.name.empty()) plain(plan.name, "the name");
   if (!defaults.empty()) check_config(plan.config, defaults, origin);
+  // The values as the stages will read them (the config files write_config_files writes), checked by the
+  // sections' own declarations: ranges, choices, sizes, bases and the rules between keys.
+  api::check_config_values(plan.config, origin + ": config");
   for (const auto& s : plan.shapes) plain(s.name, "shape");
   for (const auto& r : plan.runs) {
     plain(r.id, "run id");
     if (!r.group.empty()) plain(r.group, "run '" + r.id + "': group");
     if (!defaults.empty()) check_config(r.config, defaults, origin + ": run '" + r.id + "'");
+    if (!r.config.is_object()) continue;
+    nlohmann::json sections = nlohmann::json::object();
+    for (auto it = r.config.begin(); it != r.config.end(); ++it)
+      if (!it.key().empty() && it.key()[0] != '_') sections[it.key()] = run_section(plan, r, it.key());
+    api::check_config_values(sections, origin + ": run '" + r.id + "': config");
   }
 }
 

@@ -16,6 +16,9 @@ bool is_plain_name(const std::string& name);
 /// - a config section or key (in the pipeline's `config` or a run's `config`) that configs/default.json does
 ///   not have, or a value of another JSON type than the default's (a number for a number, an integer for an
 ///   integer option, a list of numbers for a list...);
+/// - a value its section's declaration refuses (api::check_config_values: a range, a choice, a list size, an
+///   index base, a rule between keys such as refine.k_start <= k_end), as the stages would read it: the
+///   pipeline's config over the defaults, and each run's config over that;
 /// - a run id, a run's group or a shape name that is not a plain name (is_plain_name): run ids become folders
 ///   under runs/, and `w/../..` would write outside them.
 /// @param[in] plan      from make_plan

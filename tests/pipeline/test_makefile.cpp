@@ -68,7 +68,7 @@ TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only
                       {"methods", {"forest", "regularized", "zoomout"}},
                       {"export", nlohmann::json::array({{{"run", "a"}, {"test", "cat3"}, {"method", "regularized"}}})}};
   std::ofstream(pipeline_file) << p.dump();
-  nlohmann::json defaults = {{"fps", {{"num_samples", 50}}}, {"spectrum", {{"k", 100}}}};
+  nlohmann::json defaults = {{"fps", {{"num_samples", 50}}}, {"spectrum", {{"num_eigenpairs", 100}}}};
   auto out = dir / "out";
   auto plan_and_make = [&](const std::string& env = "") {
     auto plan = pipeline::make_plan(nlohmann::json::parse(std::ifstream(pipeline_file)), data.string(), defaults);

@@ -330,6 +330,14 @@ std::vector<Case> cases() {
            "unknown key 'train.trees'");
   pipeline("pipeline_unknown_shape", R"({"name": "x", "runs": [{"id": "w", "train": ["wolf9"], "tests": ["wolf2"]}]})",
            "wolf9");
+  pipeline("pipeline_value_out_of_range", R"({"name": "x", )" + run_ok + R"(, "config": {"fmap": {"match_weight": -1}}})",
+           "p.json: pipeline x: config: fmap.match_weight = -1: must be >= 0");
+  pipeline("pipeline_choice_unknown", R"({"name": "x", )" + run_ok + R"(, "config": {"eval": {"method": "guess"}}})",
+           "p.json: pipeline x: config: eval.method = \"guess\": must be one of exact | heat");
+  pipeline("pipeline_run_relation", R"({"name": "x", "runs": [{"id": "w", "train": ["wolf0"], "tests": ["wolf2"], "config": {"refine": {"k_end": 10}}}]})",
+           "p.json: pipeline x: run 'w': config: refine: k_start = 20 must be at most k_end = 10");
+  pipeline("pipeline_run_pieces_0", R"({"name": "x", "runs": [{"id": "w", "train": ["wolf0"], "tests": ["wolf2"], "config": {"train": {"pieces": 0}}}]})",
+           "run 'w': config: train.pieces = 0: must be >= 1");
   pipeline("pipeline_not_json", "{\"name\": ", "not valid JSON");
   pipeline("pipeline_unknown_key", R"({"name": "x", "rnus": []})", "unknown key 'rnus'");
   // ---- outputs ------------------------------------------------------------------------------------------
@@ -396,6 +404,7 @@ TEST_CASE("malformed inputs: exit code, message, the previous artifact unchanged
     CHECK(test::slurp(out) == kPrevious);
     CHECK(temporaries(d).empty());
     CHECK(temporaries(fx.dir).empty());
+    CHECK(!fs::exists(d / "plan"));  // rfcorr-plan's results folder: nothing written for a refused pipeline
     ++run;
   }
   CHECK(run >= (fx.h5py ? 60 : 45));
