@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
     // Held as double while computed, written as float32.
     io::check_output_size(8.0 * double(sources.size()) * double(mesh.num_vertices()),
                           "the distance maps (" + std::to_string(sources.size()) + " sources x " +
-                              std::to_string(mesh.num_vertices()) + " vertices, in memory as double)");
+                              std::to_string(mesh.num_vertices()) + " vertices, in memory as double)",
+                          "the number of --sources");
 
     log::Timer timer;
     auto solver = geodesic::make_solver(mesh, method, options.heat());

@@ -24,7 +24,8 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
   const wks::Normalisation normalisation = wks::resolve_normalisation(options);
   io::check_output_size(4.0 * double(ks.size()) * double(grid.energies.size()) * double(spectrum.num_vertices()),
                         "the WKS table (" + std::to_string(ks.size()) + " k x " + std::to_string(grid.energies.size()) +
-                            " energies x " + std::to_string(spectrum.num_vertices()) + " vertices, float32)");
+                            " energies x " + std::to_string(spectrum.num_vertices()) + " vertices, float32)",
+                        "wks.num_energies or wks.k_values");
   return wks::compute_wks_table(spectrum.eigenvalues, spectrum.eigenvectors, spectrum.num_components, grid, ks,
                                 normalisation);
 }

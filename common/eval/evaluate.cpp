@@ -7,6 +7,7 @@
 
 #include "geodesic/bounded.hpp"
 #include "geodesic/heat.hpp"
+#include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -198,6 +199,12 @@ Curve cumulative_curve(const std::vector<double>& errors, double curve_max, int 
   return c;
 }
 
+void check_curves_size(std::size_t curves, int points) {
+  io::check_output_size(64.0 * double(curves) * double(points),
+                        "the curves (" + std::to_string(curves) + " x " + std::to_string(points) + " points)",
+                        "eval.curve_points");
+}
+
 Summary summarise(const std::vector<double>& errors, const Curve& curve) {
   Summary s;
   s.count = long(errors.size());
@@ -226,6 +233,7 @@ Summary summarise(const std::vector<double>& errors, const Curve& curve) {
 std::vector<EvalResult> evaluate_many(const mesh::TriMesh& target, const std::vector<VertexMap>& maps,
                                       const VertexMap& truth, const VertexMap& symmetry, const EvalOptions& options) {
   check_options(options);
+  check_curves_size(maps.size(), options.curve_points);
   for (size_t i = 0; i < maps.size(); ++i)
     if (maps[i].size() != truth.size())
       throw InputError("evaluation", "", "the " + (maps.size() > 1 ? "map " + std::to_string(i + 1) : std::string("map")) +

@@ -153,6 +153,9 @@ double exact_range(const EvalOptions& options);
 /// The cumulative curve of `errors` on [0, curve_max] at `points` evenly spaced points (x_0 = 0).
 Curve cumulative_curve(const std::vector<double>& errors, double curve_max, int points);
 
+/// Refuses (io::check_output_size) curves above the output size limit: `curves` plain and symmetric curves of
+/// `points` points, 3 numbers a point in memory and in the artifact (24 B) and a CSV line (about 40 B).
+void check_curves_size(std::size_t curves, int points);
 
 /// Mean, fractions and area under the curve of `errors`.
 Summary summarise(const std::vector<double>& errors, const Curve& curve);

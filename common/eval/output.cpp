@@ -169,6 +169,7 @@ StoredEval read_eval(const std::string& path) {
 }
 
 std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double curve_max, int points) {
+  check_curves_size(evals.size(), points);  // at most one curve per evaluation
   std::vector<CombinedCurve> curves;
   std::map<std::string, size_t> index;
   for (const auto& e : evals) {

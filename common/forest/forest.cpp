@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "io/output.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -183,6 +184,22 @@ Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> lea
   return out;
 }
 
+std::int64_t prediction_entries_bound(const Forest& forest, const LeafMatrix& leaf, const PredictOptions& options) {
+  std::int64_t entries = 0;
+  for (Eigen::Index v = 0; v < leaf.rows(); ++v) {
+    std::int64_t column = 0;
+    for (Eigen::Index t = 0; t < leaf.cols(); ++t) {
+      const Tree& tree = forest.trees[std::size_t(t)];
+      const std::int32_t l = leaf(v, t);
+      column += tree.leaf_begin[std::size_t(l) + 1] - tree.leaf_begin[std::size_t(l)];
+    }
+    column = std::min<std::int64_t>(column, forest.num_labels);
+    if (options.max_support > 0) column = std::min<std::int64_t>(column, options.max_support);
+    entries += column;
+  }
+  return entries;
+}
+
 Prediction predict(const Forest& forest, const wks::WksTable& table, const PredictOptions& options,
                    const std::string& table_name) {
   validate(options);
@@ -190,6 +207,18 @@ Prediction predict(const Forest& forest, const wks::WksTable& table, const Predi
   const int n = table.num_vertices();
   const int T = options.num_trees > 0 ? std::min(options.num_trees, int(forest.trees.size())) : int(forest.trees.size());
   const auto leaf = leaves(forest, table.values, T);
+  {
+    // Entries (label + value) are held three times at the end: per block, by column, by row; and a dense
+    // accumulator per thread.
+    const std::int64_t entries = prediction_entries_bound(forest, leaf, options);
+    const double bytes = 24.0 * double(entries) + 8.0 * double(forest.num_labels) * omp_get_max_threads();
+    std::ostringstream what;
+    what << "the prediction (at most " << entries << " entries for " << n << " vertices: the sizes of the " << T
+         << " leaves each vertex reaches)";
+    io::check_output_size(bytes, what.str(),
+                          "predict.max_support or predict.num_trees (a deeper forest has smaller leaves: "
+                          "train.max_depth, train.min_samples_split)");
+  }
 
   // Each column of X_M averages the leaf distributions of the vertex's trees (Eq. 1). Columns are built in
   // blocks (dense accumulator + touched list per thread) and concatenated in vertex order.

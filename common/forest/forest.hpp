@@ -151,6 +151,14 @@ TreeRange parse_tree_range(const std::string& text, const std::string& flag);
 Forest train(const std::vector<TrainingShape>& shapes, int num_labels, const TrainOptions& options,
              TreeRange trees = {});
 
+/// An upper bound on the memory train() needs beyond its input tables, in bytes: the trees (at most
+/// min(N, 2^max_depth) leaves, 2 x that - 1 nodes, N leaf entries each) and the working arrays (the samples,
+/// per thread a dense counter per label and a row per sample). train() refuses a bound above the output size
+/// limit (io::check_output_size).
+/// @param[in] num_samples  N, the labelled vertices of all shapes
+/// @param[in] num_trees    the trees of this call
+double training_memory_bound(std::int64_t num_samples, int num_labels, int num_trees, int max_depth, int num_threads);
+
 /// Joins pieces of one forest (trained with the same shapes, labellings, grid and options, each on a range
 /// of trees) into the forest in tree order; the trees are those train() grows in one call.
 /// @param[in] pieces  the pieces, in any order; together exactly the trees 0..num_trees-1, each once
@@ -194,10 +202,19 @@ Prediction predict(const Forest& forest, const wks::WksTable& table, const Predi
                    const std::string& table_name = "test table");
 
 /// Leaf reached by every vertex in every tree: leaves(v, t) for vertex v and tree t (vertices x trees).
+using LeafMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 /// @param[in] forest     a trained forest
 /// @param[in] values     feature-major table (num_features x #V) on the forest's grid (not checked here)
 /// @param[in] num_trees  the first num_trees trees (0 = all)
-Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> leaves(
-    const Forest& forest, const wks::FeatureMatrix& values, int num_trees = 0);
+LeafMatrix leaves(const Forest& forest, const wks::FeatureMatrix& values, int num_trees = 0);
+
+/// An upper bound on the entries of the prediction: for each vertex the sizes of the leaf distributions it
+/// reaches, summed over the trees (labels two trees share count twice), at most |L| and at most
+/// options.max_support when set. Shallow trees (train.max_depth) have large leaves: a forest of depth 0
+/// predicts every label at every vertex. predict() refuses a prediction whose bound (24 B an entry while it
+/// is built) is above the output size limit.
+/// @param[in] leaf  leaves(forest, table, T): the trees used are its columns
+std::int64_t prediction_entries_bound(const Forest& forest, const LeafMatrix& leaf, const PredictOptions& options = {});
 
 }  // namespace rfcorr::forest

@@ -13,6 +13,7 @@
 #include "forest/forest.hpp"
 #include "forest/random.hpp"
 #include "forest/split.hpp"
+#include "io/output.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -338,6 +339,19 @@ TrainingSet make_training_set(const std::vector<TrainingShape>& shapes, int num_
 
 }  // namespace
 
+double training_memory_bound(std::int64_t num_samples, int num_labels, int num_trees, int max_depth, int num_threads) {
+  const double N = double(num_samples), L = double(num_labels);
+  // A split leaves at least one sample on each side, so a tree has at most N leaves and 2N - 1 nodes; a tree
+  // of depth d at most 2^d leaves. Each sample's label is one entry of one leaf's distribution.
+  const double leaves = std::min(N, std::pow(2.0, double(std::min(max_depth, 1000))));
+  const double nodes = 2 * leaves - 1;
+  const double tree = double(sizeof(Node)) * nodes + 8.0 * N + 8.0 * leaves;  // nodes, leaf entries, leaf_begin
+  // The samples and their partition buffer (12 B each); per thread the dense label counters of a node and of
+  // the sweep (int32) and, at the root, a row of the node's values and labels; the class counts of the set.
+  const double working = 24.0 * N + double(num_threads) * (8.0 * L + 8.0 * N) + 8.0 * L;
+  return double(num_trees) * tree + working;
+}
+
 Forest train(const std::vector<TrainingShape>& shapes, int num_labels, const TrainOptions& options,
              TreeRange trees) {
   validate(options);
@@ -347,6 +361,15 @@ Forest train(const std::vector<TrainingShape>& shapes, int num_labels, const Tra
                      " are not within the forest's " + std::to_string(options.num_trees) +
                      " trees (train.num_trees); give FIRST:COUNT with FIRST + COUNT <= num_trees");
   const TrainingSet set = make_training_set(shapes, num_labels);
+  std::ostringstream what;
+  what << "training (at most: " << trees.count << " trees of up to min(" << set.samples.size()
+       << " samples, 2^max_depth = 2^" << options.max_depth << ") leaves each, and label counters of " << num_labels
+       << " labels x " << omp_get_max_threads() << " threads; the WKS tables, inputs, are not counted)";
+  io::check_output_size(
+      training_memory_bound(std::int64_t(set.samples.size()), num_labels, trees.count, options.max_depth,
+                            omp_get_max_threads()),
+      what.str(),
+      "train.num_trees, train.max_depth or train.num_labels (or train fewer trees per call: --trees, train.pieces)");
   Forest forest;
   forest.num_labels = num_labels;
   forest.grid = grid_of(*shapes[0].table);

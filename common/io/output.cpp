@@ -296,12 +296,13 @@ std::uint64_t max_output_bytes() {
   return std::uint64_t(gb * 1e9);
 }
 
-void check_output_size(double bytes, const std::string& what) {
+void check_output_size(double bytes, const std::string& what, const std::string& options) {
   if (!(bytes <= double(max_output_bytes()))) {
     std::ostringstream m;
     m.precision(3);
     m << what << " would take " << bytes / 1e9 << " GB, above the limit of " << double(max_output_bytes()) / 1e9
-      << " GB (set RFCORR_MAX_OUTPUT_GB to raise it, or pass --force)";
+      << " GB (" << (options.empty() ? "" : "lower " + options + ", ")
+      << "set RFCORR_MAX_OUTPUT_GB to raise the limit, or pass --force)";
     throw UsageError(m.str());
   }
 }

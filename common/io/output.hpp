@@ -107,8 +107,9 @@ std::uint64_t max_output_bytes();
 void set_force_size(bool force);
 
 /// Refuses (UsageError) a result whose estimated size exceeds max_output_bytes(), naming what and how big.
-/// @param[in] bytes  the estimate
-/// @param[in] what   e.g. "the WKS table (12000 features x 4344 vertices, float32)"
-void check_output_size(double bytes, const std::string& what);
+/// @param[in] bytes    the estimate (or an upper bound, which `what` then says)
+/// @param[in] what     e.g. "the WKS table (12000 features x 4344 vertices, float32)"
+/// @param[in] options  the options that set the size, for the message, e.g. "wks.num_energies or wks.k_values"
+void check_output_size(double bytes, const std::string& what, const std::string& options = "");
 
 }  // namespace rfcorr::io

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "io/output.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::match {
@@ -36,6 +37,15 @@ PredictionMatrix descriptor_affinity(const fmap::RowMatrixXf& descriptors_M_in, 
     throw InputError("descriptor affinity: the descriptors have " + std::to_string(descriptors_M.cols()) + " and " +
                      std::to_string(descriptors_R.cols()) + " dimensions");
   if (neighbours < 1) throw UsageError("descriptor affinity: neighbours must be >= 1");
+  {
+    // Per entry: the neighbour's index and distance (8 B), its triplet (12 B), the matrix and the transposed
+    // copy setFromTriplets sorts through (8 B each).
+    const double k = double(std::min<Eigen::Index>(neighbours, descriptors_R.rows()));
+    io::check_output_size(36.0 * double(descriptors_M.rows()) * k,
+                          "the affinity (" + std::to_string(descriptors_M.rows()) + " vertices x " +
+                              std::to_string((long long)k) + " neighbours)",
+                          "affinity.neighbours");
+  }
   Eigen::MatrixXi idx;
   Eigen::MatrixXf dist2;
   fmap::NearestNeighbors(descriptors_R).query_knn(descriptors_M, neighbours, idx, dist2);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "io/output.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -65,6 +66,15 @@ SparseMatches sparse_matching(std::vector<Candidate> candidates, const std::vect
   log::Timer timer;
   std::vector<int> targets = compact_targets(candidates);
   out.num_targets = int(targets.size());
+  {
+    // The game is dense in the candidates: compatibility, payoff and each round's sub-game (n x n, double);
+    // the distances among the targets and among the samples, each with its symmetrised copy.
+    const double n = double(candidates.size()), t = double(targets.size()), s = double(samples.size());
+    io::check_output_size(8.0 * (3 * n * n + 2 * t * t + 2 * s * s),
+                          "the matching game (" + std::to_string(candidates.size()) + " candidates at " +
+                              std::to_string(samples.size()) + " samples: payoff matrices of candidates x candidates)",
+                          "gtmatch.max_candidates_per_sample or fps.num_samples (or raise gtmatch.min_probability)");
+  }
   Eigen::MatrixXd dist_M = geodesic::pairwise_distances(solver_M, samples, true);
   Eigen::MatrixXd dist_R = geodesic::pairwise_distances(solver_R, targets, true);
   require_finite(dist_M, "test shape");

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "io/artifact.hpp"
+#include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
 #include "util/error.hpp"
@@ -33,6 +34,16 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
   if (n <= k)
     throw InputError(name, "", std::to_string(n) + " vertices are too few for " + std::to_string(k) +
                                    " eigenpairs (spectrum.num_eigenpairs must be below the vertex count)");
+  {
+    // The Lanczos basis (n x ncv), the Ritz vectors (n x k) in double, their float32 copy as stored, and the
+    // projected ncv x ncv problem with its restart rotations.
+    const double ncv = double(std::min<long long>(options.ncv > 0 ? options.ncv : 2LL * k + 1, n));
+    io::check_output_size(8.0 * n * ncv + 12.0 * n * k + 32.0 * ncv * ncv,
+                          "the eigensolver's memory (" + std::to_string(n) + " vertices x (ncv = " +
+                              std::to_string((long long)ncv) + " Lanczos vectors + " + std::to_string(k) +
+                              " eigenvectors))",
+                          "spectrum.num_eigenpairs or spectrum.ncv");
+  }
   if (2 * k + 1 > n) {
     // The subspace is then capped at n: every restart re-orthogonalises n vectors of length n.
     const long long ncv = std::min<long long>(options.ncv > 0 ? options.ncv : 2LL * k + 1, n);

@@ -282,3 +282,40 @@ TEST_CASE("unlabelled vertices and many-to-one labellings are learnt as given", 
   for (int v = 0; v < 40; ++v) CHECK(pred.label(v) == v / 2);
   CHECK(forest.stats[0].num_samples == 120);
 }
+
+TEST_CASE("the memory bounds of training and prediction hold the forest and prediction they bound", "[forest]") {
+  const ToyProblem p = toy(3, 200, 0.05, 9);
+  for (int depth : {0, 3, 64}) {
+    INFO("max_depth " << depth);
+    TrainOptions o;
+    o.num_trees = 4;
+    o.max_depth = depth;
+    const Forest forest = train(p.shapes(), 200, o);
+    const std::int64_t samples = 3 * 200;
+    // The trees' arrays against the bound's tree part (the bound less the working arrays, which a bound of
+    // zero trees holds).
+    double held = 0;
+    for (const Tree& t : forest.trees)
+      held += double(sizeof(Node) * t.nodes.size() + 8 * t.leaf_labels.size() + 8 * t.leaf_begin.size());
+    const double trees = training_memory_bound(samples, 200, 4, depth, 1) - training_memory_bound(samples, 200, 0, depth, 1);
+    CHECK(held <= trees + 8.0 * 4);  // leaf_begin holds one entry more than the leaves
+    CHECK(training_memory_bound(samples, 200, 8, depth, 1) - training_memory_bound(samples, 200, 4, depth, 1) ==
+          Approx(trees));  // linear in the trees
+    // Every column of the prediction within the bound; a depth-0 forest reaches every label at every vertex.
+    const auto test_table = test::noisy_table(p.tables[0].values, kNumK, kNumE, 0.05, 78);
+    const LeafMatrix leaf = leaves(forest, test_table.values);
+    const Prediction pr = predict(forest, test_table);
+    const std::int64_t bound = prediction_entries_bound(forest, leaf);
+    CHECK(pr.X.nonZeros() <= bound);
+    CHECK(bound <= 200 * 200);
+    if (depth == 0) CHECK(pr.X.nonZeros() == 200 * 200);
+    if (depth == 0) CHECK(bound == 200 * 200);
+    PredictOptions top;
+    top.max_support = 3;
+    CHECK(predict(forest, test_table, top).X.nonZeros() <= prediction_entries_bound(forest, leaf, top));
+    CHECK(prediction_entries_bound(forest, leaf, top) <= 3 * 200);
+  }
+  // The depth limits the leaves only when 2^depth < N.
+  CHECK(training_memory_bound(1000, 10, 1, 2, 1) < training_memory_bound(1000, 10, 1, 20, 1));
+  CHECK(training_memory_bound(1000, 10, 1, 20, 1) == training_memory_bound(1000, 10, 1, 64, 1));
+}

@@ -308,6 +308,22 @@ std::vector<Case> cases() {
                wks + " --config @D/c.json", 1, "wks.variance = -1: must be > 0"});
   c.push_back({"size_limit", nullptr,
                "RFCORR_MAX_OUTPUT_GB=0.01 " + wks + " --set 'wks.k_values=[4,9]' --set wks.num_energies=100000", 1, "above the limit"});
+  // The estimates of the other stages, each refused under a limit set below it (the fixtures are small).
+  auto estimate = [&](const std::string& name, const std::string& limit_gb, const std::string& command,
+                      const std::string& fragment) {
+    c.push_back({name, nullptr, "RFCORR_MAX_OUTPUT_GB=" + limit_gb + " " + command, 1, fragment});
+  };
+  estimate("size_limit_spectrum", "0.0001", spectrum + " --set spectrum.num_eigenpairs=20",
+           "lower spectrum.num_eigenpairs or spectrum.ncv");
+  estimate("size_limit_train", "0.0001", bin("train") + " --wks @F/w.h5 --out @OUT --set train.num_trees=1000",
+           "lower train.num_trees");
+  estimate("size_limit_predict", "0.000005", bin("predict") + " --forest @F/f.h5 --wks @F/w.h5 --out @OUT",
+           "lower predict.max_support");
+  estimate("size_limit_affinity", "0.00005", bin("affinity") + " --test @F/w.h5 --reference @F/w.h5 --out @OUT",
+           "lower affinity.neighbours");
+  estimate("size_limit_gtmatch", "0.000001", gtmatch, "lower gtmatch.max_candidates_per_sample");
+  estimate("size_limit_eval_curves", "0.1", eval + " --set eval.method=heat --set eval.curve_points=10000000",
+           "lower eval.curve_points");
   c.push_back({"threads_zero", nullptr, wks + " --threads 0", 1, "--threads"});
   c.push_back({"unknown_option", nullptr, wks + " --frobnicate", 1, "unknown option"});
   // ---- pipelines (rfcorr-plan validates everything before writing) ---------------------------------------
@@ -566,4 +582,19 @@ TEST_CASE("a full disk: exit 4 with the message, no crash, the previous artifact
   CHECK(!fs::exists(mnt / "pfx.errors.csv"));
   CHECK(!fs::exists(mnt / "pfx.curve.csv"));
   CHECK(temporaries(mnt).empty());
+}
+
+TEST_CASE("an estimate above the output size limit is refused, and the same call with --force runs", "[reliability]") {
+  const Fixtures& fx = fixtures();
+  REQUIRE(fx.ok);
+  const fs::path d = test::scratch_dir("reliability_force"), err = d / "err.txt", out = d / "p.h5";
+  const std::string predict = "RFCORR_MAX_OUTPUT_GB=0.000005 " + bin("predict") + " --forest " + q(fx.dir / "f.h5") +
+                              " --wks " + q(fx.dir / "w.h5") + " --out " + q(out) + " --quiet";
+  CHECK(test::run(predict, err) == 1);
+  CHECK_THAT(test::slurp(err), Catch::Contains("the prediction (at most ") && Catch::Contains(" entries for 162 vertices") &&
+                                   Catch::Contains("above the limit of 5e-06 GB") && Catch::Contains("--force"));
+  CHECK(!fs::exists(out));
+  CHECK(test::run(predict + " --force", err) == 0);
+  CHECK(test::slurp(out).rfind("\x89HDF", 0) == 0);
+  CHECK(temporaries(d).empty());
 }
