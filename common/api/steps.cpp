@@ -30,7 +30,8 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
   io::check_output_size(4.0 * rows * double(spectrum.num_vertices()),
                         "the WKS table (" + std::to_string(ks.size()) + " k x " + std::to_string(grid.energies.size()) +
                             " energies + " + std::to_string(pairs.rows()) + " orientation rows, x " +
-                            std::to_string(spectrum.num_vertices()) + " vertices, float32)");
+                            std::to_string(spectrum.num_vertices()) + " vertices, float32)",
+                        "wks.num_energies, wks.k_values or wks.orientation_energies");
   wks::WksTable table = wks::compute_wks_table(spectrum.eigenvalues, spectrum.eigenvectors, spectrum.num_components,
                                                grid, ks, normalisation);
   // Without faces (a spectrum given as bare eigenpairs, e.g. rfcorr.wks in Python) there is no orientation.

@@ -270,6 +270,34 @@ std::vector<Case> cases() {
          "must be 0 or 1");
   config("set_num_trees_0", bin("train") + " --wks @F/w.h5 --out @OUT", "train.num_trees=0", "must be >= 1");
   config("set_fps_samples_0", bin("fps") + " --mesh @F/s.h5 --out @OUT", "fps.num_samples=0", "must be >= 1");
+  // One refused value of each other section, at the stage that reads it (refused when the config is read).
+  const std::string fmap = bin("fmap") + " --test @F/s.h5 --reference @F/s.h5 --prediction @F/p.h5 --out @OUT";
+  const std::string refine = bin("refine") + " --test @F/s.h5 --reference @F/s.h5 --map @F/s.h5 --out @OUT";
+  const std::string gtmatch =
+      bin("gtmatch") + " --test @F/s.h5 --reference @F/s.h5 --prediction @F/p.h5 --samples @F/fps.h5 --out @OUT";
+  const std::string eval = bin("eval") + " --map @F/map.txt --target @F/s.h5 --out @OUT";
+  config("set_ncv_too_small", spectrum, "spectrum.ncv=10", "spectrum: ncv = 10 must exceed num_eigenpairs = 100");
+  config("set_num_labels_negative", bin("train") + " --wks @F/w.h5 --out @OUT", "train.num_labels=-1", "must be >= 0");
+  config("set_predict_max_support_negative", bin("predict") + " --forest @F/f.h5 --wks @F/w.h5 --out @OUT",
+         "predict.max_support=-1", "predict.max_support = -1: must be >= 0");
+  config("set_affinity_neighbours_0", bin("affinity") + " --test @F/w.h5 --reference @F/w.h5 --out @OUT",
+         "affinity.neighbours=0", "affinity.neighbours = 0: must be >= 1");
+  config("set_geodesics_time_factor_0", bin("geodesics") + " --mesh @F/s.h5 --sources @F/fps.h5 --out @OUT",
+         "geodesics.heat_time_factor=0", "must be > 0");
+  config("set_symmetry_trim_0", bin("symmetry") + " --mesh @F/mesh.off --out @OUT", "symmetry.trim=0", "must be > 0");
+  config("set_gtmatch_support_threshold_1", gtmatch, "gtmatch.support_threshold=1", "must be < 1");
+  config("set_fmap_match_weight_negative", fmap, "fmap.match_weight=-1", "fmap.match_weight = -1: must be >= 0");
+  config("set_fmap_orientation_unknown", fmap, "fmap.orientation=sideways", "must be one of none | global | local");
+  config("set_fmap_landmark_function", fmap, "fmap.landmark_function=bump", "must be one of distance | gaussian");
+  config("set_fmap_nearest_unknown", fmap, "fmap.nearest=fast", "must be one of auto | kdtree | brute");
+  config("set_refine_k_start_above_k_end", refine, "refine.k_start=120", "refine: k_start = 120 must be at most k_end = 100");
+  config("set_refine_step_0", refine, "refine.step=0", "refine.step = 0: must be >= 1");
+  config("set_refine_final_nearest", refine, "refine.final_nearest=close", "must be one of surface | exact");
+  config("set_eval_curve_points_1", eval, "eval.curve_points=1", "eval.curve_points = 1: must be >= 2");
+  config("set_eval_method_unknown", eval, "eval.method=guess", "must be one of exact | heat");
+  config("set_eval_skip_margin_negative", eval, "eval.heat_skip_margin=-0.1", "must be >= 0");
+  config("set_labels_base_2", bin("labels") + " --mesh @F/mesh.off --reference @F/mesh.off --out @OUT", "labels.base=2",
+         "labels.base = 2: must be 0 or 1");
   config("set_unknown_key", wks, "wks.energies=3", "unknown key 'wks.energies'");
   config("set_wrong_type", wks, "wks.num_energies=ten", "wks.num_energies");
   c.push_back({"config_unknown_section", [](const fs::path& d) { write_text(d / "c.json", R"({"wsk": {}})"); },
@@ -280,6 +308,22 @@ std::vector<Case> cases() {
                wks + " --config @D/c.json", 1, "wks.variance = -1: must be > 0"});
   c.push_back({"size_limit", nullptr,
                "RFCORR_MAX_OUTPUT_GB=0.01 " + wks + " --set 'wks.k_values=[4,9]' --set wks.num_energies=100000", 1, "above the limit"});
+  // The estimates of the other stages, each refused under a limit set below it (the fixtures are small).
+  auto estimate = [&](const std::string& name, const std::string& limit_gb, const std::string& command,
+                      const std::string& fragment) {
+    c.push_back({name, nullptr, "RFCORR_MAX_OUTPUT_GB=" + limit_gb + " " + command, 1, fragment});
+  };
+  estimate("size_limit_spectrum", "0.0001", spectrum + " --set spectrum.num_eigenpairs=20",
+           "lower spectrum.num_eigenpairs or spectrum.ncv");
+  estimate("size_limit_train", "0.0001", bin("train") + " --wks @F/w.h5 --out @OUT --set train.num_trees=1000",
+           "lower train.num_trees");
+  estimate("size_limit_predict", "0.000005", bin("predict") + " --forest @F/f.h5 --wks @F/w.h5 --out @OUT",
+           "lower predict.max_support");
+  estimate("size_limit_affinity", "0.00005", bin("affinity") + " --test @F/w.h5 --reference @F/w.h5 --out @OUT",
+           "lower affinity.neighbours");
+  estimate("size_limit_gtmatch", "0.000001", gtmatch, "lower gtmatch.max_candidates_per_sample");
+  estimate("size_limit_eval_curves", "0.1", eval + " --set eval.method=heat --set eval.curve_points=10000000",
+           "lower eval.curve_points");
   c.push_back({"threads_zero", nullptr, wks + " --threads 0", 1, "--threads"});
   c.push_back({"unknown_option", nullptr, wks + " --frobnicate", 1, "unknown option"});
   // ---- pipelines (rfcorr-plan validates everything before writing) ---------------------------------------
@@ -302,6 +346,14 @@ std::vector<Case> cases() {
            "unknown key 'train.trees'");
   pipeline("pipeline_unknown_shape", R"({"name": "x", "runs": [{"id": "w", "train": ["wolf9"], "tests": ["wolf2"]}]})",
            "wolf9");
+  pipeline("pipeline_value_out_of_range", R"({"name": "x", )" + run_ok + R"(, "config": {"fmap": {"match_weight": -1}}})",
+           "p.json: pipeline x: config: fmap.match_weight = -1: must be >= 0");
+  pipeline("pipeline_choice_unknown", R"({"name": "x", )" + run_ok + R"(, "config": {"eval": {"method": "guess"}}})",
+           "p.json: pipeline x: config: eval.method = \"guess\": must be one of exact | heat");
+  pipeline("pipeline_run_relation", R"({"name": "x", "runs": [{"id": "w", "train": ["wolf0"], "tests": ["wolf2"], "config": {"refine": {"k_end": 10}}}]})",
+           "p.json: pipeline x: run 'w': config: refine: k_start = 20 must be at most k_end = 10");
+  pipeline("pipeline_run_pieces_0", R"({"name": "x", "runs": [{"id": "w", "train": ["wolf0"], "tests": ["wolf2"], "config": {"train": {"pieces": 0}}}]})",
+           "run 'w': config: train.pieces = 0: must be >= 1");
   pipeline("pipeline_not_json", "{\"name\": ", "not valid JSON");
   pipeline("pipeline_unknown_key", R"({"name": "x", "rnus": []})", "unknown key 'rnus'");
   // ---- outputs ------------------------------------------------------------------------------------------
@@ -368,6 +420,7 @@ TEST_CASE("malformed inputs: exit code, message, the previous artifact unchanged
     CHECK(test::slurp(out) == kPrevious);
     CHECK(temporaries(d).empty());
     CHECK(temporaries(fx.dir).empty());
+    CHECK(!fs::exists(d / "plan"));  // rfcorr-plan's results folder: nothing written for a refused pipeline
     ++run;
   }
   CHECK(run >= (fx.h5py ? 60 : 45));
@@ -529,4 +582,19 @@ TEST_CASE("a full disk: exit 4 with the message, no crash, the previous artifact
   CHECK(!fs::exists(mnt / "pfx.errors.csv"));
   CHECK(!fs::exists(mnt / "pfx.curve.csv"));
   CHECK(temporaries(mnt).empty());
+}
+
+TEST_CASE("an estimate above the output size limit is refused, and the same call with --force runs", "[reliability]") {
+  const Fixtures& fx = fixtures();
+  REQUIRE(fx.ok);
+  const fs::path d = test::scratch_dir("reliability_force"), err = d / "err.txt", out = d / "p.h5";
+  const std::string predict = "RFCORR_MAX_OUTPUT_GB=0.000005 " + bin("predict") + " --forest " + q(fx.dir / "f.h5") +
+                              " --wks " + q(fx.dir / "w.h5") + " --out " + q(out) + " --quiet";
+  CHECK(test::run(predict, err) == 1);
+  CHECK_THAT(test::slurp(err), Catch::Contains("the prediction (at most ") && Catch::Contains(" entries for 162 vertices") &&
+                                   Catch::Contains("above the limit of 5e-06 GB") && Catch::Contains("--force"));
+  CHECK(!fs::exists(out));
+  CHECK(test::run(predict + " --force", err) == 0);
+  CHECK(test::slurp(out).rfind("\x89HDF", 0) == 0);
+  CHECK(temporaries(d).empty());
 }
