@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "eval/colorize_html.hpp"
 #include "pipeline/makefile.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/snakefile.hpp"
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file = "configs/default.json", bin_dir = "build/bin";
   std::string curves;
   std::string eval_config, format = "make", stage_threads = "1";
-  bool summary = false;
+  bool summary = false, viewer_pages = false;
   stage::Cli cli("rfcorr-plan",
                  "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
                  "stages file to file, and writes one config file per section so that make redoes only what a "
@@ -62,6 +63,9 @@ int main(int argc, char** argv) {
   cli.add_path("--eval-config", &eval_config,
                "summary mode: the resolved eval section the evaluations ran with (stated in the summary)", false);
   cli.add_flag("--summary", &summary, "write the summary (to --out) from --curves instead of a plan");
+  cli.add_flag("--viewer-pages", &viewer_pages,
+               "summary mode: the exports include their viewer pages (export/TEST.METHOD.html), which the summary "
+               "links; the plan passes it when this build writes them");
   return stage::run(cli, argc, argv, [&] {
     nlohmann::json pipeline = read_json(pipeline_file);
     if (summary) {
@@ -69,7 +73,7 @@ int main(int argc, char** argv) {
       // The evaluations' settings as they ran: the resolved section the plan wrote (work/config/eval.json).
       const nlohmann::json eval =
           eval_config.empty() ? nlohmann::json::object() : read_json(eval_config).value("eval", nlohmann::json::object());
-      pipeline::write_summary(pipeline, pipeline_file, curves, out_dir, eval);
+      pipeline::write_summary(pipeline, pipeline_file, curves, out_dir, eval, viewer_pages);
       return;
     }
     if (data_dir.empty()) throw UsageError("missing --data (the data folder)");
@@ -84,6 +88,11 @@ int main(int argc, char** argv) {
     }
     auto plan = pipeline::make_plan(pipeline, data.string(), read_json(defaults_file));
     pipeline::MakefileOptions options{bin_dir, out_dir, pipeline_file};
+    // rfcorr-colorize inlines three.js into each page: without it in this build, the exports are PLY pairs only.
+    options.viewer_pages = !eval::default_three_js_path().empty() && fs::exists(eval::default_three_js_path());
+    if (!options.viewer_pages && !plan.exports.empty())
+      log::warn("this build has no three.js (scripts/install-deps.sh fetches it, then cmake again): the exports are "
+                "PLY pairs without viewer pages");
     pipeline::write_config_files(plan, options);
     if (format != "make" && format != "snakemake")
       throw UsageError("--format '" + format + "': expected 'make' or 'snakemake'");

@@ -1,13 +1,11 @@
 #include "eval/colorize_html.hpp"
 
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "io/output.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::eval {
@@ -285,22 +283,11 @@ void write_viewer_page(const std::string& path, const mesh::TriMesh& test, const
   source << js.rdbuf();
   const ColoredPair colors = colorize_pair(test, reference, map);
   const std::string page = viewer_page(test, reference, map, colors, source.str(), title);
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << page;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw IoError(path + ": cannot write the viewer page");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot rename " + tmp + " into place: " + ec.message());
-  }
+  // Through the stage's output transaction: rfcorr-colorize renames the page with the PLY pair, and a failed
+  // call leaves no page that looks finished.
+  io::TextOutput out(path);
+  out << page;
+  out.commit();
 }
 
 }  // namespace rfcorr::eval

@@ -57,10 +57,13 @@ class Writer {
     throw UsageError("no map artifact for method '" + method + "'");
   }
 
-  /// The coloured PLY pair of an export: test shape, then reference.
-  std::pair<std::string, std::string> export_files(const Export& e) const {
+  /// The files of an export: the coloured PLY pair (test shape, then reference) and, with viewer pages, the
+  /// page; the test shape's PLY first (what the rule's `$@` names).
+  std::vector<std::string> export_files(const Export& e) const {
     const std::string stem = o_.out_dir + "/export/" + e.test + "." + e.method;
-    return {stem + ".test.ply", stem + ".reference.ply"};
+    std::vector<std::string> files = {stem + ".test.ply", stem + ".reference.ply"};
+    if (o_.viewer_pages) files.push_back(stem + ".html");
+    return files;
   }
 
   /// The config file of `section` as `run` sees it.
@@ -184,11 +187,8 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
   auto has = [&](const std::string& m) { return std::find(plan.methods.begin(), plan.methods.end(), m) != plan.methods.end(); };
   PlanRules result;
   result.all.push_back(out + "/summary.md");
-  for (const auto& e : plan.exports) {
-    const auto [test_ply, reference_ply] = w.export_files(e);
-    result.all.push_back(quote(test_ply));
-    result.all.push_back(quote(reference_ply));
-  }
+  for (const auto& e : plan.exports)
+    for (const auto& file : w.export_files(e)) result.all.push_back(quote(file));
 
   // Per shape: spectrum, WKS table, farthest point samples.
   std::set<std::string> used, tested;
@@ -453,18 +453,21 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
     }
   }
 
-  // Coloured PLY pairs (paper Fig. 1). One rule makes both files (a grouped target, GNU make >= 4.3);
-  // rfcorr-colorize renames the test shape's file last, so the pair is complete when both exist.
+  // Coloured PLY pairs (paper Fig. 1) and their viewer pages. One rule makes the files (a grouped target, GNU
+  // make >= 4.3); rfcorr-colorize renames the test shape's file last, so the export is complete when it exists.
   for (const auto& e : plan.exports) {
     const Run& r = *std::find_if(plan.runs.begin(), plan.runs.end(), [&](const Run& x) { return x.id == e.run; });
     const auto [map, dataset] = w.map_of(r, e.test, e.method);
     const std::string M = w.shape_file(e.test, "spectrum"), R = w.shape_file(r.reference, "spectrum");
-    const auto [test_ply, reference_ply] = w.export_files(e);
-    w.raw_rule({test_ply, reference_ply}, {map, M, R},
-               {"@mkdir -p $(@D)", "$(LAUNCH) $(BIN)/rfcorr-colorize --quiet --test " + M + " --reference " + R +
-                                       " --map " + map + " --map-dataset " + dataset + " --out-test " + test_ply +
-                                       " --out-reference " + reference_ply},
-               "colorize");
+    const std::vector<std::string> files = w.export_files(e);
+    std::string command = "$(LAUNCH) $(BIN)/rfcorr-colorize --quiet --test " + M + " --reference " + R + " --map " + map +
+                          " --map-dataset " + dataset + " --out-test " + files[0] + " --out-reference " + files[1];
+    // In the shell's single quotes: the pipeline's name is a plain name (make_plan) and shape names hold no
+    // quote (quote() refuses them in the paths they are part of).
+    if (o.viewer_pages)
+      command += " --html " + files[2] + " --title '" + plan.name + ": " + e.test + " -> " + r.reference + " (" +
+                 e.method + ")'";
+    w.raw_rule(files, {map, M, R}, {"@mkdir -p $(@D)", command}, "colorize");
   }
 
   // The curves of every method (pooled over the matchings), their table, plot and the summary.
@@ -478,7 +481,8 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
               plan.name + " && mv $@.tmp $@"});
   w.raw_rule({out + "/summary.md"}, {out + "/table.csv", o.pipeline, eval_config},
              {"$(BIN)/rfcorr-plan --quiet --summary --pipeline " + o.pipeline + " --curves " + out +
-              "/table.csv --eval-config " + eval_config + " --out $@"});
+              "/table.csv --eval-config " + eval_config + (o.viewer_pages && !plan.exports.empty() ? " --viewer-pages" : "") +
+              " --out $@"});
   result.rules = w.take_rules();
   return result;
 }

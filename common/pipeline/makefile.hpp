@@ -16,6 +16,9 @@ struct MakefileOptions {
   std::string bin_dir;   ///< folder of the rfcorr-* executables
   std::string out_dir;   ///< the experiment's results folder
   std::string pipeline;  ///< the pipeline file (recorded in the summary)
+  /// Each export also writes its viewer page (rfcorr-colorize --html), which the summary links; off for a
+  /// build without three.js (rfcorr-plan decides), whose exports are the PLY pairs alone.
+  bool viewer_pages = true;
 };
 
 /// One stage call of a plan: the files it makes from the files it reads.

@@ -47,7 +47,7 @@ std::vector<CurveRow> read_curve_table(const std::string& path) {
 }
 
 void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_file, const std::string& curves_csv,
-                   const std::string& out_path, const nlohmann::json& eval_config) {
+                   const std::string& out_path, const nlohmann::json& eval_config, bool viewer_pages) {
   auto rows = read_curve_table(curves_csv);
   const nlohmann::json report = pipeline.value("report", nlohmann::json::object());
   std::ostringstream md;
@@ -112,11 +112,19 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
   }
   md << "\n![cumulative error curves](curves.png)\n";
   if (pipeline.contains("export") && pipeline["export"].is_array() && !pipeline["export"].empty()) {
-    md << "\nColoured PLY pairs (paper Fig. 1; the reference coloured by position, each test vertex in the colour of "
-          "its image; open side by side in MeshLab or Blender):\n\n";
+    if (viewer_pages)
+      md << "\nViewer pages and coloured PLY pairs (paper Fig. 1; the reference coloured by position, each test vertex "
+            "in the colour of its image). A page opens offline in a browser: drag to turn both shapes, hover a vertex "
+            "to see its image. The PLY pairs open side by side in MeshLab or Blender.\n\n";
+    else
+      md << "\nColoured PLY pairs (paper Fig. 1; the reference coloured by position, each test vertex in the colour of "
+            "its image; open side by side in MeshLab or Blender):\n\n";
     for (const auto& e : pipeline["export"]) {
-      const std::string stem = "export/" + e.value("test", std::string()) + "." + e.value("method", std::string("regularized"));
-      md << "- `" << stem << ".test.ply` and `" << stem << ".reference.ply` (run " << e.value("run", std::string()) << ")\n";
+      const std::string test = e.value("test", std::string()), method = e.value("method", std::string("regularized"));
+      const std::string stem = "export/" + test + "." + method;
+      md << "- ";
+      if (viewer_pages) md << "[" << test << ", " << method << "](" << stem << ".html): ";
+      md << "`" << stem << ".test.ply` and `" << stem << ".reference.ply` (run " << e.value("run", std::string()) << ")\n";
     }
   }
   write_if_changed(out_path, md.str());

@@ -23,10 +23,13 @@ struct CurveRow {
 std::vector<CurveRow> read_curve_table(const std::string& path);
 
 /// Writes the summary: the pipeline's name and description, a table of every curve's figures, the paper's
-/// figures where the pipeline's "report" names them, and the plot (curves.png beside the table).
+/// figures where the pipeline's "report" names them, the plot (curves.png beside the table) and the exports
+/// (export/ beside it), each viewer page as a relative link.
 /// @param[in] eval_config  the "eval" section the evaluations ran with (defaults + the pipeline's), which the
 ///            summary states (vertices per matching, where geodesics are exact); empty: not stated
+/// @param[in] viewer_pages  whether the exports include their viewer pages (MakefileOptions::viewer_pages)
 void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_file, const std::string& curves_csv,
-                   const std::string& out_path, const nlohmann::json& eval_config = nlohmann::json::object());
+                   const std::string& out_path, const nlohmann::json& eval_config = nlohmann::json::object(),
+                   bool viewer_pages = false);
 
 }  // namespace rfcorr::pipeline

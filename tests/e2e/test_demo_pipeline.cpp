@@ -3,6 +3,7 @@
 
 #include <fstream>
 
+#include "eval/colorize_html.hpp"
 #include "mesh/read.hpp"
 #include "pipeline/summary.hpp"
 #include "test_support.hpp"
@@ -48,6 +49,14 @@ TEST_CASE("the pipeline runs end to end on the embedded wolves and regularisatio
     INFO(ply);
     REQUIRE(fs::exists(out / "export" / ply));
     CHECK(mesh::read_mesh((out / "export" / ply).string()).num_vertices() == 4344);
+  }
+  // Its viewer page, linked from the summary (where this build has three.js to inline).
+  if (!eval::default_three_js_path().empty()) {
+    REQUIRE(fs::exists(out / "export" / "wolf2.regularized.html"));
+    CHECK_THAT(test::slurp(out / "export" / "wolf2.regularized.html"), Catch::Contains("<title>wolf: wolf2 -&gt; wolf0 (regularized)</title>"));
+    CHECK_THAT(test::slurp(out / "summary.md"), Catch::Contains("[wolf2, regularized](export/wolf2.regularized.html)"));
+  } else {
+    CHECK(!fs::exists(out / "export" / "wolf2.regularized.html"));
   }
   // A second make has nothing left to do.
   REQUIRE(std::system(("make -q -f '" + (out / "plan.mk").string() + "' all").c_str()) == 0);

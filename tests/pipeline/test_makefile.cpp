@@ -11,8 +11,8 @@ using namespace rfcorr;
 namespace fs = std::filesystem;
 
 namespace {
-// Stand-ins for the stages: each writes its --out (or --table, or --out-test and --out-reference) and logs its
-// call; rfcorr-plan is the real one.
+// Stand-ins for the stages: each writes its --out (or --table, or --out-test, --out-reference and --html) and
+// logs its call; rfcorr-plan is the real one.
 fs::path fake_bin(const fs::path& dir) {
   auto bin = dir / "bin";
   fs::create_directories(bin);
@@ -21,7 +21,7 @@ fs::path fake_bin(const fs::path& dir) {
       "out=''; csv=''; pair=''; prev=''; in_out=''\n"
       "for a in \"$@\"; do case \"$a\" in --*) in_out='';; *) [ -n \"$in_out\" ] && out=\"$out $a\";; esac\n"
       "  [ \"$a\" = --out ] && in_out=1; [ \"$prev\" = --table ] && csv=$a;\n"
-      "  case \"$prev\" in --out-test|--out-reference) pair=\"$pair $a\";; esac; prev=$a; done\n"
+      "  case \"$prev\" in --out-test|--out-reference|--html) pair=\"$pair $a\";; esac; prev=$a; done\n"
       "echo \"$(basename $0) $out\" >> \"$(dirname $0)/calls.log\"\n"
       "[ -n \"$FAIL\" ] && case \"$out\" in *$FAIL*) exit 3;; esac\n"
       "if [ -n \"$pair\" ]; then for f in $pair; do echo done > \"$f\"; done; exit 0; fi\n"
@@ -85,9 +85,10 @@ TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only
   CHECK(count_calls(bin, "fps") == 2);  // tests only
   CHECK(count_calls(bin, "eval") == 2 + 1);  // one per test for its 3 methods, and the combine
   CHECK(count_calls(bin, "symmetry") == 1);
-  CHECK(count_calls(bin, "colorize") == 1);  // one call makes both files of the pair
+  CHECK(count_calls(bin, "colorize") == 1);  // one call makes the pair and the viewer page
   CHECK(fs::exists(out / "export" / "cat3.regularized.test.ply"));
   CHECK(fs::exists(out / "export" / "cat3.regularized.reference.ply"));
+  CHECK(fs::exists(out / "export" / "cat3.regularized.html"));
 
   // Up to date: nothing runs again.
   fs::remove(bin / "calls.log");

@@ -193,10 +193,11 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
     REQUIRE(rules.count(stem + ".test.ply"));
     const auto& rule = rules.at(stem + ".test.ply");
     CHECK(rule.grouped);
-    CHECK(rule.targets == std::vector<std::string>{stem + ".test.ply", stem + ".reference.ply"});
-    CHECK(std::count(all.begin(), all.end(), stem + ".test.ply") == 1);
-    CHECK(std::count(all.begin(), all.end(), stem + ".reference.ply") == 1);
+    CHECK(rule.targets == std::vector<std::string>{stem + ".test.ply", stem + ".reference.ply", stem + ".html"});
+    for (const auto& file : rule.targets) CHECK(std::count(all.begin(), all.end(), file) == 1);
     CHECK_THAT(rule.recipe, Catch::Contains("rfcorr-colorize"));
+    CHECK(argument(rule.recipe, "--html") == stem + ".html");
+    CHECK_THAT(rule.recipe, Catch::Contains("--title 'x: " + e.test + " -> cat0 (" + e.method + ")'"));
     // The same map artifact and dataset as the method's evaluation, made by the method's stage.
     const std::string eval_file = "OUT/work/runs/a/" + e.test + "." + e.method + ".eval.h5";
     const auto& eval = rules.at(eval_file);
@@ -218,6 +219,23 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
   }
   CHECK(argument(rules.at("OUT/export/cat3.forest.test.ply").recipe, "--map-dataset") == "map_forest");
   CHECK(argument(rules.at("OUT/export/cat2.zoomout.test.ply").recipe, "--map") == "OUT/work/runs/a/cat2.zoomout.h5");
+  // The summary links the pages, so it is told that they exist.
+  CHECK_THAT(rules.at("OUT/summary.md").recipe, Catch::Contains(" --viewer-pages "));
+
+  // A build without three.js exports the PLY pairs alone, and the summary does not link pages.
+  pipeline::MakefileOptions no_viewer{"BIN", "OUT", "p.json"};
+  no_viewer.viewer_pages = false;
+  const auto plain = parse_rules(pipeline::makefile(plan, no_viewer));
+  const auto& pair = plain.at("OUT/export/cat2.regularized.test.ply");
+  CHECK(pair.targets == std::vector<std::string>{"OUT/export/cat2.regularized.test.ply", "OUT/export/cat2.regularized.reference.ply"});
+  CHECK(pair.recipe.find("--html") == std::string::npos);
+  CHECK(plain.count("OUT/export/cat2.regularized.html") == 0);
+  CHECK(plain.at("OUT/summary.md").recipe.find("--viewer-pages") == std::string::npos);
+  // Nor does a plan without exports.
+  auto q = p;
+  q.erase("export");
+  const auto none = parse_rules(pipeline::makefile(pipeline::make_plan(q, data.string(), nlohmann::json::object()), {"BIN", "OUT", "p.json"}));
+  CHECK(none.at("OUT/summary.md").recipe.find("--viewer-pages") == std::string::npos);
 
   auto message = [&](const nlohmann::json& exports) {
     auto q = p;

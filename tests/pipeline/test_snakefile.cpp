@@ -5,6 +5,7 @@
 #include <fstream>
 #include <set>
 
+#include "eval/colorize_html.hpp"
 #include "pipeline/makefile.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/resources.hpp"
@@ -101,6 +102,9 @@ TEST_CASE("Snakemake runs the plan of the embedded wolves to make's curves, and 
   CHECK(test::slurp(by_snakemake / "table.csv") == test::slurp(by_make / "table.csv"));
   CHECK(test::slurp(by_snakemake / "curves.csv") == test::slurp(by_make / "curves.csv"));
   REQUIRE(fs::exists(by_snakemake / "export" / "wolf2.regularized.test.ply"));
+  CHECK(test::slurp(by_snakemake / "summary.md") == test::slurp(by_make / "summary.md"));
+  if (!eval::default_three_js_path().empty())
+    CHECK(test::slurp(by_snakemake / "export" / "wolf2.regularized.html") == test::slurp(by_make / "export" / "wolf2.regularized.html"));
   // Up to date: a dry run schedules nothing.
   REQUIRE(std::system((snakemake + " -n > " + test::q(dir / "dry.log") + " 2>&1").c_str()) == 0);
   CHECK_THAT(test::slurp(dir / "dry.log"), Catch::Contains("Nothing to be done"));

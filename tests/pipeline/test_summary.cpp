@@ -61,3 +61,23 @@ TEST_CASE("the summary counts flipped and mirrored matchings beside plain and sy
                                     "regularized,plain,2,10,0.01,0.9,1,0.2\n";
   CHECK_THROWS_AS(pipeline::read_curve_table((dir / "bad.csv").string()), InputError);
 }
+
+TEST_CASE("the summary links the viewer page of every export, relative to itself", "[pipeline]") {
+  const auto dir = test::scratch_dir("summary_pages");
+  std::ofstream(dir / "table.csv") << "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\n"
+                                      "regularized,symmetric,2,10,0.01,0.9,1,0.2\n";
+  const nlohmann::json pipeline = {
+      {"name", "pages"},
+      {"export", {{{"run", "wolf"}, {"test", "wolf2"}, {"method", "regularized"}}, {{"run", "cats"}, {"test", "cat3"}, {"method", "zoomout"}}}}};
+  const std::string md = (dir / "summary.md").string(), table = (dir / "table.csv").string();
+  pipeline::write_summary(pipeline, "p.json", table, md, nlohmann::json::object(), true);
+  const std::string text = test::slurp(md);
+  CHECK_THAT(text, Catch::Contains("- [wolf2, regularized](export/wolf2.regularized.html): `export/wolf2.regularized.test.ply` and "
+                                   "`export/wolf2.regularized.reference.ply` (run wolf)\n"));
+  CHECK_THAT(text, Catch::Contains("- [cat3, zoomout](export/cat3.zoomout.html): "));
+  // Without the pages (a build without three.js) the PLY pairs alone, and no link.
+  pipeline::write_summary(pipeline, "p.json", table, md, nlohmann::json::object(), false);
+  const std::string plain = test::slurp(md);
+  CHECK_THAT(plain, Catch::Contains("- `export/wolf2.regularized.test.ply` and `export/wolf2.regularized.reference.ply` (run wolf)\n"));
+  CHECK(plain.find(".html") == std::string::npos);
+}

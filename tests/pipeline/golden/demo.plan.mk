@@ -5,7 +5,7 @@ LAUNCH ?=
 .DELETE_ON_ERROR:
 .SUFFIXES:
 .PHONY: all
-all: @OUT@/summary.md @OUT@/export/wolf2.regularized.test.ply @OUT@/export/wolf2.regularized.reference.ply
+all: @OUT@/summary.md @OUT@/export/wolf2.regularized.test.ply @OUT@/export/wolf2.regularized.reference.ply @OUT@/export/wolf2.regularized.html
 
 @OUT@/work/shapes/centaur0.spectrum.h5: @DATA@/centaur0.ply @OUT@/work/config/spectrum.json
 	@mkdir -p $(@D)
@@ -203,12 +203,12 @@ all: @OUT@/summary.md @OUT@/export/wolf2.regularized.test.ply @OUT@/export/wolf2
 	@mkdir -p $(@D)
 	$(LAUNCH) $(BIN)/rfcorr-eval --quiet --config @OUT@/work/config/eval.json --config @OUT@/work/config/geodesics.json --map @OUT@/work/runs/wolf/wolf2.fmap.h5 @OUT@/work/runs/wolf/wolf2.fmap.h5 @OUT@/work/runs/wolf/wolf2.zoomout.h5 @OUT@/work/runs/wolf/wolf2.wks.fmap.h5 --map-dataset map_forest map map map --label forest regularized zoomout wks --target @OUT@/work/shapes/wolf0.spectrum.h5 --sym @OUT@/work/symmetry/wolf0.sym.h5 --out @OUT@/work/runs/wolf/wolf2.forest.eval.h5 @OUT@/work/runs/wolf/wolf2.regularized.eval.h5 @OUT@/work/runs/wolf/wolf2.zoomout.eval.h5 @OUT@/work/runs/wolf/wolf2.wks.eval.h5
 
-@OUT@/export/wolf2.regularized.test.ply @OUT@/export/wolf2.regularized.reference.ply &: @OUT@/work/runs/wolf/wolf2.fmap.h5 @OUT@/work/shapes/wolf2.spectrum.h5 @OUT@/work/shapes/wolf0.spectrum.h5
+@OUT@/export/wolf2.regularized.test.ply @OUT@/export/wolf2.regularized.reference.ply @OUT@/export/wolf2.regularized.html &: @OUT@/work/runs/wolf/wolf2.fmap.h5 @OUT@/work/shapes/wolf2.spectrum.h5 @OUT@/work/shapes/wolf0.spectrum.h5
 	@mkdir -p $(@D)
-	$(LAUNCH) $(BIN)/rfcorr-colorize --quiet --test @OUT@/work/shapes/wolf2.spectrum.h5 --reference @OUT@/work/shapes/wolf0.spectrum.h5 --map @OUT@/work/runs/wolf/wolf2.fmap.h5 --map-dataset map --out-test @OUT@/export/wolf2.regularized.test.ply --out-reference @OUT@/export/wolf2.regularized.reference.ply
+	$(LAUNCH) $(BIN)/rfcorr-colorize --quiet --test @OUT@/work/shapes/wolf2.spectrum.h5 --reference @OUT@/work/shapes/wolf0.spectrum.h5 --map @OUT@/work/runs/wolf/wolf2.fmap.h5 --map-dataset map --out-test @OUT@/export/wolf2.regularized.test.ply --out-reference @OUT@/export/wolf2.regularized.reference.ply --html @OUT@/export/wolf2.regularized.html --title 'demo: wolf2 -> wolf0 (regularized)'
 
 @OUT@/table.csv: @OUT@/work/runs/centaur/centaur4.forest.eval.h5 @OUT@/work/runs/centaur/centaur4.regularized.eval.h5 @OUT@/work/runs/centaur/centaur4.zoomout.eval.h5 @OUT@/work/runs/centaur/centaur4.wks.eval.h5 @OUT@/work/runs/centaur/centaur5.forest.eval.h5 @OUT@/work/runs/centaur/centaur5.regularized.eval.h5 @OUT@/work/runs/centaur/centaur5.zoomout.eval.h5 @OUT@/work/runs/centaur/centaur5.wks.eval.h5 @OUT@/work/runs/wolf/wolf2.forest.eval.h5 @OUT@/work/runs/wolf/wolf2.regularized.eval.h5 @OUT@/work/runs/wolf/wolf2.zoomout.eval.h5 @OUT@/work/runs/wolf/wolf2.wks.eval.h5 @OUT@/work/config/eval.json
 	$(BIN)/rfcorr-eval --quiet --config @OUT@/work/config/eval.json --combine $(filter %.eval.h5,$^) --out @OUT@/curves.h5 --csv @OUT@/curves.csv --table $@.tmp --plot @OUT@/curves.png --title demo && mv $@.tmp $@
 
 @OUT@/summary.md: @OUT@/table.csv pipelines/demo.json @OUT@/work/config/eval.json
-	$(BIN)/rfcorr-plan --quiet --summary --pipeline pipelines/demo.json --curves @OUT@/table.csv --eval-config @OUT@/work/config/eval.json --out $@
+	$(BIN)/rfcorr-plan --quiet --summary --pipeline pipelines/demo.json --curves @OUT@/table.csv --eval-config @OUT@/work/config/eval.json --viewer-pages --out $@
