@@ -78,10 +78,12 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
 
   log::Timer reg;
   Eigen::MatrixXd C_pred = match::predicted_fmap(problem);
+  // The meshes as rfcorr-fmap passes them: the orientation term (fmap.orientation_weight > 0) needs both.
   auto result = fmap::regularize(C_pred, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
                                  problem.R.mass, r.matches.p, r.matches.q, r.matches.weight,
                                  r.matches.p.empty() ? nullptr : solver_M.get(),
-                                 r.matches.p.empty() ? nullptr : solver_R.get(), o.fmap, &problem.R.mesh.F);
+                                 r.matches.p.empty() ? nullptr : solver_R.get(), o.fmap, &problem.R.mesh.F,
+                                 &problem.M.mesh, &problem.R.mesh);
   r.seconds_regularization = reg.seconds();
   r.C_pred = std::move(result.C_pred);
   r.C = std::move(result.C_reg);

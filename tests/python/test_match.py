@@ -24,6 +24,13 @@ def chain(tmp, wolves, stage_forest):
     return {"fps": fps, "matches": matches, "fmap": fmap, "zoomout": refined}
 
 
+@pytest.fixture(scope="module")
+def py_forest(wolves):
+    """rfcorr.Forest.train on wolf0 and wolf1 (the stage_forest's trees) and the three wolves as Shapes."""
+    shapes = {n: rfcorr.Shape.read(wolves[n][0]) for n in wolves}
+    return rfcorr.Forest.train([shapes["wolf0"], shapes["wolf1"]], num_trees=TREES), shapes
+
+
 def run_match(tmp, wolves, method, work, out, *extra):
     return stage("match", "--train", wolves["wolf0"][0], wolves["wolf1"][0], "--reference", wolves["wolf0"][0],
                  "--test", wolves["wolf2"][0], "--work", work, "--out", out, "--method", method,
@@ -72,9 +79,8 @@ def test_rfcorr_match_bad_input(tmp, wolves):
     assert code == 1 and "expected forest, regularized or zoomout" in message
 
 
-def test_python_match_is_rfcorr_match(tmp, wolves, chain):
-    shapes = {n: rfcorr.Shape.read(wolves[n][0]) for n in wolves}
-    forest = rfcorr.Forest.train([shapes["wolf0"], shapes["wolf1"]], num_trees=TREES)
+def test_python_match_is_rfcorr_match(tmp, wolves, chain, py_forest):
+    forest, shapes = py_forest
     d = rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, method="zoomout", return_details=True)
     assert d["map"].dtype == np.int32 and d["map"].shape == (4344,)
     np.testing.assert_array_equal(d["map_regularized"], read(chain["fmap"], "map"))
@@ -89,6 +95,18 @@ def test_python_match_is_rfcorr_match(tmp, wolves, chain):
         rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, refine={"k_stop": 10})
     with pytest.raises(rfcorr.InputError, match="the labelling has 10 entries for 4344 vertices"):
         rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, reference_labels=np.arange(10))
+
+
+def test_python_match_with_the_orientation_term_is_rfcorr_fmap(tmp, wolves, stage_forest, chain, py_forest):
+    # fmap.orientation_weight > 0 needs both meshes in the regularisation, as rfcorr-fmap passes them.
+    forest, shapes = py_forest
+    fmap = os.path.join(tmp, "wolf2.oriented.fmap.h5")
+    stage("fmap", "--quiet", "--test", wolves["wolf2"][1], "--reference", wolves["wolf0"][1], "--prediction",
+          stage_forest[1], "--matches", chain["matches"], "--set", "fmap.orientation_weight=0.5", "--out", fmap)
+    d = rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, fmap={"orientation_weight": 0.5}, return_details=True)
+    np.testing.assert_array_equal(d["C"], read(fmap, "C"))
+    np.testing.assert_array_equal(d["map"], read(fmap, "map"))
+    assert not np.array_equal(d["C"], read(chain["fmap"], "C"))  # the term changed the map
 
 
 def test_python_evaluate_is_rfcorr_eval(tmp, wolves, chain):
