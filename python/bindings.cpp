@@ -432,7 +432,7 @@ PyForest train_forest(py::sequence shapes, py::object labels, py::kwargs kwargs)
 // ---- match and evaluate --------------------------------------------------------------------------------
 
 py::object match_shapes(py::handle test_h, py::handle reference_h, const PyForest& forest, const std::string& method_name,
-                        py::object reference_labels, bool return_details, py::kwargs kwargs) {
+                        py::object reference_labels, bool reference_free, bool return_details, py::kwargs kwargs) {
   const api::MatchMethod method = api::parse_match_method(method_name, "rfcorr.match(method=...)");
   api::MatchOptions options;
   forest::PredictOptions predict;
@@ -445,9 +445,13 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
   std::vector<int> label_of_R;
   std::string description;
   api::TrainSection section;
+  if (reference_free && !reference_labels.is_none())
+    throw UsageError("rfcorr.match: reference_labels with reference_free=True: without a reference the labels relate "
+                     "the two predictions, and no vertex of the reference carries one");
   {
     LongCall call;
     test->get_wks();
+    if (reference_free) reference->get_wks();
     reference->get_spectrum();
   }
   if (!reference_labels.is_none())
@@ -458,8 +462,13 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
     LongCall call;
     forest::Prediction p = forest::predict(forest.forest, test->get_wks(), predict, test->name);
     match::PredictionFile X{std::move(p.X), std::move(p.label), std::move(p.probability)};
+    std::optional<match::PredictionFile> X_R;
+    if (reference_free) {
+      forest::Prediction q = forest::predict(forest.forest, reference->get_wks(), predict, reference->name);
+      X_R = match::PredictionFile{std::move(q.X), std::move(q.label), std::move(q.probability)};
+    }
     const auto problem = api::make_problem(test->get_spectrum(), reference->get_spectrum(), std::move(X),
-                                           std::move(label_of_R), test->name, reference->name);
+                                           std::move(label_of_R), test->name, reference->name, std::move(X_R));
     r = api::match_to_reference(problem, method, options);
   }
   py::array_t<int32_t> map = to_numpy(r.map);
@@ -755,7 +764,7 @@ PYBIND11_MODULE(_rfcorr, m) {
       });
 
   m.def("match", &match_shapes, "test"_a, "reference"_a, "forest"_a, "method"_a = "regularized",
-        "reference_labels"_a = py::none(), "return_details"_a = false);
+        "reference_labels"_a = py::none(), "reference_free"_a = false, "return_details"_a = false);
   m.def("evaluate", &evaluate_map, "map"_a, "target"_a, "truth"_a = py::none(), "symmetry"_a = py::none());
 
   m.def("colorize", [](py::handle test_h, py::handle reference_h, py::handle map_h) {

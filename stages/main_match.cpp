@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "api/match.hpp"
 #include "api/work_cache.hpp"
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv);
   std::vector<std::string> train_paths, label_specs, test_paths;
   std::string reference_path, reference_labels, work_dir, out_dir, method_text = "regularized";
+  bool reference_free = false;
   spectral::SpectrumOptions spectrum_options;
   wks::WksOptions wks_options;
   api::TrainSection train;
@@ -65,17 +67,25 @@ int main(int argc, char** argv) {
       "OUT/T.map.txt (one 0-based reference vertex per line: line m is the image of test vertex m) and\n"
       "OUT/T.map.h5 (kind 'map': /map, /map_forest, /map_regularized, /map_zoomout as computed). The spectra,\n"
       "WKS tables and the forest are cached in the work folder under keys of their inputs and options: a\n"
-      "second call reuses them.");
+      "second call reuses them.\n"
+      "With --reference-free, the --reference is a shape the forest need not know (paper Sec. 3.2): it is\n"
+      "predicted like the tests, and each test is matched to it through the functional map of both predictions\n"
+      "(Eq. 18), as the vlasic experiment matches its pairs (rfcorr-gtmatch and rfcorr-fmap with\n"
+      "--reference-prediction); the maps still go test -> reference.");
   cli.add_paths("--train", &train_paths, "training meshes; the first is the canonical shape (its vertices are the labels)");
   cli.add_paths("--labels", &label_specs,
                 "one labelling per --train mesh, in order: 'identity' or a file (one label per vertex, or 'vertex "
                 "label' pairs; train.label_base)",
                 false);
-  cli.add_path("--reference", &reference_path, "the reference mesh R (carries the forest's labels: usually the first training mesh)");
+  cli.add_path("--reference", &reference_path, "the reference mesh R (carries the forest's labels: usually the first training mesh; with "
+               "--reference-free, any shape)");
   cli.add_path("--reference-labels", &reference_labels,
                "R's labelling when R is not a training mesh and not in vertex correspondence with the first (default: "
                "its --labels entry when it is a training mesh, else identity)",
                false);
+  cli.add_flag("--reference-free", &reference_free,
+               "match without a reference (Eq. 18): R is predicted by the forest too and needs no labels "
+               "(--reference-labels does not apply)");
   cli.add_paths("--test", &test_paths, "test meshes to match to R");
   cli.add_path("--work", &work_dir, "work folder for the cached spectra, WKS tables and forest (created)");
   cli.add_path("--out", &out_dir, "output folder for the maps (created)");
@@ -88,6 +98,9 @@ int main(int argc, char** argv) {
   return stage::run(cli, argc, argv, [&] {
     const api::MatchMethod method = api::parse_match_method(method_text, "--method");
     forest::validate(predict);
+    if (reference_free && !reference_labels.empty())
+      throw UsageError("--reference-labels with --reference-free: without a reference the labels relate the two "
+                       "predictions, and no vertex of " + reference_path + " carries one");
     if (!label_specs.empty() && label_specs.size() != train_paths.size())
       throw UsageError("--labels names " + std::to_string(label_specs.size()) + " labellings for " +
                        std::to_string(train_paths.size()) + " --train meshes (give one per mesh, 'identity' for none)");
@@ -104,21 +117,28 @@ int main(int argc, char** argv) {
     std::string forest_path;
     const forest::Forest forest = api::cached_forest(shapes, label_specs, train, cache, &forest_path);
 
-    // R's labels: its own file, else its --labels entry as a training mesh, else the identity.
-    std::string reference_spec = reference_labels;
-    for (size_t i = 0; reference_spec.empty() && i < train_paths.size(); ++i)
-      if (fs::weakly_canonical(train_paths[i]) == fs::weakly_canonical(reference_path) && !label_specs.empty())
-        reference_spec = label_specs[i];
     api::CachedShape reference = api::cached_shape(reference_path, spectrum_options, wks_options, cache);
-    const std::vector<int> label_of_R =
-        api::labelling_from(reference_spec, reference.spectrum.num_vertices(), forest.num_labels, train);
+    // With a reference, R's labels: its own file, else its --labels entry as a training mesh, else the
+    // identity. Without one, R's prediction instead.
+    std::vector<int> label_of_R;
+    std::optional<match::PredictionFile> X_R;
+    if (reference_free) {
+      forest::Prediction p = forest::predict(forest, reference.wks, predict, reference.wks_path);
+      X_R = match::PredictionFile{std::move(p.X), std::move(p.label), std::move(p.probability)};
+    } else {
+      std::string reference_spec = reference_labels;
+      for (size_t i = 0; reference_spec.empty() && i < train_paths.size(); ++i)
+        if (fs::weakly_canonical(train_paths[i]) == fs::weakly_canonical(reference_path) && !label_specs.empty())
+          reference_spec = label_specs[i];
+      label_of_R = api::labelling_from(reference_spec, reference.spectrum.num_vertices(), forest.num_labels, train);
+    }
 
     for (const auto& test_path : test_paths) {
       api::CachedShape test = api::cached_shape(test_path, spectrum_options, wks_options, cache);
       forest::Prediction p = forest::predict(forest, test.wks, predict, test.wks_path);
       match::PredictionFile X{std::move(p.X), std::move(p.label), std::move(p.probability)};
       const auto problem = api::make_problem(std::move(test.spectrum), reference.spectrum, std::move(X), label_of_R,
-                                             test_path, reference_path);
+                                             test_path, reference_path, X_R);
       const api::MatchResult r = api::match_to_reference(problem, method, match_options);
 
       const std::string stem = (fs::path(out_dir) / test.name).string();
@@ -130,6 +150,7 @@ int main(int argc, char** argv) {
       if (!r.map_zoomout.empty()) io::write_vector(w.root(), "map_zoomout", as_vector(r.map_zoomout));
       if (r.C.size()) io::write_matrix(w.root(), "C", r.C);
       io::write_attr(w.root(), "method", api::method_name(method));
+      io::write_attr(w.root(), "reference_free", int64_t(reference_free));
       io::write_attr(w.root(), "num_matches", int64_t(r.matches.p.size()));
       io::write_attr(w.root(), "test_spectrum", test.spectrum_path);
       io::write_attr(w.root(), "reference_spectrum", reference.spectrum_path);

@@ -27,13 +27,18 @@ std::string method_name(MatchMethod method) {
 
 match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, match::PredictionFile X_M,
                                     std::vector<int> label_of_R, const std::string& test_name,
-                                    const std::string& reference_name) {
+                                    const std::string& reference_name, std::optional<match::PredictionFile> X_R) {
+  if (X_R && !label_of_R.empty())
+    throw UsageError("a labelling of " + reference_name +
+                     " was given for matching without a reference: there the labels relate the two predictions, and "
+                     "no vertex of " + reference_name + " carries one");
   match::MatchingProblem p;
   p.M = std::move(M);
   p.R = std::move(R);
   p.prediction_M = std::move(X_M);
+  p.prediction_R = std::move(X_R);
   p.label_of_R = std::move(label_of_R);
-  match::check_problem(p, {test_name, reference_name, "prediction", ""});
+  match::check_problem(p, {test_name, reference_name, "prediction", "prediction of " + reference_name});
   return p;
 }
 
@@ -57,9 +62,10 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   log::Timer total;
   // rfcorr-fps samples the spectrum artifact's (unit-area) mesh in the pipelines; so does this.
   r.samples = farthest_points(problem.M.mesh, o.fps).samples;
-  Eigen::MatrixXd C;
-  if (problem.reference_free()) C = match::predicted_fmap(problem);
-  auto candidates = match::predicted_candidates(problem, C, r.samples, o.gtmatch.max_candidates_per_sample,
+  // Without a reference the candidates come from C_pred (Eq. 18), which the regularisation starts from too.
+  Eigen::MatrixXd C_pred;
+  if (problem.reference_free()) C_pred = match::predicted_fmap(problem);
+  auto candidates = match::predicted_candidates(problem, C_pred, r.samples, o.gtmatch.max_candidates_per_sample,
                                                 o.gtmatch.min_probability);
   log::Timer setup;
   auto solver_M = geodesic::make_solver(problem.M.mesh, o.geodesics.parsed_method(), o.geodesics.heat());
@@ -77,7 +83,7 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
             " left (functional map and point map)");
 
   log::Timer reg;
-  Eigen::MatrixXd C_pred = match::predicted_fmap(problem);
+  if (!problem.reference_free()) C_pred = match::predicted_fmap(problem);
   // The meshes as rfcorr-fmap passes them: the orientation term (fmap.orientation_weight > 0) needs both.
   auto result = fmap::regularize(C_pred, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
                                  problem.R.mass, r.matches.p, r.matches.q, r.matches.weight,

@@ -5,7 +5,12 @@
 // apart; each step is the library function its stage calls, with the same options, and gives the same maps
 // as the chain of stages (tests/python/test_match.py checks it bit for bit).
 //
-// Direction: every map here is M -> R, one vertex of the reference R per vertex of the test shape M.
+// Without a reference (paper Sec. 3.2, Eq. 18; the vlasic experiment's pairs), R is a second shape N that
+// the forest has not seen either: both are predicted and the labels relate them, as rfcorr-gtmatch and
+// rfcorr-fmap do with --reference-prediction.
+//
+// Direction: every map here is M -> R, one vertex of the reference R (or of N) per vertex of the test shape M.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,23 +69,29 @@ struct MatchResult {
 };
 
 /// Builds a matching problem from data in memory, checked by match::check_problem (as load_problem checks files).
-/// @param[in] M, R        spectra of the test shape and of the reference (moved in)
+/// @param[in] M, R        spectra of the test shape and of the reference, or of the second shape N (moved in)
 /// @param[in] X_M         the prediction of M
-/// @param[in] label_of_R  T_R: the label of each vertex of R (-1 = none), empty = the identity (|R| = |L|)
+/// @param[in] label_of_R  T_R: the label of each vertex of R (-1 = none), empty = the identity (|R| = |L|);
+///                        must be empty without a reference
 /// @param[in] test_name, reference_name  for messages
-/// @throws InputError when the sizes do not fit
+/// @param[in] X_R         the prediction of N by the same forest: match without a reference (Eq. 18);
+///                        empty: R is a reference carrying the labels
+/// @throws InputError when the sizes do not fit, UsageError for a labelling of R without a reference
 match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, match::PredictionFile X_M,
                                     std::vector<int> label_of_R, const std::string& test_name,
-                                    const std::string& reference_name);
+                                    const std::string& reference_name,
+                                    std::optional<match::PredictionFile> X_R = std::nullopt);
 
-/// Matches a test shape to a reference: farthest point samples of M, the game's sparse matches at them
-/// (Eq. 15), the regularised functional map (Eq. 16) and its point map, then ZoomOut when asked. The geodesic
-/// solvers of M and R are set up once for the game and the regularisation. Progress on stderr (log), with an
-/// estimate of the regularisation's time left.
-/// @param[in] problem  the shapes and the prediction
+/// Matches a test shape to a reference, or to a second unseen shape when the problem has its prediction
+/// (problem.reference_free()): farthest point samples of M, the game's sparse matches at them (Eq. 15; without
+/// a reference the candidates come from the functional map of Eq. 18), the regularised functional map
+/// (Eq. 16) and its point map, then ZoomOut when asked. The geodesic solvers of M and R are set up once for
+/// the game and the regularisation. Progress on stderr (log), with an estimate of the regularisation's time
+/// left.
+/// @param[in] problem  the shapes and the prediction(s)
 /// @param[in] method   the map to end with (later steps are skipped)
 /// @param[in] options  the sections
-/// @return the maps M -> R, one reference vertex per test vertex
+/// @return the maps M -> R, one vertex of R per test vertex
 MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& options);
 
 }  // namespace rfcorr::api

@@ -88,7 +88,8 @@ def geodesics(V, F, sources=None, method=None, **options):
     return _core.geodesics(V, F, sources=sources, method=method, **options)
 
 
-def match(test, reference, forest, method="regularized", reference_labels=None, return_details=False, **sections):
+def match(test, reference, forest, method="regularized", reference_labels=None, reference_free=False,
+          return_details=False, **sections):
     """Matches a test shape M to a reference R: the forest's prediction for M, then the paper's
     regularisation (farthest point samples, game-theoretic sparse matches, Eq. 16) and, with
     ``method="zoomout"``, ZoomOut; ``method="forest"`` stops at the forest's most likely labels. The same
@@ -100,12 +101,18 @@ def match(test, reference, forest, method="regularized", reference_labels=None, 
     vertex of R, -1 for none, or a labelling file). Options by section: ``fps={...}``, ``gtmatch={...}``,
     ``geodesics={...}``, ``fmap={...}``, ``refine={...}``, ``predict={...}``.
 
+    ``reference_free=True`` matches two shapes without a reference (paper Sec. 3.2, Eq. 18), as the vlasic
+    experiment matches its pairs and ``rfcorr-match --reference-free`` does: ``reference`` is then any
+    shape N (the forest need not have seen it, and it needs no labels), predicted like M; the candidates and
+    the start of the regularisation come from the functional map of the two predictions. The map still goes
+    M -> N.
+
     Returns the point map M -> R: an int32 array with one vertex of R per vertex of M (``T[m]`` is the image
     of test vertex m). With ``return_details``, a dict with every map (map_forest, map_regularized,
     map_zoomout, ...), the samples, the matches and the functional maps.
     """
     return _core.match(test, reference, forest, method=method, reference_labels=reference_labels,
-                       return_details=return_details, **sections)
+                       reference_free=reference_free, return_details=return_details, **sections)
 
 
 def evaluate(map, target, truth=None, symmetry=None, **options):

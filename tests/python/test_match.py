@@ -1,5 +1,6 @@
 """rfcorr-match on the demo wolves end to end, against the chain of stages the pipelines run (bit for bit), its
-cache, and the Python match() and evaluate() against the same."""
+cache, matching without a reference against the pair stages, and the Python match() and evaluate() against the
+same."""
 import os
 import time
 
@@ -25,14 +26,30 @@ def chain(tmp, wolves, stage_forest):
 
 
 @pytest.fixture(scope="module")
+def free_chain(tmp, wolves, stage_forest, chain):
+    """The stages of a pair without a reference (the vlasic plan's rules), wolf2 -> wolf1: both predicted,
+    gtmatch and fmap with --reference-prediction, refine between the two."""
+    forest, pred = stage_forest
+    M, N = wolves["wolf2"][1], wolves["wolf1"][1]
+    pred_N = os.path.join(tmp, "wolf1.pred.h5")
+    stage("predict", "--quiet", "--forest", forest, "--wks", wolves["wolf1"][2], "--out", pred_N)
+    matches, fmap, refined = (os.path.join(tmp, "wolf2~wolf1." + k + ".h5") for k in ["matches", "fmap", "zoomout"])
+    common = ["--test", M, "--reference", N, "--prediction", pred, "--reference-prediction", pred_N]
+    stage("gtmatch", "--quiet", *common, "--samples", chain["fps"], "--out", matches)
+    stage("fmap", "--quiet", *common, "--matches", matches, "--out", fmap)
+    stage("refine", "--quiet", "--test", M, "--reference", N, "--map", fmap, "--out", refined)
+    return {"fps": chain["fps"], "matches": matches, "fmap": fmap, "zoomout": refined}
+
+
+@pytest.fixture(scope="module")
 def py_forest(wolves):
     """rfcorr.Forest.train on wolf0 and wolf1 (the stage_forest's trees) and the three wolves as Shapes."""
     shapes = {n: rfcorr.Shape.read(wolves[n][0]) for n in wolves}
     return rfcorr.Forest.train([shapes["wolf0"], shapes["wolf1"]], num_trees=TREES), shapes
 
 
-def run_match(tmp, wolves, method, work, out, *extra):
-    return stage("match", "--train", wolves["wolf0"][0], wolves["wolf1"][0], "--reference", wolves["wolf0"][0],
+def run_match(tmp, wolves, method, work, out, *extra, reference="wolf0"):
+    return stage("match", "--train", wolves["wolf0"][0], wolves["wolf1"][0], "--reference", wolves[reference][0],
                  "--test", wolves["wolf2"][0], "--work", work, "--out", out, "--method", method,
                  "--set", f"train.num_trees={TREES}", *extra)
 
@@ -66,6 +83,25 @@ def test_rfcorr_match_end_to_end_and_cached(tmp, wolves, chain):
     quiet = run_match(tmp, wolves, "forest", work, out, "--quiet", "--set", "train.seed=2")
     assert quiet.stderr == ""
     assert len([f for f in os.listdir(work) if f.startswith("forest.")]) == 2
+
+
+def test_rfcorr_match_without_a_reference_is_the_pair_stages(tmp, wolves, free_chain):
+    work, out = os.path.join(tmp, "work"), os.path.join(tmp, "free")
+    run_match(tmp, wolves, "zoomout", work, out, "--reference-free", "--quiet", reference="wolf1")
+    h5 = os.path.join(out, "wolf2.map.h5")
+    np.testing.assert_array_equal(read(h5, "map_forest"), read(free_chain["fmap"], "map_forest"))
+    np.testing.assert_array_equal(read(h5, "map_regularized"), read(free_chain["fmap"], "map"))
+    np.testing.assert_array_equal(read(h5, "C"), read(free_chain["fmap"], "C"))
+    np.testing.assert_array_equal(read(h5, "map"), read(free_chain["zoomout"], "map"))
+    np.testing.assert_array_equal(np.loadtxt(os.path.join(out, "wolf2.map.txt"), dtype=np.int64), read(h5, "map"))
+    assert read(h5, "map").max() < 4344  # wolf1's vertices
+    import h5py
+    with h5py.File(h5, "r") as f:
+        assert f.attrs["reference_free"] == 1
+    message, code = stage_error("match", "--train", wolves["wolf0"][0], "--reference", wolves["wolf1"][0],
+                                "--reference-free", "--reference-labels", os.path.join(tmp, "none.txt"),
+                                "--test", wolves["wolf2"][0], "--work", work, "--out", out)
+    assert code == 1 and "--reference-labels with --reference-free" in message
 
 
 def test_rfcorr_match_bad_input(tmp, wolves):
@@ -107,6 +143,20 @@ def test_python_match_with_the_orientation_term_is_rfcorr_fmap(tmp, wolves, stag
     np.testing.assert_array_equal(d["C"], read(fmap, "C"))
     np.testing.assert_array_equal(d["map"], read(fmap, "map"))
     assert not np.array_equal(d["C"], read(chain["fmap"], "C"))  # the term changed the map
+
+
+def test_python_match_without_a_reference_is_the_pair_stages(tmp, wolves, free_chain, py_forest):
+    forest, shapes = py_forest
+    d = rfcorr.match(shapes["wolf2"], shapes["wolf1"], forest, method="zoomout", reference_free=True,
+                     return_details=True)
+    np.testing.assert_array_equal(d["map_forest"], read(free_chain["fmap"], "map_forest"))
+    np.testing.assert_array_equal(d["matches"]["p"], read(free_chain["matches"], "p"))
+    np.testing.assert_array_equal(d["matches"]["q"], read(free_chain["matches"], "q"))
+    np.testing.assert_array_equal(d["C_pred"], read(free_chain["fmap"], "C_pred"))
+    np.testing.assert_array_equal(d["map_regularized"], read(free_chain["fmap"], "map"))
+    np.testing.assert_array_equal(d["map_zoomout"], read(free_chain["zoomout"], "map"))
+    with pytest.raises(rfcorr.UsageError, match="reference_labels with reference_free=True"):
+        rfcorr.match(shapes["wolf2"], shapes["wolf1"], forest, reference_free=True, reference_labels=np.arange(4344))
 
 
 def test_python_evaluate_is_rfcorr_eval(tmp, wolves, chain):
