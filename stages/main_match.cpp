@@ -67,7 +67,9 @@ int main(int argc, char** argv) {
       "OUT/T.map.txt (one 0-based reference vertex per line: line m is the image of test vertex m) and\n"
       "OUT/T.map.h5 (kind 'map': /map, /map_forest, /map_regularized, /map_zoomout as computed). The spectra,\n"
       "WKS tables and the forest are cached in the work folder under keys of their inputs and options: a\n"
-      "second call reuses them.\n"
+      "second call reuses them. Tests whose stems coincide (a/T.off, b/T.off) are named by their path relative\n"
+      "to the deepest folder holding them, without the extension (OUT/a/T.map.txt, OUT/b/T.map.txt); two tests\n"
+      "that would still share a name (one file given twice, T.off and T.ply in one folder) are refused.\n"
       "With --reference-free, the --reference is a shape the forest need not know (paper Sec. 3.2): it is\n"
       "predicted like the tests, and each test is matched to it through the functional map of both predictions\n"
       "(Eq. 18), as the vlasic experiment matches its pairs (rfcorr-gtmatch and rfcorr-fmap with\n"
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
     if (!label_specs.empty() && label_specs.size() != train_paths.size())
       throw UsageError("--labels names " + std::to_string(label_specs.size()) + " labellings for " +
                        std::to_string(train_paths.size()) + " --train meshes (give one per mesh, 'identity' for none)");
+    const std::vector<std::string> names = api::map_output_names(test_paths);  // before any work
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (ec) throw IoError(out_dir + ": cannot create the output folder: " + ec.message());
@@ -133,7 +136,8 @@ int main(int argc, char** argv) {
       label_of_R = api::labelling_from(reference_spec, reference.spectrum.num_vertices(), forest.num_labels, train);
     }
 
-    for (const auto& test_path : test_paths) {
+    for (size_t t = 0; t < test_paths.size(); ++t) {
+      const std::string& test_path = test_paths[t];
       api::CachedShape test = api::cached_shape(test_path, spectrum_options, wks_options, cache);
       forest::Prediction p = forest::predict(forest, test.wks, predict, test.wks_path);
       match::PredictionFile X{std::move(p.X), std::move(p.label), std::move(p.probability)};
@@ -141,7 +145,9 @@ int main(int argc, char** argv) {
                                              test_path, reference_path, X_R);
       const api::MatchResult r = api::match_to_reference(problem, method, match_options);
 
-      const std::string stem = (fs::path(out_dir) / test.name).string();
+      const std::string stem = (fs::path(out_dir) / names[t]).string();
+      fs::create_directories(fs::path(stem).parent_path(), ec);
+      if (ec) throw IoError(fs::path(stem).parent_path().string() + ": cannot create the output folder: " + ec.message());
       io::ArtifactWriter w(stem + ".map.h5",
                            cli.provenance("map", {test_path, reference_path, forest_path}));
       io::write_vector(w.root(), "map", as_vector(r.map));

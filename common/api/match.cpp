@@ -1,6 +1,9 @@
 #include "api/match.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "api/steps.hpp"
@@ -109,6 +112,47 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
             seconds_text(r.seconds_zoomout));
   r.map = r.map_zoomout;
   return r;
+}
+
+std::vector<std::string> map_output_names(const std::vector<std::string>& test_paths) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<size_t>> by_stem;
+  for (size_t i = 0; i < test_paths.size(); ++i) {
+    names.push_back(fs::path(test_paths[i]).stem().string());
+    by_stem[names.back()].push_back(i);
+  }
+  // Resolved paths, so that the same file under two names is seen as one.
+  auto resolved = [&](size_t i) {
+    std::error_code ec;
+    fs::path p = fs::weakly_canonical(fs::absolute(test_paths[i]), ec);
+    return ec ? fs::absolute(test_paths[i]).lexically_normal() : p;
+  };
+  for (const auto& [stem, tests] : by_stem) {
+    if (tests.size() < 2) continue;
+    std::vector<fs::path> paths;
+    for (size_t i : tests) paths.push_back(resolved(i));
+    fs::path common = paths.front().parent_path();
+    for (const auto& p : paths)
+      while (!common.empty() && std::mismatch(common.begin(), common.end(), p.begin(), p.end()).first != common.end())
+        common = common.parent_path() == common ? fs::path() : common.parent_path();
+    for (size_t k = 0; k < tests.size(); ++k) {
+      const fs::path relative = paths[k].lexically_relative(common);
+      names[tests[k]] = (relative.parent_path() / relative.stem()).generic_string();
+    }
+  }
+  std::map<std::string, size_t> first;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto [at, fresh] = first.emplace(names[i], i);
+    if (fresh) continue;
+    const std::string& other = test_paths[at->second];
+    if (resolved(at->second) == resolved(i))
+      throw UsageError("--test names one mesh twice: " + other + " and " + test_paths[i] + " (give each test once)");
+    throw UsageError("--test " + other + " and --test " + test_paths[i] + " would both write their maps to " + names[i] +
+                     ".map.txt: rename one of them (the maps are named by the test's stem, and by its folders when "
+                     "stems coincide)");
+  }
+  return names;
 }
 
 }  // namespace rfcorr::api

@@ -94,4 +94,14 @@ match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, 
 /// @return the maps M -> R, one vertex of R per test vertex
 MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& options);
 
+/// The names rfcorr-match writes each test's maps under (OUT/NAME.map.txt and OUT/NAME.map.h5): the test mesh's
+/// stem; tests whose stems coincide are named by their path relative to the deepest folder holding all of them,
+/// without the extension (a/x.off and b/x.off -> "a/x" and "b/x", subfolders of OUT), so no map overwrites
+/// another.
+/// @param[in] test_paths  the test meshes as given
+/// @return one name per test, in order ('/' separating subfolders)
+/// @throws UsageError naming both inputs when two tests would still get one name: the same file given twice
+///         (also through a symlink), or x.off and x.ply in one folder
+std::vector<std::string> map_output_names(const std::vector<std::string>& test_paths);
+
 }  // namespace rfcorr::api

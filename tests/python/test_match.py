@@ -104,6 +104,27 @@ def test_rfcorr_match_without_a_reference_is_the_pair_stages(tmp, wolves, free_c
     assert code == 1 and "--reference-labels with --reference-free" in message
 
 
+def test_rfcorr_match_names_tests_with_one_stem_by_their_folders(tmp, wolves):
+    import shutil
+    work, out = os.path.join(tmp, "work"), os.path.join(tmp, "stems")
+    copies = []
+    for folder in ["a", "b"]:
+        os.makedirs(os.path.join(tmp, "scans", folder), exist_ok=True)
+        copies.append(shutil.copy(wolves["wolf2"][0], os.path.join(tmp, "scans", folder, "wolf2.off")))
+    stage("match", "--quiet", "--train", wolves["wolf0"][0], wolves["wolf1"][0], "--reference", wolves["wolf0"][0],
+          "--test", *copies, wolves["wolf1"][0], "--work", work, "--out", out, "--method", "forest",
+          "--set", f"train.num_trees={TREES}")
+    a, b = (np.loadtxt(os.path.join(out, f, "wolf2.map.txt"), dtype=np.int64) for f in ["a", "b"])
+    assert a.shape == (4344,) and np.array_equal(a, b)  # the same mesh: the same map, in two files
+    assert os.path.exists(os.path.join(out, "wolf1.map.h5")) and not os.path.exists(os.path.join(out, "wolf2.map.txt"))
+    # One mesh twice has no second name: refused before any work, naming both.
+    message, code = stage_error("match", "--train", wolves["wolf0"][0], "--reference", wolves["wolf0"][0],
+                                "--test", copies[0], os.path.join(tmp, "scans", "b", "..", "a", "wolf2.off"),
+                                "--work", work, "--out", os.path.join(tmp, "twice"))
+    assert code == 1 and f"--test names one mesh twice: {copies[0]} and " in message
+    assert not os.path.exists(os.path.join(tmp, "twice"))
+
+
 def test_rfcorr_match_bad_input(tmp, wolves):
     message, code = stage_error("match", "--train", wolves["wolf0"][0], "--labels", "identity", "identity",
                                 "--reference", wolves["wolf0"][0], "--test", wolves["wolf2"][0],
