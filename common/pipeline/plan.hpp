@@ -48,7 +48,9 @@ struct Run {
   /// "via_reference" (both mapped to the reference, composed, ZoomOut between the two shapes).
   std::string pair_matching = "direct";
   std::string group;               ///< curve the run's evaluations join (default: the method name)
-  nlohmann::json config;           ///< per-run config overrides (e.g. train.num_trees), on top of the pipeline's
+  /// Per-run config overrides (e.g. train.num_trees), on top of the pipeline's; an object (the protocols that
+  /// make their runs give none, which validation must see as no overrides, not as a malformed value).
+  nlohmann::json config = nlohmann::json::object();
 };
 
 /// A coloured PLY pair to export (paper Fig. 1): the map one method found for one test shape of a run,

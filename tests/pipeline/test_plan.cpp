@@ -79,6 +79,26 @@ TEST_CASE("per-class and sweep protocols; natural order of shape names", "[pipel
   CHECK_THROWS_AS(pipeline::make_plan(s, data.string(), nlohmann::json::object()), UsageError);
 }
 
+TEST_CASE("the protocols that make their runs plan with the real defaults (their runs have no overrides)", "[pipeline]") {
+  // rfcorr-plan validates every run's config against configs/default.json; the protocols' runs carry none.
+  auto data = fake_dataset("plan_protocol_defaults", {{"cat", 8}});
+  std::ifstream in(test::source_file("configs/default.json"));
+  const nlohmann::json defaults = nlohmann::json::parse(in);
+  for (const nlohmann::json& p : {nlohmann::json{{"protocol", "per_class"}, {"train_count", 6}},
+                                  nlohmann::json{{"protocol", "leave_one_out"}, {"train_count", 6}},
+                                  nlohmann::json{{"protocol", "train_count_sweep"}, {"test", "cat0"}, {"counts", {1, 3}}}}) {
+    nlohmann::json q = p;
+    q["name"] = "q";
+    q["dataset"] = "tosca";
+    INFO(q.dump());
+    pipeline::Plan plan;
+    REQUIRE_NOTHROW(plan = pipeline::make_plan(q, data.string(), defaults));
+    REQUIRE(!plan.runs.empty());
+    for (const auto& r : plan.runs) CHECK(r.config == nlohmann::json::object());
+    CHECK(plan.config["train"]["num_trees"] == defaults["train"]["num_trees"]);
+  }
+}
+
 TEST_CASE("malformed pipelines are rejected with what to fix", "[pipeline]") {
   auto data = fake_dataset("plan_bad", {{"cat", 3}});
   auto message = [&](const nlohmann::json& p) {
