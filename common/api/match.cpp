@@ -1,6 +1,9 @@
 #include "api/match.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "api/steps.hpp"
@@ -27,13 +30,18 @@ std::string method_name(MatchMethod method) {
 
 match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, match::PredictionFile X_M,
                                     std::vector<int> label_of_R, const std::string& test_name,
-                                    const std::string& reference_name) {
+                                    const std::string& reference_name, std::optional<match::PredictionFile> X_R) {
+  if (X_R && !label_of_R.empty())
+    throw UsageError("a labelling of " + reference_name +
+                     " was given for matching without a reference: there the labels relate the two predictions, and "
+                     "no vertex of " + reference_name + " carries one");
   match::MatchingProblem p;
   p.M = std::move(M);
   p.R = std::move(R);
   p.prediction_M = std::move(X_M);
+  p.prediction_R = std::move(X_R);
   p.label_of_R = std::move(label_of_R);
-  match::check_problem(p, {test_name, reference_name, "prediction", ""});
+  match::check_problem(p, {test_name, reference_name, "prediction", "prediction of " + reference_name});
   return p;
 }
 
@@ -57,9 +65,10 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   log::Timer total;
   // rfcorr-fps samples the spectrum artifact's (unit-area) mesh in the pipelines; so does this.
   r.samples = farthest_points(problem.M.mesh, o.fps).samples;
-  Eigen::MatrixXd C;
-  if (problem.reference_free()) C = match::predicted_fmap(problem);
-  auto candidates = match::predicted_candidates(problem, C, r.samples, o.gtmatch.max_candidates_per_sample,
+  // Without a reference the candidates come from C_pred (Eq. 18), which the regularisation starts from too.
+  Eigen::MatrixXd C_pred;
+  if (problem.reference_free()) C_pred = match::predicted_fmap(problem);
+  auto candidates = match::predicted_candidates(problem, C_pred, r.samples, o.gtmatch.max_candidates_per_sample,
                                                 o.gtmatch.min_probability);
   log::Timer setup;
   auto solver_M = geodesic::make_solver(problem.M.mesh, o.geodesics.parsed_method(), o.geodesics.heat());
@@ -77,11 +86,13 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
             " left (functional map and point map)");
 
   log::Timer reg;
-  Eigen::MatrixXd C_pred = match::predicted_fmap(problem);
+  if (!problem.reference_free()) C_pred = match::predicted_fmap(problem);
+  // The meshes as rfcorr-fmap passes them: the orientation term (fmap.orientation_weight > 0) needs both.
   auto result = fmap::regularize(C_pred, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
                                  problem.R.mass, r.matches.p, r.matches.q, r.matches.weight,
                                  r.matches.p.empty() ? nullptr : solver_M.get(),
-                                 r.matches.p.empty() ? nullptr : solver_R.get(), o.fmap, &problem.R.mesh.F);
+                                 r.matches.p.empty() ? nullptr : solver_R.get(), o.fmap, &problem.R.mesh.F,
+                                 &problem.M.mesh, &problem.R.mesh);
   r.seconds_regularization = reg.seconds();
   r.C_pred = std::move(result.C_pred);
   r.C = std::move(result.C_reg);
@@ -101,6 +112,47 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
             seconds_text(r.seconds_zoomout));
   r.map = r.map_zoomout;
   return r;
+}
+
+std::vector<std::string> map_output_names(const std::vector<std::string>& test_paths) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<size_t>> by_stem;
+  for (size_t i = 0; i < test_paths.size(); ++i) {
+    names.push_back(fs::path(test_paths[i]).stem().string());
+    by_stem[names.back()].push_back(i);
+  }
+  // Resolved paths, so that the same file under two names is seen as one.
+  auto resolved = [&](size_t i) {
+    std::error_code ec;
+    fs::path p = fs::weakly_canonical(fs::absolute(test_paths[i]), ec);
+    return ec ? fs::absolute(test_paths[i]).lexically_normal() : p;
+  };
+  for (const auto& [stem, tests] : by_stem) {
+    if (tests.size() < 2) continue;
+    std::vector<fs::path> paths;
+    for (size_t i : tests) paths.push_back(resolved(i));
+    fs::path common = paths.front().parent_path();
+    for (const auto& p : paths)
+      while (!common.empty() && std::mismatch(common.begin(), common.end(), p.begin(), p.end()).first != common.end())
+        common = common.parent_path() == common ? fs::path() : common.parent_path();
+    for (size_t k = 0; k < tests.size(); ++k) {
+      const fs::path relative = paths[k].lexically_relative(common);
+      names[tests[k]] = (relative.parent_path() / relative.stem()).generic_string();
+    }
+  }
+  std::map<std::string, size_t> first;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto [at, fresh] = first.emplace(names[i], i);
+    if (fresh) continue;
+    const std::string& other = test_paths[at->second];
+    if (resolved(at->second) == resolved(i))
+      throw UsageError("--test names one mesh twice: " + other + " and " + test_paths[i] + " (give each test once)");
+    throw UsageError("--test " + other + " and --test " + test_paths[i] + " would both write their maps to " + names[i] +
+                     ".map.txt: rename one of them (the maps are named by the test's stem, and by its folders when "
+                     "stems coincide)");
+  }
+  return names;
 }
 
 }  // namespace rfcorr::api

@@ -79,6 +79,26 @@ TEST_CASE("per-class and sweep protocols; natural order of shape names", "[pipel
   CHECK_THROWS_AS(pipeline::make_plan(s, data.string(), nlohmann::json::object()), UsageError);
 }
 
+TEST_CASE("the protocols that make their runs plan with the real defaults (their runs have no overrides)", "[pipeline]") {
+  // rfcorr-plan validates every run's config against configs/default.json; the protocols' runs carry none.
+  auto data = fake_dataset("plan_protocol_defaults", {{"cat", 8}});
+  std::ifstream in(test::source_file("configs/default.json"));
+  const nlohmann::json defaults = nlohmann::json::parse(in);
+  for (const nlohmann::json& p : {nlohmann::json{{"protocol", "per_class"}, {"train_count", 6}},
+                                  nlohmann::json{{"protocol", "leave_one_out"}, {"train_count", 6}},
+                                  nlohmann::json{{"protocol", "train_count_sweep"}, {"test", "cat0"}, {"counts", {1, 3}}}}) {
+    nlohmann::json q = p;
+    q["name"] = "q";
+    q["dataset"] = "tosca";
+    INFO(q.dump());
+    pipeline::Plan plan;
+    REQUIRE_NOTHROW(plan = pipeline::make_plan(q, data.string(), defaults));
+    REQUIRE(!plan.runs.empty());
+    for (const auto& r : plan.runs) CHECK(r.config == nlohmann::json::object());
+    CHECK(plan.config["train"]["num_trees"] == defaults["train"]["num_trees"]);
+  }
+}
+
 TEST_CASE("malformed pipelines are rejected with what to fix", "[pipeline]") {
   auto data = fake_dataset("plan_bad", {{"cat", 3}});
   auto message = [&](const nlohmann::json& p) {
@@ -193,10 +213,11 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
     REQUIRE(rules.count(stem + ".test.ply"));
     const auto& rule = rules.at(stem + ".test.ply");
     CHECK(rule.grouped);
-    CHECK(rule.targets == std::vector<std::string>{stem + ".test.ply", stem + ".reference.ply"});
-    CHECK(std::count(all.begin(), all.end(), stem + ".test.ply") == 1);
-    CHECK(std::count(all.begin(), all.end(), stem + ".reference.ply") == 1);
+    CHECK(rule.targets == std::vector<std::string>{stem + ".test.ply", stem + ".reference.ply", stem + ".html"});
+    for (const auto& file : rule.targets) CHECK(std::count(all.begin(), all.end(), file) == 1);
     CHECK_THAT(rule.recipe, Catch::Contains("rfcorr-colorize"));
+    CHECK(argument(rule.recipe, "--html") == stem + ".html");
+    CHECK_THAT(rule.recipe, Catch::Contains("--title 'x: " + e.test + " -> cat0 (" + e.method + ")'"));
     // The same map artifact and dataset as the method's evaluation, made by the method's stage.
     const std::string eval_file = "OUT/work/runs/a/" + e.test + "." + e.method + ".eval.h5";
     const auto& eval = rules.at(eval_file);
@@ -218,6 +239,23 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
   }
   CHECK(argument(rules.at("OUT/export/cat3.forest.test.ply").recipe, "--map-dataset") == "map_forest");
   CHECK(argument(rules.at("OUT/export/cat2.zoomout.test.ply").recipe, "--map") == "OUT/work/runs/a/cat2.zoomout.h5");
+  // The summary links the pages, so it is told that they exist.
+  CHECK_THAT(rules.at("OUT/summary.md").recipe, Catch::Contains(" --viewer-pages "));
+
+  // A build without three.js exports the PLY pairs alone, and the summary does not link pages.
+  pipeline::MakefileOptions no_viewer{"BIN", "OUT", "p.json"};
+  no_viewer.viewer_pages = false;
+  const auto plain = parse_rules(pipeline::makefile(plan, no_viewer));
+  const auto& pair = plain.at("OUT/export/cat2.regularized.test.ply");
+  CHECK(pair.targets == std::vector<std::string>{"OUT/export/cat2.regularized.test.ply", "OUT/export/cat2.regularized.reference.ply"});
+  CHECK(pair.recipe.find("--html") == std::string::npos);
+  CHECK(plain.count("OUT/export/cat2.regularized.html") == 0);
+  CHECK(plain.at("OUT/summary.md").recipe.find("--viewer-pages") == std::string::npos);
+  // Nor does a plan without exports.
+  auto q = p;
+  q.erase("export");
+  const auto none = parse_rules(pipeline::makefile(pipeline::make_plan(q, data.string(), nlohmann::json::object()), {"BIN", "OUT", "p.json"}));
+  CHECK(none.at("OUT/summary.md").recipe.find("--viewer-pages") == std::string::npos);
 
   auto message = [&](const nlohmann::json& exports) {
     auto q = p;
