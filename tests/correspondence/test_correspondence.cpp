@@ -81,7 +81,7 @@ TEST_CASE("common-point files are 1-based, may name a vertex twice and leave ver
   }
 }
 
-TEST_CASE("two shapes' common points pair line by line; differing counts name both files", "[correspondence]") {
+TEST_CASE("two shapes' common points pair line by line, and differing counts name both files", "[correspondence]") {
   auto dir = test::scratch_dir("corr_pair");
   auto a = correspondence::read_common_points(write(dir, "a.vts", "1\n3\n3\n").string(), 3, 1);
   auto b = correspondence::read_common_points(write(dir, "b.vts", "2\n1\n4\n").string(), 4, 1);
@@ -112,7 +112,7 @@ TEST_CASE("vertex-pair files: 'a b' per line, a may repeat, bad lines named", "[
         std::string::npos);
 }
 
-TEST_CASE("labels from pairs: the first pair of a vertex wins; uncovered vertices take the nearest named one's", "[correspondence]") {
+TEST_CASE("labels from pairs: the first pair of a vertex wins, and uncovered vertices take the nearest named one's", "[correspondence]") {
   correspondence::PointPairs pairs;
   pairs.source = {0, 4, 4, 9};
   pairs.target = {7, 5, 6, 2};

@@ -201,7 +201,7 @@ TEST_CASE("bad correspondence descriptions and missing files are named before an
   CHECK(error_of([&] { pipeline::make_plan(bad, root.string(), defaults); }).find("pair_matching 'through'") != std::string::npos);
 }
 
-TEST_CASE("pairs {\"all\": [...]} are every pair i < j; via_reference composes the maps to the reference", "[pipeline][correspondence]") {
+TEST_CASE("pairs {\"all\": [...]} are every pair i < j, and via_reference composes the maps to the reference", "[pipeline][correspondence]") {
   auto root = test::scratch_dir("plan_pairs_all");
   SquareData data(root);
   auto p = square_pipeline();

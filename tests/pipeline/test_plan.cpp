@@ -59,7 +59,7 @@ TEST_CASE("leave-one-out: every test of a big enough class gets 6 other shapes o
   CHECK(differ > 10);
 }
 
-TEST_CASE("per-class and sweep protocols; natural order of shape names", "[pipeline]") {
+TEST_CASE("per-class and sweep protocols, and the natural order of shape names", "[pipeline]") {
   auto data = fake_dataset("plan_quick", {{"cat", 11}, {"dog", 9}});
   nlohmann::json p = {{"name", "q"}, {"dataset", "tosca"}, {"protocol", "per_class"}, {"train_count", 6}};
   auto plan = pipeline::make_plan(p, data.string(), nlohmann::json::object());

@@ -235,7 +235,7 @@ TEST_CASE("k values are sorted, deduplicated, completed by the standard WKS and 
   CHECK_THROWS_AS(wks::resolve_energy_grid(o, Eigen::VectorXd::LinSpaced(10, 0, 9), 1), UsageError);
 }
 
-TEST_CASE("a WKS table survives writing and reading; malformed files are input errors", "[wks]") {
+TEST_CASE("a WKS table survives writing and reading, and malformed files are input errors", "[wks]") {
   const auto s = spectrum_of(test::perturbed(test::icosphere(2), 0.05, 26), 20);
   const auto t = table_of(s, {3, 8});
   const auto dir = test::scratch_dir("wks_io");
