@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv);
   AffinityOptions options;
   std::string test, reference, out;
-  stage::Cli cli("rfcorr-affinity",
+  stage::Cli cli(stage::stage_info("affinity"),
                  "The WKS-affinity baseline of the paper: for each vertex of M, its nearest vertices of R in "
                  "standard-WKS space (all eigenpairs, L2-normalised) share its probability by Gaussian affinity. "
                  "Writes a 'prediction' artifact whose labels are the vertices of R, so rfcorr-gtmatch and "

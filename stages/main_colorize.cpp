@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv);
   std::string test, reference, map_file, dataset = "map", out_test, out_reference, out_html, title;
   stage::Cli cli(
-      "rfcorr-colorize",
+      stage::stage_info("colorize"),
       "Shows a point map T: M -> R as two coloured meshes (binary PLY with per-vertex RGB, as in the paper's\n"
       "Fig. 1): each vertex of the reference R is coloured by its position (x, y, z normalised to R's bounding\n"
       "box -> red, green, blue), each vertex m of the test shape M gets the colour of T(m). A good map paints\n"

@@ -21,7 +21,7 @@ std::vector<int> read_map(const std::string& path, const std::string& dataset) {
 int main(int argc, char** argv) {
   stage::tune_process(argv);
   std::string a_path, b_path, reference, out, a_dataset = "map", b_dataset = "map";
-  stage::Cli cli("rfcorr-compose",
+  stage::Cli cli(stage::stage_info("compose"),
                  "Composes a map A -> R with the inverse of a map B -> R into a map A -> B: each vertex x of A goes "
                  "to the vertex of B whose image on R lies nearest (in R's coordinates) to x's image. Writes /map "
                  "(int32 [|A|]).");

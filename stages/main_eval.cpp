@@ -27,7 +27,7 @@ void report(const std::string& what, const eval::Summary& s) {
 int main(int argc, char** argv) {
   stage::tune_process(argv);
   stage::Cli cli(
-      "rfcorr-eval",
+      stage::stage_info("eval"),
       "Evaluates a map M -> N against the ground truth: per-vertex error d_N(f(m), g(m)) / sqrt(Area(N)),\n"
       "plain and symmetry-aware, its cumulative curve on [0, curve_max], mean, fractions within 0.05 and 0.1,\n"
       "area under the curve ('eval' artifact, and CSV with --csv PREFIX).\n"

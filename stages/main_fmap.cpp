@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   fmap::RegularizeOptions options;
   geodesic::GeodesicsOptions geodesics;
   std::string test, reference, prediction, matches_file, reference_prediction, sym_file, out;
-  stage::Cli cli("rfcorr-fmap",
+  stage::Cli cli(stage::stage_info("fmap"),
                  "Computes the functional map C_MR the prediction induces (Eq. 8; Eq. 18 without a reference), "
                  "regularises it with the weighted matches of rfcorr-gtmatch (Eq. 16, one k x k solve), and "
                  "converts both to point maps M -> R. Writes /C_pred and /C (float64 [k, k]), /map (the "

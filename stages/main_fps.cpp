@@ -10,7 +10,7 @@ using namespace rfcorr;
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
-  stage::Cli cli("rfcorr-fps",
+  stage::Cli cli(stage::stage_info("fps"),
                  "Farthest point sampling of a mesh's vertices: Euclidean (the paper's choice) or geodesic.\n"
                  "Writes an 'fps' artifact: /samples int32 [S] in the order taken, /radius float64 [S].");
   std::string mesh_path, out_path;

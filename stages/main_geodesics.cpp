@@ -16,7 +16,7 @@ using namespace rfcorr;
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
-  stage::Cli cli("rfcorr-geodesics",
+  stage::Cli cli(stage::stage_info("geodesics"),
                  "Distance maps from source vertices to every vertex, exact (CGAL shortest paths) or by the heat\n"
                  "method. Writes a 'geodesics' artifact: /distances float32 [S, #V] (+inf where a vertex cannot\n"
                  "be reached from the source), /sources int32 [S], /unreachable int64 [S].");

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   match::SparseMatchingOptions options;
   geodesic::GeodesicsOptions geodesics;
   std::string test, reference, prediction, samples_file, reference_prediction, out;
-  stage::Cli cli("rfcorr-gtmatch",
+  stage::Cli cli(stage::stage_info("gtmatch"),
                  "Selects sparse, weighted matches between the test shape M and the reference R: the candidates are "
                  "the predicted targets of M's farthest point samples (Eq. 15), the payoff rewards pairs of matches "
                  "that preserve geodesic distances, and the support of the game's equilibrium are the matches. "

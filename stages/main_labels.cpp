@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv);
   std::string mesh_path, reference_path, points_path, reference_points_path, pairs_path, out_path;
   LabelsSection section;
-  stage::Cli cli("rfcorr-labels",
+  stage::Cli cli(stage::stage_info("labels"),
                  "Labels each vertex of a training shape by a vertex of the reference (the forest's label set) from "
                  "correspondence files: the two shapes' common-point files (line k of each names its vertex at "
                  "common point k) or a file of 'shape-vertex reference-vertex' pairs. A vertex named by several "

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   forest::PredictOptions predict;
   api::MatchOptions match_options;
   stage::Cli cli(
-      "rfcorr-match",
+      stage::stage_info("match"),
       "Matches test meshes to a reference in one call: spectra and WKS tables of every shape, a forest on the\n"
       "training shapes (their labellings: 'identity' for shapes in vertex correspondence with the first, or a\n"
       "labelling / correspondence file as rfcorr-train reads it), its prediction for each test shape, then the\n"

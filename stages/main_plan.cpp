@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   std::string curves;
   std::string eval_config, format = "make", stage_threads = "1";
   bool summary = false;
-  stage::Cli cli("rfcorr-plan",
+  stage::Cli cli(stage::stage_info("plan"),
                  "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
                  "stages file to file, and writes one config file per section so that make redoes only what a "
                  "changed section affects. Where DATA holds the compressed datasets (with their `unpack` script) "

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv);
   std::string forest_path, wks_path, out_path;
   forest::PredictOptions options;
-  stage::Cli cli("rfcorr-predict",
+  stage::Cli cli(stage::stage_info("predict"),
                  "Classifies every vertex of a test shape with a trained forest: X_M (labels x vertices, CSR) "
                  "averages the leaf distributions of the trees (paper Eqs. 1-2); the MAP label and its "
                  "probability per vertex come with it. Pruning of the support is optional and off by default.");

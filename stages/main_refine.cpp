@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv);
   fmap::ZoomOutOptions options;
   std::string test, reference, map_file, dataset = "map", sym_file, out;
-  stage::Cli cli("rfcorr-refine",
+  stage::Cli cli(stage::stage_info("refine"),
                  "Refines a point map M -> R with ZoomOut: alternately the pull-back functional map of the current "
                  "map on the first k eigenpairs and the point map it encodes, k growing from refine.k_start to "
                  "refine.k_end. Writes /map (int32 [|M|]) and /C (the last pull-back map, float64 [k, k]).");

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv, /*passive_openmp_wait=*/true);
   std::string mesh_path, out_path, operators_path;
   spectral::SpectrumOptions options;
-  stage::Cli cli("rfcorr-spectrum",
+  stage::Cli cli(stage::stage_info("spectrum"),
                  "Scales a mesh to unit area and computes the first k eigenpairs of its cotangent Laplacian "
                  "(W phi = lambda A phi, lumped mass), writing them with the mesh and the mass.");
   cli.add_path("--mesh", &mesh_path, "input mesh (.off, .ply, .obj, .mat)");

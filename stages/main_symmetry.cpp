@@ -15,7 +15,7 @@ using namespace rfcorr;
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
-  stage::Cli cli("rfcorr-symmetry",
+  stage::Cli cli(stage::stage_info("symmetry"),
                  "Left/right symmetry map of a shape (the null pose of a class; it serves every pose of the class):\n"
                  "reflect across the best symmetry plane, refine it by trimmed ICP, match each vertex to the vertex\n"
                  "nearest to its reflection. Writes a 'symmetry' artifact: /symmetry int32 [#V] (0-based),\n"

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> wks_paths, label_paths, merge_paths;
   std::string out_path, tree_range;
   api::TrainSection section;
-  stage::Cli cli("rfcorr-train",
+  stage::Cli cli(stage::stage_info("train"),
                  "Trains a random forest that maps vertices to canonical labels from the WKS tables of reference "
                  "shapes (paper Sec. 2): every labelled vertex of every shape is a sample. Labels are the vertex "
                  "indices (shapes sharing connectivity) unless --labels gives a labelling file per shape.");

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv, /*passive_openmp_wait=*/true);
   std::string spectrum_path, out_path;
   wks::WksOptions options;
-  stage::Cli cli("rfcorr-wks",
+  stage::Cli cli(stage::stage_info("wks"),
                  "Computes the wave kernel signatures p(x; e, k) of a spectrum over a grid of energies e and "
                  "eigenpair counts k (plus the standard WKS, all k), as the forest's feature table.");
   cli.add_path("--spectrum", &spectrum_path, "input spectrum artifact (from rfcorr-spectrum)");

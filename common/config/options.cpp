@@ -7,15 +7,6 @@
 
 namespace rfcorr::config {
 
-const std::vector<std::string>& known_sections() {
-  // One line per stage section; keep in step with configs/default.json (a test checks both agree).
-  static const std::vector<std::string> sections = {
-      "spectrum", "wks", "train", "predict", "affinity", "fps", "geodesics", "symmetry", "gtmatch", "fmap", "refine", "eval",
-      "labels",
-  };
-  return sections;
-}
-
 bool OptionSet::has(const std::string& key) const { return find(key) != nullptr; }
 
 const OptionSet::Entry* OptionSet::find(const std::string& key) const {

@@ -86,10 +86,6 @@ class OptionSet {
   std::vector<Entry> entries_;
 };
 
-/// Names of every config section any stage binds; a config file naming another section is rejected, so
-/// that a typo in a section name cannot silently leave the defaults in force.
-const std::vector<std::string>& known_sections();
-
 /// Builds the OptionSet of an Options struct that has `void declare(OptionSet&)`.
 template <class Options>
 OptionSet bind(const std::string& section, Options* options) {

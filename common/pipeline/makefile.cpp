@@ -7,26 +7,13 @@
 #include <set>
 #include <sstream>
 
+#include "stage/registry.hpp"
 #include "util/error.hpp"
 
 namespace fs = std::filesystem;
 
 namespace rfcorr::pipeline {
 namespace {
-
-// The config sections each stage reads (its --config file list).
-const std::map<std::string, std::vector<std::string>>& stage_sections() {
-  static const std::map<std::string, std::vector<std::string>> s = {
-      {"spectrum", {"spectrum"}},          {"wks", {"wks"}},
-      {"train", {"train"}},                {"predict", {"predict"}},
-      {"affinity", {"affinity"}},          {"fps", {"fps"}},
-      {"symmetry", {"symmetry"}},          {"gtmatch", {"gtmatch", "geodesics"}},
-      {"fmap", {"fmap", "geodesics"}},     {"refine", {"refine"}},
-      {"eval", {"eval", "geodesics"}},     {"labels", {"labels"}},
-      {"compose", {}},
-  };
-  return s;
-}
 
 // The order in which a matching's maps are evaluated (and so listed in the curves).
 const std::vector<std::string> kMethodOrder = {"forest", "regularized", "zoomout", "wks"};
@@ -81,12 +68,13 @@ class Writer {
                     const std::string& args, const Run* run = nullptr) {
     if (!done_.insert(targets.front()).second) return;
     std::string configs;
-    for (const auto& section : stage_sections().at(stage)) {
+    const stage::StageInfo& info = stage::stage_info(stage);
+    for (const auto& section : info.sections) {
       deps.push_back(config_file(section, run));
       configs += " --config " + config_file(section, run);
     }
     raw_rule(targets, std::move(deps),
-             {"@mkdir -p $(@D)", "$(LAUNCH) $(BIN)/rfcorr-" + stage + " --quiet" + configs + " " + args}, stage, run);
+             {"@mkdir -p $(@D)", "$(LAUNCH) $(BIN)/" + info.executable() + " --quiet" + configs + " " + args}, stage, run);
   }
 
   /// Adds a rule with its recipe as written (make's $@, $^ and $(BIN) allowed): the plan's own steps.
@@ -166,7 +154,7 @@ void write_config_files(const Plan& plan, const MakefileOptions& o) {
   const std::string work = (fs::path(o.out_dir) / "work").string();
   // Every section a stage reads gets its file, also one the defaults leave empty.
   std::set<std::string> sections;
-  for (const auto& [stage, list] : stage_sections()) sections.insert(list.begin(), list.end());
+  sections.insert(stage::known_sections().begin(), stage::known_sections().end());
   for (auto it = plan.config.begin(); it != plan.config.end(); ++it)
     if (it.key()[0] != '_') sections.insert(it.key());
   for (const auto& section : sections)

@@ -20,6 +20,20 @@ namespace rfcorr::stage {
 
 Cli::Cli(std::string program, std::string summary) : program_(std::move(program)), summary_(std::move(summary)) {}
 
+Cli::Cli(const StageInfo& stage, std::string summary)
+    : program_(stage.executable()), summary_(std::move(summary)), stage_(&stage) {}
+
+void Cli::check_registered_section(const std::string& name) const {
+  if (!stage_) return;
+  if (std::find(stage_->sections.begin(), stage_->sections.end(), name) == stage_->sections.end())
+    throw std::logic_error(program_ + " binds config section '" + name +
+                           "', which the stage registry does not list for it (common/stage/registry.cpp)");
+}
+
+void Cli::add_action(const std::string& flag, const std::string& help, std::function<void()> action) {
+  actions_.push_back({flag, help, std::move(action)});
+}
+
 void Cli::add_path(const std::string& flag, std::string* value, const std::string& help, bool required) {
   files_.push_back({flag, help, value, nullptr, required, false, true});
   if (flag.rfind("--out", 0) == 0) files_.back().output = 1;
@@ -73,7 +87,7 @@ void Cli::apply_config_file(const std::string& path) {
     throw UsageError(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
   }
   if (!j.is_object()) throw UsageError(path + ": a config file is a JSON object of sections");
-  const auto& known = config::known_sections();
+  const auto& known = known_sections();
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (!it.key().empty() && it.key()[0] == '_') continue;
     if (std::find(known.begin(), known.end(), it.key()) == known.end()) {
@@ -87,6 +101,11 @@ void Cli::apply_config_file(const std::string& path) {
 }
 
 bool Cli::parse(int argc, char** argv) {
+  if (stage_)
+    for (const auto& name : stage_->sections)
+      if (!find_section(name))
+        throw std::logic_error(program_ + " does not bind config section '" + name +
+                               "', which the stage registry lists for it (common/stage/registry.cpp)");
   std::vector<std::string> args(argv + 1, argv + argc);
   std::vector<std::string> config_files;
   std::vector<std::string> sets;
@@ -113,6 +132,11 @@ bool Cli::parse(int argc, char** argv) {
       return false;
     } else if (a == "--print-config") {
       print_config = true;
+    } else if (auto action = std::find_if(actions_.begin(), actions_.end(), [&](const Action& x) { return x.flag == a; });
+               action != actions_.end()) {
+      if (has_inline) throw UsageError(a + " takes no value");
+      action->run();
+      return false;
     } else if (a == "--quiet" || a == "-q") {
       log::set_quiet(true);
     } else if (a == "--force") {
@@ -216,6 +240,9 @@ void Cli::check_paths() const {
 }
 
 io::Provenance Cli::provenance(const std::string& kind, const std::vector<std::string>& inputs) const {
+  if (stage_ && std::find(stage_->outputs.begin(), stage_->outputs.end(), kind) == stage_->outputs.end())
+    throw std::logic_error(program_ + " writes a '" + kind +
+                           "' artifact, which the stage registry does not list among its outputs");
   return io::Provenance{kind, program_, resolved_config(), inputs};
 }
 
@@ -227,13 +254,15 @@ std::string Cli::help() const {
     out << " " << (f.required ? arg : "[" + arg + "]");
   }
   out << " [options]\n\n" << summary_ << "\n\n";
-  if (!files_.empty()) {
+  if (!files_.empty() || !actions_.empty()) {
     out << "arguments:\n";
     for (const auto& f : files_) {
       std::string lhs = "  " + f.flag + (f.flag_value ? "" : f.values ? (f.is_path ? " FILE..." : " VALUE...") : (f.is_path ? " FILE" : " VALUE"));
       out << lhs << std::string(lhs.size() < 28 ? 28 - lhs.size() : 1, ' ') << f.help
           << (f.required ? "" : " (optional)") << "\n";
     }
+    for (const auto& a : actions_)
+      out << "  " << a.flag << std::string(a.flag.size() + 2 < 28 ? 26 - a.flag.size() : 1, ' ') << a.help << "\n";
     out << "\n";
   }
   out << "common options:\n"

@@ -10,13 +10,21 @@
 
 #include "config/options.hpp"
 #include "io/artifact.hpp"
+#include "stage/registry.hpp"
 
 namespace rfcorr::stage {
 
 class Cli {
  public:
-  /// @param[in] program  executable name, e.g. "rfcorr-spectrum"
+  /// The command line of a registered stage (stage/registry.hpp): its executable name comes from the
+  /// registry, add_section accepts exactly the stage's registered sections (parse() fails when one is left
+  /// unbound) and provenance() only its registered output kinds; a mismatch is a programming error
+  /// (std::logic_error, exit 5), which tests/stage/test_drift.cpp finds by running every stage.
+  /// @param[in] stage    e.g. stage_info("spectrum")
   /// @param[in] summary  one paragraph for --help
+  Cli(const StageInfo& stage, std::string summary);
+  /// The command line of a program outside the registry (tests): nothing is checked against it.
+  /// @param[in] program  executable name, e.g. "rfcorr-toy"
   Cli(std::string program, std::string summary);
 
   /// A file option `--flag FILE`. Required ones missing are a usage error. A flag whose name starts with
@@ -40,8 +48,13 @@ class Cli {
   /// Binds a config section to an Options struct with `void declare(config::OptionSet&)`.
   template <class Options>
   void add_section(const std::string& name, Options* options) {
+    check_registered_section(name);
     sections_.push_back(std::make_unique<config::OptionSet>(config::bind(name, options)));
   }
+
+  /// A switch `--flag` that runs `action` instead of the stage (as --help does): parse() then returns false
+  /// without asking for the required files.
+  void add_action(const std::string& flag, const std::string& help, std::function<void()> action);
 
   /// Parses the command line. Returns false when the stage has nothing more to do (--help or --print-config
   /// printed). Throws UsageError on a bad command line or config.
@@ -71,8 +84,15 @@ class Cli {
   FileOption* find_option(const std::string& flag);
   config::OptionSet* find_section(const std::string& name);
   void apply_config_file(const std::string& path);
+  void check_registered_section(const std::string& name) const;
 
   std::string program_, summary_;
+  const StageInfo* stage_ = nullptr;  // null outside the registry
+  struct Action {
+    std::string flag, help;
+    std::function<void()> run;
+  };
+  std::vector<Action> actions_;
   std::vector<FileOption> files_;
   std::vector<std::unique_ptr<config::OptionSet>> sections_;
 };

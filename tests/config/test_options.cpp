@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "config/options.hpp"
+#include "stage/registry.hpp"
 #include "test_support.hpp"
 #include "util/error.hpp"
 
@@ -88,7 +89,7 @@ TEST_CASE("configs/default.json names only known sections", "[config]") {
   std::ifstream in(rfcorr::test::source_file("configs/default.json"));
   REQUIRE(in);
   auto j = nlohmann::json::parse(in);
-  const auto& known = rfcorr::config::known_sections();
+  const auto& known = rfcorr::stage::known_sections();
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key()[0] == '_') continue;
     INFO("section " << it.key());
