@@ -14,6 +14,7 @@
 #include <mutex>
 
 #include "api/match.hpp"
+#include "api/sections.hpp"
 #include "api/steps.hpp"
 #include "eval/colorize.hpp"
 #include "eval/colorize_html.hpp"
@@ -538,20 +539,7 @@ PYBIND11_MODULE(_rfcorr, m) {
     omp_set_num_threads(n);
   }, "n"_a, "Worker threads of the library (as a stage's --threads; results do not depend on it).");
   m.def("defaults", [](const std::string& section) {
-    nlohmann::json j;
-    auto put = [&](auto options) { j = config::bind(section, &options).defaults_json(); };
-    if (section == "spectrum") put(spectral::SpectrumOptions{});
-    else if (section == "wks") put(wks::WksOptions{});
-    else if (section == "train") put(api::TrainSection{});
-    else if (section == "predict") put(forest::PredictOptions{});
-    else if (section == "fps") put(sampling::FpsOptions{});
-    else if (section == "geodesics") put(geodesic::GeodesicsOptions{});
-    else if (section == "gtmatch") put(match::SparseMatchingOptions{});
-    else if (section == "fmap") put(fmap::RegularizeOptions{});
-    else if (section == "refine") put(fmap::ZoomOutOptions{});
-    else if (section == "eval") put(eval::EvalOptions{});
-    else throw UsageError("defaults('" + section + "'): no such section (spectrum, wks, train, predict, fps, geodesics, gtmatch, fmap, refine, eval)");
-    return py::module_::import("json").attr("loads")(j.dump());
+    return py::module_::import("json").attr("loads")(api::section_defaults(section).dump());
   }, "section"_a, "The defaults of a config section, as the stages declare them (dict).");
 
   m.def("read_mesh", [](const std::string& path) {

@@ -12,16 +12,6 @@
 using namespace rfcorr;
 
 namespace {
-struct AffinityOptions {
-  int neighbours = 15;   ///< support per vertex, comparable with a 15-tree forest's
-  int dimensions = 20;   ///< principal components of the WKS searched (0 = all 100 energies)
-  void declare(config::OptionSet& s) {
-    s.add("neighbours", &neighbours, "nearest reference vertices in WKS space that share each vertex's probability");
-    s.add("dimensions", &dimensions,
-          "search the nearest neighbours in this many principal components of the reference's WKS (0 = all)");
-  }
-};
-
 // The standard WKS (all eigenpairs: the table's largest k, Aubry's per-energy form whatever the table's),
 // one L2-normalised descriptor per vertex.
 fmap::RowMatrixXf standard_wks(const wks::WksTable& t, const std::string& name) {
@@ -38,7 +28,7 @@ fmap::RowMatrixXf standard_wks(const wks::WksTable& t, const std::string& name) 
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
-  AffinityOptions options;
+  match::AffinityOptions options;
   std::string test, reference, out;
   stage::Cli cli(stage::stage_info("affinity"),
                  "The WKS-affinity baseline of the paper: for each vertex of M, its nearest vertices of R in "

@@ -14,19 +14,6 @@ using namespace rfcorr;
 
 namespace {
 
-/// Config section "labels".
-struct LabelsSection {
-  int base = 1;
-  std::string uncovered = "nearest";
-
-  void declare(config::OptionSet& s) {
-    s.add("base", &base, "index base (0 or 1) of the correspondence files (FAUST_r .vts: 1)");
-    s.add("uncovered", &uncovered,
-          "vertices no correspondence names: nearest (the label of the nearest named vertex along the mesh's "
-          "edges) | exclude (unlabelled: not trained on)");
-  }
-};
-
 void write_labels(const std::string& path, const std::vector<int>& labels) {
   const std::string tmp = path + ".tmp";
   {
@@ -45,7 +32,7 @@ void write_labels(const std::string& path, const std::vector<int>& labels) {
 int main(int argc, char** argv) {
   stage::tune_process(argv);
   std::string mesh_path, reference_path, points_path, reference_points_path, pairs_path, out_path;
-  LabelsSection section;
+  correspondence::LabelsOptions section;
   stage::Cli cli(stage::stage_info("labels"),
                  "Labels each vertex of a training shape by a vertex of the reference (the forest's label set) from "
                  "correspondence files: the two shapes' common-point files (line k of each names its vertex at "

@@ -2,7 +2,9 @@
 // stages file to file (Makefile.experiments calls it, then make), or writes an experiment's summary.
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
+#include "api/sections.hpp"
 #include "pipeline/makefile.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/snakefile.hpp"
@@ -62,6 +64,11 @@ int main(int argc, char** argv) {
   cli.add_path("--eval-config", &eval_config,
                "summary mode: the resolved eval section the evaluations ran with (stated in the summary)", false);
   cli.add_flag("--summary", &summary, "write the summary (to --out) from --curves instead of a plan");
+  // rfcorr-plan prints the defaults because it is the program that reads them (--defaults): the one place
+  // where every stage's sections come together.
+  cli.add_action("--print-default-config",
+                 "print the defaults of every config section from the code's declarations (configs/default.json) and exit",
+                 [] { std::cout << api::default_config_text(); });
   return stage::run(cli, argc, argv, [&] {
     nlohmann::json pipeline = read_json(pipeline_file);
     if (summary) {

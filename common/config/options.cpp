@@ -9,6 +9,12 @@ namespace rfcorr::config {
 
 bool OptionSet::has(const std::string& key) const { return find(key) != nullptr; }
 
+std::vector<std::string> OptionSet::keys() const {
+  std::vector<std::string> out;
+  for (const auto& e : entries_) out.push_back(e.key);
+  return out;
+}
+
 const OptionSet::Entry* OptionSet::find(const std::string& key) const {
   for (const auto& e : entries_)
     if (e.key == key) return &e;

@@ -51,6 +51,8 @@ class OptionSet {
 
   const std::string& section() const { return section_; }
   bool has(const std::string& key) const;
+  /// The keys in declaration order.
+  std::vector<std::string> keys() const;
 
   /// The current values, as a JSON object (key -> value).
   nlohmann::json to_json() const;

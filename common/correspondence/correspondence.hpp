@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "config/options.hpp"
 #include "mesh/mesh.hpp"
 
 namespace rfcorr::correspondence {
@@ -70,6 +71,19 @@ std::vector<int> labels_from_pairs(const PointPairs& pairs, int num_source);
 /// @param[in,out] labels  one label per vertex, -1 = none
 /// @return the number of vertices that got a label
 int fill_from_nearest(const mesh::TriMesh& mesh, std::vector<int>& labels);
+
+/// Config section "labels" (rfcorr-labels).
+struct LabelsOptions {
+  int base = 1;
+  std::string uncovered = "nearest";
+
+  void declare(config::OptionSet& s) {
+    s.add("base", &base, "index base (0 or 1) of the correspondence files (FAUST_r .vts: 1)");
+    s.add("uncovered", &uncovered,
+          "vertices no correspondence names: nearest (the label of the nearest named vertex along the mesh's "
+          "edges) | exclude (unlabelled: not trained on)");
+  }
+};
 
 }  // namespace rfcorr::correspondence
 

@@ -8,10 +8,22 @@
 // regularisation runs on it.
 #include <Eigen/SparseCore>
 
+#include "config/options.hpp"
 #include "fmap/nearest.hpp"
 #include "match/candidates.hpp"
 
 namespace rfcorr::match {
+
+/// Config section "affinity" (rfcorr-affinity).
+struct AffinityOptions {
+  int neighbours = 15;   ///< support per vertex, comparable with a 15-tree forest's
+  int dimensions = 20;   ///< principal components of the WKS searched (0 = all 100 energies)
+  void declare(config::OptionSet& s) {
+    s.add("neighbours", &neighbours, "nearest reference vertices in WKS space that share each vertex's probability");
+    s.add("dimensions", &dimensions,
+          "search the nearest neighbours in this many principal components of the reference's WKS (0 = all)");
+  }
+};
 
 /// @param[in] descriptors_M  |M| x d descriptors of M (e.g. the standard WKS, rows L2-normalised)
 /// @param[in] descriptors_R  |R| x d descriptors of R
