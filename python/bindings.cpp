@@ -617,8 +617,8 @@ PYBIND11_MODULE(_rfcorr, m) {
     Sections sections("rfcorr.geodesics");
     sections.add("geodesics", &options, true);
     sections.apply(kwargs);
-    if (!method.is_none()) options.method = method.cast<std::string>();
-    const geodesic::Method m = options.parsed_method();
+    if (!method.is_none()) options.method = geodesic::parse_method(method.cast<std::string>(), "geodesics.method");
+    const geodesic::Method m = options.method;
     mesh::TriMesh mesh = to_mesh(V, F, "mesh");
     std::vector<int> sources;
     if (sources_h.is_none()) {
@@ -638,7 +638,7 @@ PYBIND11_MODULE(_rfcorr, m) {
     double* dst = out.mutable_data();
     {
       LongCall call;
-      auto solver = geodesic::make_solver(mesh, m, options.heat());
+      auto solver = geodesic::make_solver(mesh, m, options.heat);
       // Handed over by blocks straight into the (S x n) result: never a second n x S copy.
       const Eigen::Index n = mesh.num_vertices();
       solver->distances_by_block(sources, [&](int first, const Eigen::Ref<const Eigen::MatrixXd>& block) {

@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
                                             : std::filesystem::path(map_paths[i]).stem().string();
       info.truth = truth_name;
       info.symmetry = sym_path.empty() ? sym_points_path : sym_path;
-      info.method = options.method;
+      info.method = config::enum_name(eval::distance_method_names(), options.method);
       const std::string prefix = K > 1 ? info.label + ": " : "";
       report(prefix + "plain", results[i].summary);
       if (with_sym) report(prefix + "symmetry-aware", results[i].summary_sym);

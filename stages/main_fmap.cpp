@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
     log::Timer setup;
     std::unique_ptr<geodesic::DistanceSolver> solver_M, solver_R;
     if (!p.empty()) {
-      solver_M = geodesic::make_solver(problem.M.mesh, geodesics.parsed_method(), geodesics.heat());
-      solver_R = geodesic::make_solver(problem.R.mesh, geodesics.parsed_method(), geodesics.heat());
+      solver_M = geodesic::make_solver(problem.M.mesh, geodesics.method, geodesics.heat);
+      solver_R = geodesic::make_solver(problem.R.mesh, geodesics.method, geodesics.heat);
     }
     const double seconds_setup = setup.seconds();
     auto result = fmap::regularize(C_pred, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
     auto forest_map = match::forest_point_map(problem);
     fmap::SideDecision side;
     log::Timer side_timer;
-    if (!sym_file.empty() && options.orientation.mode != "none") {
+    const bool orient = !sym_file.empty() && options.orientation.mode != fmap::OrientationMode::kNone;
+    if (orient) {
       const auto sym = eval::read_symmetry(sym_file, problem.R.num_vertices(), 0);
       side = fmap::choose_side(result.map_reg, problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh,
                                sym, options.orientation);
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
                 "% of the area on the mirror side");
     }
     // Without a symmetry map the score still says whether the map came out mirrored (negative).
-    if (sym_file.empty() || options.orientation.mode == "none")
+    if (!orient)
       side.score_before = side.score_after =
           fmap::orientation_score(problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh,
                                   result.map_reg, options.orientation.smoothing).global;

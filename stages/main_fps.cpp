@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
     mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
     log::Timer timer;
     const sampling::FpsResult fps = api::farthest_points(mesh, options);
-    log::info(std::to_string(fps.samples.size()) + " samples (" + options.metric + ") in " +
+    const std::string& metric = config::enum_name(sampling::metric_names(), options.metric);
+    log::info(std::to_string(fps.samples.size()) + " samples (" + metric + ") in " +
               std::to_string(timer.seconds()) + " s; covering radius " +
               std::to_string(fps.samples.size() > 1 ? fps.radius.back() : 0.0));
     io::ArtifactWriter writer(out_path, cli.provenance("fps", {mesh_path}));
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
     Eigen::VectorXd radius = Eigen::Map<const Eigen::VectorXd>(fps.radius.data(), Eigen::Index(fps.radius.size()));
     io::write_vector(writer.root(), "samples", samples);
     io::write_vector(writer.root(), "radius", radius);
-    io::write_attr(writer.root(), "metric", options.metric);
+    io::write_attr(writer.root(), "metric", metric);
     io::write_attr(writer.root(), "num_vertices", int64_t(mesh.num_vertices()));
     writer.commit();
   });

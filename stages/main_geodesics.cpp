@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   cli.add_output("--out", &out_path, "output artifact (.h5)");
   cli.add_section("geodesics", &options);
   return stage::run(cli, argc, argv, [&] {
-    const geodesic::Method method = options.parsed_method();
+    const geodesic::Method method = options.method;
     mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
     std::vector<int> sources = sampling::read_samples(sources_path, mesh.num_vertices());
     if (sources.empty()) throw InputError(sources_path, "", "no source vertices");
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
                               std::to_string(mesh.num_vertices()) + " vertices, in memory as double)");
 
     log::Timer timer;
-    auto solver = geodesic::make_solver(mesh, method, options.heat());
+    auto solver = geodesic::make_solver(mesh, method, options.heat);
     const double setup = timer.seconds();
     if (auto* exact = dynamic_cast<const geodesic::ExactSolver*>(solver.get()))
       log::info("half-edge mesh: " + exact->repair_summary());

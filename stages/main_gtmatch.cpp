@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
     auto candidates = match::predicted_candidates(problem, C, samples, options.max_candidates_per_sample,
                                                   options.min_probability);
     log::Timer setup;
-    auto solver_M = geodesic::make_solver(problem.M.mesh, geodesics.parsed_method(), geodesics.heat());
-    auto solver_R = geodesic::make_solver(problem.R.mesh, geodesics.parsed_method(), geodesics.heat());
+    auto solver_M = geodesic::make_solver(problem.M.mesh, geodesics.method, geodesics.heat);
+    auto solver_R = geodesic::make_solver(problem.R.mesh, geodesics.method, geodesics.heat);
     const double seconds_setup = setup.seconds();
     auto result = match::sparse_matching(candidates, samples, *solver_M, *solver_R, options);
     log::info(std::to_string(result.p.size()) + " matches from " + std::to_string(result.num_candidates) +
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     io::write_attr(root, "num_targets", int64_t(result.num_targets));
     io::write_attr(root, "num_samples", int64_t(samples.size()));
     io::write_attr(root, "reference_free", int64_t(problem.reference_free()));
-    io::write_attr(root, "geodesic_method", geodesic::method_name(geodesics.parsed_method()));
+    io::write_attr(root, "geodesic_method", geodesic::method_name(geodesics.method));
     io::write_attr(root, "seconds_solver_setup", seconds_setup);
     io::write_attr(root, "seconds_distances", result.seconds_distances);
     io::write_attr(root, "seconds_game", result.seconds_game);

@@ -47,8 +47,6 @@ int main(int argc, char** argv) {
   cli.add_path("--out", &out_path, "output labelling (text)");
   cli.add_section("labels", &section);
   return stage::run(cli, argc, argv, [&] {
-    if (section.uncovered != "nearest" && section.uncovered != "exclude")
-      throw UsageError("labels.uncovered = '" + section.uncovered + "': expected nearest or exclude");
     const bool points = !points_path.empty() || !reference_points_path.empty();
     if (points == !pairs_path.empty())
       throw UsageError("give --points and --reference-points, or --pairs");
@@ -67,7 +65,7 @@ int main(int argc, char** argv) {
     std::vector<int> labels = correspondence::labels_from_pairs(pairs, shape.num_vertices());
     int covered = 0;
     for (int l : labels) covered += l >= 0;
-    int filled = section.uncovered == "nearest" ? correspondence::fill_from_nearest(shape, labels) : 0;
+    int filled = section.uncovered == correspondence::Uncovered::kNearest ? correspondence::fill_from_nearest(shape, labels) : 0;
     log::info(std::to_string(covered) + " of " + std::to_string(shape.num_vertices()) + " vertices named by " +
               std::to_string(pairs.size()) + " correspondences; " + std::to_string(filled) +
               " labelled from the nearest named vertex, " +

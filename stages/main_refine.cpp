@@ -37,10 +37,8 @@ int main(int argc, char** argv) {
     for (size_t m = 0; m < T.size(); ++m)
       if (T[m] < 0 || T[m] >= R.num_vertices())
         throw InputError(map_file, "/" + dataset + " entry " + std::to_string(m), "target " + std::to_string(T[m]) + " is not a vertex of the reference");
-    const std::string& at = options.orientation_at;
-    if (at != "before" && at != "after" && at != "both")
-      throw UsageError("refine.orientation_at = '" + at + "': expected before, after or both");
-    const bool orient = !sym_file.empty() && options.orientation.mode != "none";
+    const fmap::OrientationAt at = options.orientation_at;
+    const bool orient = !sym_file.empty() && options.orientation.mode != fmap::OrientationMode::kNone;
     std::vector<int> sym;
     if (orient) sym = eval::read_symmetry(sym_file, R.num_vertices(), 0);
     fmap::SideDecision before, after;
@@ -51,10 +49,10 @@ int main(int argc, char** argv) {
                 std::to_string(100 * d.mirrored_area) + "% of the area on the mirror side");
       return d;
     };
-    if (orient && at != "after") before = decide(T, "before");
+    if (orient && at != fmap::OrientationAt::kAfter) before = decide(T, "before");
     Eigen::MatrixXd C;
     auto refined = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &C, &R.mesh.F);
-    if (orient && at != "before") after = decide(refined, "after");
+    if (orient && at != fmap::OrientationAt::kBefore) after = decide(refined, "after");
     log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
               std::to_string(total.seconds()) + " s");
     std::vector<std::string> inputs = {test, reference, map_file};

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
       }
     }
     const spectral::LaplacianProblem problem =
-        spectral::make_laplacian_problem(mesh, spectral::parse_mass_type(options.mass, "spectrum.mass"), mesh_path);
+        spectral::make_laplacian_problem(mesh, options.mass, mesh_path);
     if (!operators_path.empty()) {
       io::ArtifactWriter ops(operators_path, cli.provenance("operators", {mesh_path}));
       spectral::write_operators(ops.root(), problem);

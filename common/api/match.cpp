@@ -62,8 +62,8 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   auto candidates = match::predicted_candidates(problem, C, r.samples, o.gtmatch.max_candidates_per_sample,
                                                 o.gtmatch.min_probability);
   log::Timer setup;
-  auto solver_M = geodesic::make_solver(problem.M.mesh, o.geodesics.parsed_method(), o.geodesics.heat());
-  auto solver_R = geodesic::make_solver(problem.R.mesh, o.geodesics.parsed_method(), o.geodesics.heat());
+  auto solver_M = geodesic::make_solver(problem.M.mesh, o.geodesics.method, o.geodesics.heat);
+  auto solver_R = geodesic::make_solver(problem.R.mesh, o.geodesics.method, o.geodesics.heat);
   const double seconds_setup = setup.seconds();
   r.matches = match::sparse_matching(candidates, r.samples, *solver_M, *solver_R, o.gtmatch);
   r.seconds_matching = total.seconds();

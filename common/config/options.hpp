@@ -5,11 +5,42 @@
 // always the value the code initialises the field with.
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rfcorr::config {
+
+/// The names of an enum's values, declared once beside the enum (e.g. `{{"exact", Method::kExact}, ...}`):
+/// the option that holds it (OptionSet::add_enum), its messages and what artifacts record all use them.
+template <class E>
+using EnumNames = std::vector<std::pair<std::string, E>>;
+
+/// "a | b | c": the names, for help and messages.
+template <class E>
+std::string enum_choices(const EnumNames<E>& names) {
+  std::string list;
+  for (const auto& [name, value] : names) list += (list.empty() ? "" : " | ") + name;
+  return list;
+}
+
+/// The name of `value`; std::logic_error for a value the table lacks (a programming error).
+template <class E>
+const std::string& enum_name(const EnumNames<E>& names, E value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
+  throw std::logic_error("enum value without a name");
+}
+
+/// The value called `name`, or std::invalid_argument "'name': must be one of a | b".
+template <class E>
+E parse_enum(const EnumNames<E>& names, const std::string& name) {
+  for (const auto& [n, value] : names)
+    if (n == name) return value;
+  throw std::invalid_argument("'" + name + "': must be one of " + enum_choices(names));
+}
 
 /// The options of one config section, bound to the fields of an Options struct.
 class OptionSet {
@@ -44,6 +75,12 @@ class OptionSet {
   /// @return the option's checks, to chain its rules to
   template <class T>
   Checks add(const std::string& key, T* field, const std::string& help);
+
+  /// Binds `key` to an enum `*field` by the names of its values: the config holds the name (a string), which is
+  /// parsed when the config file or --set is read (a UsageError listing the accepted names otherwise), so
+  /// the code compares enum values, never strings. The field's current value is the default.
+  template <class E>
+  Checks add_enum(const std::string& key, E* field, const EnumNames<E>& names, const std::string& help);
 
   /// Every default against its own checks: the empty string, or the first that fails (a test runs it over
   /// every stage's options).
@@ -152,6 +189,30 @@ OptionSet::Checks OptionSet::add(const std::string& key, T* field, const std::st
   };
   entries_.push_back(std::move(e));
   return Checks(this, entries_.size() - 1);
+}
+
+template <class E>
+OptionSet::Checks OptionSet::add_enum(const std::string& key, E* field, const EnumNames<E>& names,
+                                      const std::string& help) {
+  Entry e;
+  e.key = key;
+  e.type = "string";
+  e.help = help;
+  e.default_value = enum_name(names, *field);
+  e.get = [field, names]() { return nlohmann::json(enum_name(names, *field)); };
+  e.fits = [](const nlohmann::json& v) { return v.is_string(); };
+  e.set = [field, names](const nlohmann::json& v) {
+    if (!v.is_string()) throw nlohmann::json::type_error::create(302, "expected string, got " + v.dump(), nullptr);
+    try {
+      *field = parse_enum(names, v.get<std::string>());
+    } catch (const std::invalid_argument& ex) {
+      throw nlohmann::json::type_error::create(302, ex.what(), nullptr);
+    }
+  };
+  entries_.push_back(std::move(e));
+  std::vector<std::string> choices;
+  for (const auto& [name, value] : names) choices.push_back(name);
+  return Checks(this, entries_.size() - 1).one_of(choices);
 }
 
 }  // namespace rfcorr::config

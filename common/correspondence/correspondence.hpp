@@ -72,14 +72,24 @@ std::vector<int> labels_from_pairs(const PointPairs& pairs, int num_source);
 /// @return the number of vertices that got a label
 int fill_from_nearest(const mesh::TriMesh& mesh, std::vector<int>& labels);
 
+/// What the labelling gives the vertices no correspondence names (labels.uncovered).
+enum class Uncovered {
+  kNearest,  ///< the label of the nearest named vertex along the mesh's edges (fill_from_nearest)
+  kExclude,  ///< unlabelled (-1): not trained on
+};
+inline const config::EnumNames<Uncovered>& uncovered_names() {
+  static const config::EnumNames<Uncovered> names = {{"nearest", Uncovered::kNearest}, {"exclude", Uncovered::kExclude}};
+  return names;
+}
+
 /// Config section "labels" (rfcorr-labels).
 struct LabelsOptions {
   int base = 1;
-  std::string uncovered = "nearest";
+  Uncovered uncovered = Uncovered::kNearest;
 
   void declare(config::OptionSet& s) {
     s.add("base", &base, "index base (0 or 1) of the correspondence files (FAUST_r .vts: 1)");
-    s.add("uncovered", &uncovered,
+    s.add_enum("uncovered", &uncovered, uncovered_names(),
           "vertices no correspondence names: nearest (the label of the nearest named vertex along the mesh's "
           "edges) | exclude (unlabelled: not trained on)");
   }

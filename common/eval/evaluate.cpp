@@ -23,8 +23,6 @@ uint64_t splitmix64(uint64_t& state) {
 }
 
 void check_options(const EvalOptions& o) {
-  if (o.method != "exact" && o.method != "heat")
-    throw UsageError("eval.method = '" + o.method + "': expected exact or heat");
   if (!(o.curve_max > 0)) throw UsageError("eval.curve_max must be positive");
   if (o.curve_points < 2) throw UsageError("eval.curve_points must be at least 2");
   if (o.num_samples < 0) throw UsageError("eval.num_samples must be 0 (all) or positive");
@@ -293,7 +291,7 @@ std::vector<EvalResult> evaluate_points(const mesh::TriMesh& target, const std::
     }
   }
   heat_distances(target, maps, vertices, at);
-  if (options.method == "heat") {
+  if (options.method == DistanceMethod::kHeat) {
     for (size_t k = 0; k < at.size(); ++k)
       for (Side& s : at[k].side)
         for (size_t i = 0; i < K; ++i) {

@@ -19,9 +19,19 @@
 
 namespace rfcorr::eval {
 
+/// The geodesics of an evaluation (eval.method).
+enum class DistanceMethod {
+  kExact,  ///< exact up to the curve's end (geodesic::BoundedExact), the heat method beyond
+  kHeat,   ///< the heat method for every error
+};
+inline const config::EnumNames<DistanceMethod>& distance_method_names() {
+  static const config::EnumNames<DistanceMethod> names = {{"exact", DistanceMethod::kExact}, {"heat", DistanceMethod::kHeat}};
+  return names;
+}
+
 /// The "eval" config section.
 struct EvalOptions {
-  std::string method = "exact";
+  DistanceMethod method = DistanceMethod::kExact;
   int num_samples = 1000;
   uint64_t seed = 0;
   double curve_max = 0.25;
@@ -35,7 +45,7 @@ struct EvalOptions {
   std::string label = "";
 
   void declare(config::OptionSet& s) {
-    s.add("method", &method, "exact (exact up to curve_max, heat beyond) | heat");
+    s.add_enum("method", &method, distance_method_names(), "exact (exact up to curve_max, heat beyond) | heat");
     s.add("num_samples", &num_samples, "vertices of M evaluated (a seeded sample); 0 or >= #V_M: all of them");
     s.add("seed", &seed, "chooses the sample");
     s.add("curve_max", &curve_max, "end of the cumulative curve (normalised error); exact geodesics up to it");

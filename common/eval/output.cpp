@@ -59,7 +59,7 @@ std::string csv_label(std::string s) {
 
 std::string geodesics_description(const EvalOptions& o) {
   std::ostringstream s;
-  if (o.method == "exact")
+  if (o.method == DistanceMethod::kExact)
     s << "exact (CGAL Surface_mesh_shortest_path on the piece that can hold the path) for errors up to "
       << exact_range(o)
       << ", heat method (intrinsic Delaunay) beyond, and where a piece exceeded "
@@ -90,7 +90,7 @@ void write_eval(const std::string& path, const io::Provenance& provenance, const
   io::write_attr(g, "label", info.label);
   io::write_attr(g, "truth", info.truth);
   io::write_attr(g, "symmetry", info.symmetry);
-  io::write_attr(g, "method", options.method);
+  io::write_attr(g, "method", config::enum_name(distance_method_names(), options.method));
   io::write_attr(g, "geodesics", geodesics_description(options));
   io::write_attr(g, "sampled", int64_t(r.sampled));
   io::write_attr(g, "num_candidates", int64_t(r.candidates));

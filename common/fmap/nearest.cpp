@@ -15,14 +15,12 @@ struct NearestNeighbors::KdTree {
   KdTree(int dim, const RowMatrixXf& points) : index(dim, std::cref(points), 16) { index.index->buildIndex(); }
 };
 
-NearestMethod parse_nearest_method(const std::string& name) {
-  if (name == "auto") return NearestMethod::kAuto;
-  if (name == "kdtree") return NearestMethod::kKdTree;
-  if (name == "brute") return NearestMethod::kBruteForce;
-  if (name == "prefix") return NearestMethod::kPrefixKdTree;
-  if (name == "approx") return NearestMethod::kApproximate;
-  if (name == "surface") return NearestMethod::kSurface;
-  throw UsageError("unknown nearest-neighbour method '" + name + "' (use auto, kdtree, brute, prefix, approx or surface)");
+const config::EnumNames<NearestMethod>& nearest_method_names() {
+  static const config::EnumNames<NearestMethod> names = {
+      {"auto", NearestMethod::kAuto},          {"kdtree", NearestMethod::kKdTree},
+      {"brute", NearestMethod::kBruteForce},   {"prefix", NearestMethod::kPrefixKdTree},
+      {"approx", NearestMethod::kApproximate}, {"surface", NearestMethod::kSurface}};
+  return names;
 }
 
 NearestNeighbors::NearestNeighbors(RowMatrixXf targets, NearestMethod method)

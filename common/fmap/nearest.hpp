@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "config/options.hpp"
+
 namespace rfcorr::fmap {
 
 using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -20,8 +22,8 @@ using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::
 /// kSurface needs the target mesh's faces (surface_nearest.hpp) and is resolved by the callers that have them.
 enum class NearestMethod { kAuto, kKdTree, kBruteForce, kPrefixKdTree, kApproximate, kSurface };
 
-/// Parses "auto", "kdtree", "brute", "prefix", "approx" or "surface" (UsageError otherwise).
-NearestMethod parse_nearest_method(const std::string& name);
+/// "auto", "kdtree", "brute", "prefix", "approx", "surface" (fmap.nearest, refine.nearest).
+const config::EnumNames<NearestMethod>& nearest_method_names();
 
 /// Index over fixed target points that answers nearest-neighbour queries, built once, queried many times.
 class NearestNeighbors {

@@ -9,7 +9,7 @@
 namespace rfcorr::fmap {
 
 void OrientationOptions::declare(config::OptionSet& s, const std::string& prefix) {
-  s.add(prefix + "orientation", &mode,
+  s.add_enum(prefix + "orientation", &mode, orientation_mode_names(),
         "keep the side the surface orientation says is right, with the reference's symmetry map (--sym): none, "
         "global (the map or its mirror, whichever scores higher) or local (also every region whose smoothed "
         "orientation score is negative goes to its mirror side); docs/orientation.md");
@@ -193,13 +193,11 @@ OrientationScore orientation_score(const mesh::TriMesh& M, const Basis& phi_M, c
 SideDecision choose_side(std::vector<int>& T, const mesh::TriMesh& M, const Basis& phi_M,
                          const Eigen::VectorXd& mass_M, const mesh::TriMesh& R, const std::vector<int>& sym,
                          const OrientationOptions& o) {
-  if (o.mode != "none" && o.mode != "global" && o.mode != "local")
-    throw UsageError("orientation = '" + o.mode + "': expected none, global or local");
   if (o.smoothing < 1) throw UsageError("orientation_smoothing must be at least 1");
   if (Eigen::Index(sym.size()) != R.num_vertices())
     throw Error(ExitCode::kInternal, "choose_side: the symmetry map does not fit the reference");
   SideDecision d;
-  if (o.mode == "none") return d;
+  if (o.mode == OrientationMode::kNone) return d;
   auto mirror = [&](int r) { return sym[size_t(r)] >= 0 ? sym[size_t(r)] : r; };
   OrientationScore s = orientation_score(M, phi_M, mass_M, R, T, o.smoothing);
   d.score_before = d.score_after = s.global;
@@ -213,7 +211,7 @@ SideDecision choose_side(std::vector<int>& T, const mesh::TriMesh& M, const Basi
     d.mirrored_area = 1;
     d.score_after = s.global;
   }
-  if (o.mode == "local") {
+  if (o.mode == OrientationMode::kLocal) {
     double moved = 0;
     for (size_t v = 0; v < T.size(); ++v)
       if (s.local[Eigen::Index(v)] < 0) {

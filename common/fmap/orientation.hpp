@@ -54,9 +54,21 @@ struct OrientationScore {
   double mirrored_area = 0;   ///< fraction of M's area whose smoothed local score is negative
 };
 
+/// Which side decision choose_side makes.
+enum class OrientationMode {
+  kNone,    ///< none: the map as it is
+  kGlobal,  ///< the whole map or its mirror, whichever scores higher
+  kLocal,   ///< also every region whose smoothed local score is negative goes to its mirror side
+};
+inline const config::EnumNames<OrientationMode>& orientation_mode_names() {
+  static const config::EnumNames<OrientationMode> names = {
+      {"none", OrientationMode::kNone}, {"global", OrientationMode::kGlobal}, {"local", OrientationMode::kLocal}};
+  return names;
+}
+
 /// Options of the orientation score and of the side decision (fmap and refine sections: "orientation_*").
 struct OrientationOptions {
-  std::string mode = "local";  ///< none | global (whole map vs its mirror) | local (per region)
+  OrientationMode mode = OrientationMode::kLocal;
   int smoothing = 30;          ///< eigenpairs of M the mapped positions and the local score are smoothed on
   void declare(config::OptionSet& s, const std::string& prefix);
 };

@@ -12,9 +12,9 @@ void RegularizeOptions::declare(config::OptionSet& s) {
   s.add("num_eigenpairs", &num_eigenpairs, "size k of the functional map (0 = all eigenpairs of the spectra)");
   s.add("match_weight", &match_weight,
         "weight mu of the matches' distance-map term of Eq. 16 on unit-area shapes (the paper's 1 in its units)");
-  s.add("nearest", &nearest,
+  s.add_enum("nearest", &nearest, nearest_method_names(),
         "point-map conversion: auto (surface search above 24 dimensions), kdtree, brute (exact), surface");
-  s.add("landmark_function", &landmark_function,
+  s.add_enum("landmark_function", &landmark_function, landmark_function_names(),
         "functions of the matched points: distance (paper Eq. 13) or gaussian (exp(-d^2 / 2 width^2))");
   s.add("landmark_width", &landmark_width, "width of the gaussian landmark functions (unit-area shapes)");
   s.add("pred_map", &pred_map,
@@ -35,7 +35,7 @@ namespace {
 // Phi^T A D for distance maps D (#V x P), with unreachable vertices (another component) counted as zero:
 // they carry no information about the match, and a silent large number would dominate the projection.
 Eigen::MatrixXd landmark_functions(Eigen::MatrixXd D, const RegularizeOptions& o) {
-  const bool gaussian = o.landmark_function == "gaussian";
+  const bool gaussian = o.landmark_function == LandmarkFunction::kGaussian;
   const double s = 2 * o.landmark_width * o.landmark_width;
   for (Eigen::Index i = 0; i < D.size(); ++i) {
     double& d = D.data()[i];
@@ -74,10 +74,8 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
     throw InputError("fmap.num_eigenpairs = " + std::to_string(k) + " but only " + std::to_string(available) +
                      " eigenpairs are available");
   if (p.size() != q.size() || p.size() != w.size()) throw Error(ExitCode::kInternal, "regularize: match lists differ in length");
-  const NearestMethod nearest = parse_nearest_method(o.nearest);
-  if (o.landmark_function != "distance" && o.landmark_function != "gaussian")
-    throw UsageError("fmap.landmark_function must be distance or gaussian, not '" + o.landmark_function + "'");
-  if (o.landmark_function == "gaussian" && !(o.landmark_width > 0)) throw UsageError("fmap.landmark_width must be positive");
+  const NearestMethod nearest = o.nearest;
+  if (o.landmark_function == LandmarkFunction::kGaussian && !(o.landmark_width > 0)) throw UsageError("fmap.landmark_width must be positive");
   RegularizedMap r;
   r.C_pred = C_pred.topLeftCorner(k, k);
   log::Timer timer;

@@ -13,16 +13,25 @@
 
 namespace rfcorr::fmap {
 
+/// The functions of the matched points in Eq. 16.
+enum class LandmarkFunction {
+  kDistance,  ///< the paper's d_p = d_M(p, .)
+  kGaussian,  ///< exp(-d^2 / (2 width^2)), a bump around p, beyond the paper: see regularize.cpp
+};
+inline const config::EnumNames<LandmarkFunction>& landmark_function_names() {
+  static const config::EnumNames<LandmarkFunction> names = {{"distance", LandmarkFunction::kDistance},
+                                                            {"gaussian", LandmarkFunction::kGaussian}};
+  return names;
+}
+
 /// The "fmap" config section.
 struct RegularizeOptions {
   int num_eigenpairs = 0;      ///< size k of the functional map (0 = every eigenpair of the spectra)
   /// mu of Eq. 16. The paper's mu = 1 acts on distances in its shapes' own units (TOSCA: sqrt(area) of a few
   /// hundred); on unit-area shapes the same balance needs a mu of that order (measured: docs/regularisation.md).
   double match_weight = 100.0;
-  std::string nearest = "auto";  ///< point-map conversion: auto (surface search), kdtree, brute (exact), surface
-  /// The functions of the matched points: "distance" (the paper's d_p = d_M(p, .)) or "gaussian"
-  /// (exp(-d^2 / (2 width^2)), a bump around p, beyond the paper: see regularize.cpp).
-  std::string landmark_function = "gaussian";
+  NearestMethod nearest = NearestMethod::kAuto;  ///< point-map conversion: auto (surface search), kdtree, brute (exact), surface
+  LandmarkFunction landmark_function = LandmarkFunction::kGaussian;
   double landmark_width = 0.1;  ///< width of the gaussian landmark functions (unit-area shapes)
   bool pred_map = true;  ///< also convert C_pred to a point map (RegularizedMap::map_pred)
   OrientationOptions orientation;  ///< side decision of the regularised map (with --sym; fmap/orientation.hpp)

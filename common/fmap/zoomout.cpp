@@ -15,10 +15,10 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
   s.add("k_start", &k_start, "first spectral size of ZoomOut");
   s.add("k_end", &k_end, "last spectral size of ZoomOut (at most the number of eigenpairs)");
   s.add("step", &step, "increase of the spectral size per ZoomOut iteration");
-  s.add("nearest", &nearest,
+  s.add_enum("nearest", &nearest, nearest_method_names(),
         "nearest-neighbour backend: auto (exact: kd-tree up to 24 dimensions, brute force above), kdtree, brute, "
         "surface (approximate, fast, can stop in local minima)");
-  s.add("final_nearest", &final_nearest,
+  s.add_enum("final_nearest", &final_nearest, final_nearest_names(),
         "the last step's search of every vertex of M among every vertex of R: surface (brute force over a seeded "
         "sixteenth of R, at least 2,048 vertices, then steepest descent along R's edges from the 8 best; at 52K "
         "vertices 3x less work than exact, and the targets differ on ~3% of the vertices, by about one edge) or "
@@ -27,7 +27,7 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
         "vertices of each shape the intermediate steps use (seeded uniform samples; 0 = all); the last step maps every vertex of M among every vertex of R");
   s.add("seed", &seed, "seed of the vertex sample");
   orientation.declare(s, "");
-  s.add("orientation_at", &orientation_at,
+  s.add_enum("orientation_at", &orientation_at, orientation_at_names(),
         "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it, or both");
 }
 
@@ -65,9 +65,7 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
                      " eigenpairs");
   if (Eigen::Index(T0.size()) != phi_M.rows() || mass_M.size() != phi_M.rows())
     throw Error(ExitCode::kInternal, "zoomout: the map, basis and mass of M differ in size");
-  const NearestMethod method = parse_nearest_method(o.nearest);
-  if (o.final_nearest != "surface" && o.final_nearest != "exact")
-    throw UsageError("refine.final_nearest = '" + o.final_nearest + "': expected surface or exact");
+  const NearestMethod method = o.nearest;
   // Both shapes sampled for the intermediate steps (as ZoomOut's authors do): a functional map needs well-spread
   // points, not all of them. The last conversion maps every vertex of M among every vertex of R.
   const std::vector<int> sample = seeded_sample(int(phi_M.rows()), o.num_samples, o.seed);
@@ -111,7 +109,7 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
   }
   RowMatrixXf targets = (phi_R.leftCols(o.k_end) * C.transpose()).cast<float>();
   std::vector<int> T;
-  if (o.final_nearest == "surface" && faces_R) {
+  if (o.final_nearest == FinalNearest::kSurface && faces_R) {
     // The embedding is smooth at the scale of R's edges (the k_end-th eigenfunction's wavelength is tens of
     // edges), so a descent from the best points of a fine subset lands on the nearest vertex or beside it.
     SurfaceNearestOptions surface;

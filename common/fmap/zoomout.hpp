@@ -18,16 +18,35 @@
 
 namespace rfcorr::fmap {
 
+/// The last step's search of every vertex of M among every vertex of R (refine.final_nearest).
+enum class FinalNearest {
+  kSurface,  ///< a descent along R's edges from the best points of a fine subset
+  kExact,    ///< the backend of ZoomOutOptions::nearest
+};
+inline const config::EnumNames<FinalNearest>& final_nearest_names() {
+  static const config::EnumNames<FinalNearest> names = {{"surface", FinalNearest::kSurface}, {"exact", FinalNearest::kExact}};
+  return names;
+}
+
+/// Where rfcorr-refine decides the side of the map (refine.orientation_at).
+enum class OrientationAt { kBefore, kAfter, kBoth };
+inline const config::EnumNames<OrientationAt>& orientation_at_names() {
+  static const config::EnumNames<OrientationAt> names = {
+      {"before", OrientationAt::kBefore}, {"after", OrientationAt::kAfter}, {"both", OrientationAt::kBoth}};
+  return names;
+}
+
+/// The "refine" config section.
 struct ZoomOutOptions {
   int k_start = 20;  ///< first spectral size
   int k_end = 100;   ///< last spectral size (at most the number of eigenpairs)
   int step = 5;      ///< increase of k per iteration
-  std::string nearest = "auto";  ///< nearest-neighbour backend: auto (exact), kdtree, brute or surface
-  std::string final_nearest = "surface";  ///< the last step's search among all of R: surface or exact (as `nearest`)
+  NearestMethod nearest = NearestMethod::kAuto;  ///< nearest-neighbour backend: auto (exact), kdtree, brute or surface
+  FinalNearest final_nearest = FinalNearest::kSurface;
   int num_samples = 8000;  ///< vertices of each shape the intermediate steps use (0 or >= |V|: all)
   uint64_t seed = 1;       ///< seed of the sample
   OrientationOptions orientation;  ///< side decision (with --sym; fmap/orientation.hpp)
-  std::string orientation_at = "both";  ///< where rfcorr-refine decides the side: before, after or both
+  OrientationAt orientation_at = OrientationAt::kBoth;
   void declare(config::OptionSet& s);
 };
 

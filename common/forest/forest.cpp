@@ -55,8 +55,6 @@ void validate(const TrainOptions& o) {
   require(o.features_per_node >= 1, "features_per_node must be >= 1, got " + std::to_string(o.features_per_node));
   require(o.thresholds_per_feature >= 1,
           "thresholds_per_feature must be >= 1, got " + std::to_string(o.thresholds_per_feature));
-  require(o.threshold_sampling == "uniform_range" || o.threshold_sampling == "sample_value",
-          "threshold_sampling must be uniform_range or sample_value, got '" + o.threshold_sampling + "'");
   require(o.sample_fraction > 0 && o.sample_fraction <= 1,
           "sample_fraction must be in (0, 1], got " + std::to_string(o.sample_fraction));
 }
@@ -79,9 +77,8 @@ void TrainOptions::declare(config::OptionSet& s) {
   s.add("min_entropy", &min_entropy, "a node whose label entropy (nats) is at most this becomes a leaf").at_least(0);
   s.add("features_per_node", &features_per_node, "WKS rows (e, k) drawn at each node").at_least(1);
   s.add("thresholds_per_feature", &thresholds_per_feature, "thresholds tau drawn for each of those rows").at_least(1);
-  s.add("threshold_sampling", &threshold_sampling,
-        "uniform_range (tau uniform in the row's range at the node) or sample_value (tau = a sample's value)")
-      .one_of({"uniform_range", "sample_value"});
+  s.add_enum("threshold_sampling", &threshold_sampling, threshold_sampling_names(),
+             "uniform_range (tau uniform in the row's range at the node) or sample_value (tau = a sample's value)");
   s.add("sample_fraction", &sample_fraction, "fraction of the samples each tree is grown on (1 = no bagging)").above(0).at_most(1);
   s.add("seed", &seed, "seed of every random draw (the forest does not depend on the number of threads)");
 }

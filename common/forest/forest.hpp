@@ -20,6 +20,17 @@
 
 namespace rfcorr::forest {
 
+/// How the thresholds tau of a node's split functions are drawn (train.threshold_sampling).
+enum class ThresholdSampling {
+  kUniformRange,  ///< tau uniform between the smallest and largest value of the row at the node (the paper's)
+  kSampleValue,   ///< tau = the row's value at a random sample of the node (data quantiles)
+};
+inline const config::EnumNames<ThresholdSampling>& threshold_sampling_names() {
+  static const config::EnumNames<ThresholdSampling> names = {{"uniform_range", ThresholdSampling::kUniformRange},
+                                                             {"sample_value", ThresholdSampling::kSampleValue}};
+  return names;
+}
+
 /// Training parameters (config section "train" of rfcorr-train). The pool of random split functions of a
 /// node (paper Sec. 2) holds features_per_node x thresholds_per_feature functions psi(.; e, k, tau). Defaults
 /// were chosen by measurement on TOSCA cats (bench/forest/README.md).
@@ -30,9 +41,7 @@ struct TrainOptions {
   double min_entropy = 0.0;          ///< a node whose label entropy (nats) is <= this becomes a leaf
   int features_per_node = 30;        ///< distinct rows (e, k) of the WKS table drawn at each node
   int thresholds_per_feature = 16;   ///< thresholds tau drawn for each of those rows
-  /// "uniform_range": tau uniform between the smallest and largest value of the row at the node (the paper's
-  /// random tau); "sample_value": tau = the row's value at a random sample of the node (data quantiles).
-  std::string threshold_sampling = "uniform_range";
+  ThresholdSampling threshold_sampling = ThresholdSampling::kUniformRange;
   double sample_fraction = 1.0;      ///< fraction of the training samples each tree sees (1 = all, no bagging)
   std::uint64_t seed = 1;            ///< every random draw derives from (seed, tree, node, candidate)
 

@@ -56,33 +56,18 @@ void check_tree(const Tree& tree, int num_labels, int num_features, const std::s
 }  // namespace
 
 nlohmann::json to_json(const TrainOptions& o) {
-  return {{"num_trees", o.num_trees},
-          {"max_depth", o.max_depth},
-          {"min_samples_split", o.min_samples_split},
-          {"min_entropy", o.min_entropy},
-          {"features_per_node", o.features_per_node},
-          {"thresholds_per_feature", o.thresholds_per_feature},
-          {"threshold_sampling", o.threshold_sampling},
-          {"sample_fraction", o.sample_fraction},
-          {"seed", o.seed}};
+  TrainOptions copy = o;
+  return config::bind("train", &copy).to_json();
 }
 
 TrainOptions options_from_json(const nlohmann::json& j, const std::string& origin) {
   TrainOptions o;
+  config::OptionSet set = config::bind("train", &o);
+  if (!j.is_object()) throw InputError(origin, "training options", "not a JSON object: " + j.dump());
+  for (const auto& key : set.keys())
+    if (!j.contains(key)) throw InputError(origin, "training options", "no '" + key + "'");
   try {
-    o.num_trees = j.at("num_trees").get<int>();
-    o.max_depth = j.at("max_depth").get<int>();
-    o.min_samples_split = j.at("min_samples_split").get<int>();
-    o.min_entropy = j.at("min_entropy").get<double>();
-    o.features_per_node = j.at("features_per_node").get<int>();
-    o.thresholds_per_feature = j.at("thresholds_per_feature").get<int>();
-    o.threshold_sampling = j.at("threshold_sampling").get<std::string>();
-    o.sample_fraction = j.at("sample_fraction").get<double>();
-    o.seed = j.at("seed").get<std::uint64_t>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(origin, "training options", e.what());
-  }
-  try {
+    set.apply_json(j, "the stored options");
     validate(o);
   } catch (const UsageError& e) {
     throw InputError(origin, "training options", e.what());

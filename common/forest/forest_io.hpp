@@ -10,10 +10,11 @@
 
 namespace rfcorr::forest {
 
-/// The options as a JSON object (keys = field names).
+/// The options as a JSON object, through their declaration (TrainOptions::declare: the keys and values of
+/// the "train" section's forest options, as --print-config shows them).
 nlohmann::json to_json(const TrainOptions& options);
-/// Inverse of to_json; every key is required. Throws InputError naming `origin` on a missing, mistyped or
-/// out-of-range key.
+/// Inverse of to_json, through the same declaration; every declared key is required. Throws InputError
+/// naming `origin` on a missing, unknown, mistyped or out-of-range key.
 TrainOptions options_from_json(const nlohmann::json& j, const std::string& origin);
 
 /// Writes the forest into the root of an artifact being written (the caller commits it).

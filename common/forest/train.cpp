@@ -108,7 +108,7 @@ Candidate evaluate_feature(const TrainingSet& set, const Sample* samples, const 
   const float* v = ws.values.data();
   Rng rng(seed);
   ws.thresholds.clear();
-  if (options.threshold_sampling == "sample_value") {
+  if (options.threshold_sampling == ThresholdSampling::kSampleValue) {
     if (n <= options.thresholds_per_feature)  // small node: every value is a threshold, no draw needed
       ws.thresholds.assign(v, v + n);
     else

@@ -9,23 +9,21 @@
 
 namespace rfcorr::geodesic {
 
-Method parse_method(const std::string& name, const std::string& origin) {
-  if (name == "exact") return Method::kExact;
-  if (name == "heat") return Method::kHeat;
-  if (name == "heat-cgal") return Method::kHeatCgal;
-  if (name == "heat-cgal-idt") return Method::kHeatCgalIdt;
-  throw UsageError(origin + " = '" + name + "': expected exact, heat, heat-cgal or heat-cgal-idt");
+const config::EnumNames<Method>& method_names() {
+  static const config::EnumNames<Method> names = {
+      {"exact", Method::kExact}, {"heat", Method::kHeat}, {"heat-cgal", Method::kHeatCgal}, {"heat-cgal-idt", Method::kHeatCgalIdt}};
+  return names;
 }
 
-std::string method_name(Method method) {
-  switch (method) {
-    case Method::kExact: return "exact";
-    case Method::kHeat: return "heat";
-    case Method::kHeatCgal: return "heat-cgal";
-    case Method::kHeatCgalIdt: return "heat-cgal-idt";
+Method parse_method(const std::string& name, const std::string& origin) {
+  try {
+    return config::parse_enum(method_names(), name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(origin + " = " + e.what());
   }
-  return "?";
 }
+
+const std::string& method_name(Method method) { return config::enum_name(method_names(), method); }
 
 std::unique_ptr<DistanceSolver> make_solver(const mesh::TriMesh& mesh, Method method, const HeatOptions& heat) {
   switch (method) {

@@ -26,9 +26,11 @@ enum class Method {
   kHeatCgalIdt,  ///< CGAL Heat_method_3 on an intrinsic Delaunay triangulation of the mesh
 };
 
-/// "exact", "heat", "heat-cgal", "heat-cgal-idt" -> Method; UsageError naming `origin` otherwise.
+/// The names of the methods: "exact", "heat", "heat-cgal", "heat-cgal-idt" (config values, artifacts).
+const config::EnumNames<Method>& method_names();
+/// The Method called `name`; UsageError "origin = 'name': must be one of ..." otherwise.
 Method parse_method(const std::string& name, const std::string& origin = "method");
-std::string method_name(Method method);
+const std::string& method_name(Method method);
 
 /// Settings of the heat method (ours).
 struct HeatOptions {
@@ -95,23 +97,18 @@ Eigen::MatrixXd pairwise_distances(const DistanceSolver& solver, const std::vect
 /// Number of +infinity entries in each column.
 std::vector<long> count_unreachable(const Eigen::MatrixXd& distances);
 
-/// The "geodesics" config section: which method and how.
+/// The "geodesics" config section: which method, and the heat method's settings (its keys heat_*).
 struct GeodesicsOptions {
-  std::string method = "heat";
-  double heat_time_factor = 1.0;
-  int heat_block_size = 16;
-  bool heat_intrinsic_delaunay = true;
+  Method method = Method::kHeat;
+  HeatOptions heat;
 
   void declare(config::OptionSet& s) {
-    s.add("method", &method, "exact | heat | heat-cgal | heat-cgal-idt (docs/geodesics.md compares them)")
-        .one_of({"exact", "heat", "heat-cgal", "heat-cgal-idt"});
-    s.add("heat_time_factor", &heat_time_factor, "heat method: t = factor * (mean edge length)^2").above(0);
-    s.add("heat_block_size", &heat_block_size, "heat method: sources per batched triangular solve").at_least(1);
-    s.add("heat_intrinsic_delaunay", &heat_intrinsic_delaunay,
+    s.add_enum("method", &method, method_names(), "exact | heat | heat-cgal | heat-cgal-idt (docs/geodesics.md compares them)");
+    s.add("heat_time_factor", &heat.time_factor, "heat method: t = factor * (mean edge length)^2").above(0);
+    s.add("heat_block_size", &heat.block_size, "heat method: sources per batched triangular solve").at_least(1);
+    s.add("heat_intrinsic_delaunay", &heat.intrinsic_delaunay,
           "heat method: work on the intrinsic Delaunay triangulation (robust on obtuse triangles)");
   }
-  Method parsed_method() const { return parse_method(method, "geodesics.method"); }
-  HeatOptions heat() const { return {heat_time_factor, heat_block_size, heat_intrinsic_delaunay}; }
 };
 
 }  // namespace rfcorr::geodesic

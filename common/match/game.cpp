@@ -129,10 +129,26 @@ DynamicsResult infection_immunization(const Eigen::MatrixXd& payoff, const Eigen
   return r;
 }
 
+void GameOptions::declare(config::OptionSet& s) {
+  s.add_enum("dynamics", &dynamics, dynamics_names(), "iid (infection-immunization) or replicator");
+  s.add("rounds", &rounds, "peel rounds: solve, keep the support, drop conflicting candidates, repeat")
+      .at_least(1);
+  s.add("min_consistency", &min_consistency,
+        "later rounds and the extension keep candidates whose mean compatibility exp(-distortion / scale) with "
+        "the selection is at least this (0 = off)")
+      .at_least(0)
+      .at_most(1);
+  s.add("extend", &extend, "after the rounds, add the most consistent candidate of each unmatched sample greedily");
+  s.add("support_threshold", &support_threshold, "a candidate is selected when x > threshold * max x")
+      .at_least(0)
+      .below(1);
+  s.add("max_iterations", &dynamics_options.max_iterations, "iterations of the dynamics at most").at_least(1);
+  s.add("tolerance", &dynamics_options.tolerance, "the dynamics stop when no strategy improves by more than this")
+      .at_least(0);
+}
+
 std::vector<Match> select_matches(const std::vector<Candidate>& candidates, const Eigen::MatrixXd& payoff,
                                   const GameOptions& options, const Eigen::MatrixXd* compatibility) {
-  if (options.dynamics != "iid" && options.dynamics != "replicator")
-    throw UsageError("unknown game dynamics '" + options.dynamics + "' (use iid or replicator)");
   const Eigen::MatrixXd& compat = compatibility ? *compatibility : payoff;
   if (compat.rows() != payoff.rows() || compat.cols() != payoff.cols())
     throw Error(ExitCode::kInternal, "select_matches: compatibility and payoff sizes differ");
@@ -157,8 +173,8 @@ std::vector<Match> select_matches(const std::vector<Candidate>& candidates, cons
     for (Eigen::Index a = 0; a < n; ++a)
       for (Eigen::Index b = 0; b < n; ++b) sub(a, b) = payoff(alive[size_t(a)], alive[size_t(b)]);
     Eigen::VectorXd x0 = Eigen::VectorXd::Constant(n, 1.0 / double(n));
-    DynamicsResult eq = options.dynamics == "iid" ? infection_immunization(sub, x0, options.dynamics_options)
-                                                  : replicator_dynamics(sub, x0, options.dynamics_options);
+    DynamicsResult eq = options.dynamics == Dynamics::kIid ? infection_immunization(sub, x0, options.dynamics_options)
+                                                           : replicator_dynamics(sub, x0, options.dynamics_options);
     const double xmax = eq.x.maxCoeff();
     if (!(xmax > 0) || eq.payoff <= 0) break;
     std::vector<Match> group;

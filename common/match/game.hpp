@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "config/options.hpp"
+
 namespace rfcorr::match {
 
 /// A candidate match: sample p of M (an index into the sample list) with vertex q of R.
@@ -54,20 +56,34 @@ DynamicsResult replicator_dynamics(const Eigen::MatrixXd& payoff, const Eigen::V
 DynamicsResult infection_immunization(const Eigen::MatrixXd& payoff, const Eigen::VectorXd& x0,
                                       const DynamicsOptions& options = {});
 
+/// Which dynamics find the game's equilibrium.
+enum class Dynamics {
+  kIid,         ///< infection-immunization, O(n) per step
+  kReplicator,  ///< replicator dynamics, O(n^2) per step
+};
+inline const config::EnumNames<Dynamics>& dynamics_names() {
+  static const config::EnumNames<Dynamics> names = {{"iid", Dynamics::kIid}, {"replicator", Dynamics::kReplicator}};
+  return names;
+}
+
+/// The game's options: part of the "gtmatch" config section (declare() binds its keys), with the stage's
+/// defaults.
 struct GameOptions {
-  std::string dynamics = "iid";   ///< "iid" (infection-immunization) or "replicator"
-  double support_threshold = 1e-5;  ///< a strategy is in the support when x_a > threshold * max(x)
+  Dynamics dynamics = Dynamics::kIid;
   int rounds = 3;                  ///< peel rounds: solve, keep the support, drop conflicting candidates, repeat
-  int min_group = 3;               ///< stop peeling when a round selects fewer matches than this
   /// Rounds after the first, and the extension, consider only candidates whose mean compatibility with the
   /// matches selected so far is at least this (0: off). Without it a later round of a symmetric shape can
   /// pick the mirrored solution and the matches contradict each other.
-  double min_consistency = 0;
+  double min_consistency = 0.5;
   /// After the rounds, add greedily, one at a time, the candidate of an unmatched sample with the largest mean
   /// compatibility with the selection while that mean is >= min_consistency (weight = that mean). The game's
   /// support is a small dense core (5-10 of 50 samples on TOSCA cats); the extension covers the shape.
-  bool extend = false;
+  bool extend = true;
+  double support_threshold = 1e-3;  ///< a strategy is in the support when x_a > threshold * max(x)
+  int min_group = 3;               ///< stop peeling when a round selects fewer matches than this (not a config key)
   DynamicsOptions dynamics_options;
+  /// The keys dynamics, rounds, min_consistency, extend, support_threshold, max_iterations, tolerance.
+  void declare(config::OptionSet& s);
 };
 
 /// A selected match with its confidence in [0, 1].

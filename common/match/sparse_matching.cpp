@@ -18,33 +18,7 @@ void SparseMatchingOptions::declare(config::OptionSet& s) {
         "payoff exp(-|d_M - d_R| / scale); distances of unit-area shapes")
       .above(0);
   s.add("use_prior", &use_prior, "weight the payoff by the square root of both candidates' probabilities");
-  s.add("dynamics", &dynamics, "iid (infection-immunization) or replicator").one_of({"iid", "replicator"});
-  s.add("rounds", &rounds, "peel rounds: solve, keep the support, drop conflicting candidates, repeat")
-      .at_least(1);
-  s.add("min_consistency", &min_consistency,
-        "later rounds and the extension keep candidates whose mean compatibility exp(-distortion / scale) with "
-        "the selection is at least this (0 = off)")
-      .at_least(0)
-      .at_most(1);
-  s.add("extend", &extend, "after the rounds, add the most consistent candidate of each unmatched sample greedily");
-  s.add("support_threshold", &support_threshold, "a candidate is selected when x > threshold * max x")
-      .at_least(0)
-      .below(1);
-  s.add("max_iterations", &max_iterations, "iterations of the dynamics at most").at_least(1);
-  s.add("tolerance", &tolerance, "the dynamics stop when no strategy improves by more than this")
-      .at_least(0);
-}
-
-GameOptions SparseMatchingOptions::game() const {
-  GameOptions g;
-  g.dynamics = dynamics;
-  g.support_threshold = support_threshold;
-  g.rounds = rounds;
-  g.min_consistency = min_consistency;
-  g.extend = extend;
-  g.dynamics_options.max_iterations = max_iterations;
-  g.dynamics_options.tolerance = tolerance;
-  return g;
+  game.declare(s);
 }
 
 namespace {
@@ -79,7 +53,7 @@ SparseMatches sparse_matching(std::vector<Candidate> candidates, const std::vect
     for (Eigen::Index a = 0; a < payoff.rows(); ++a)
       for (Eigen::Index b = 0; b < payoff.cols(); ++b)
         payoff(a, b) *= std::sqrt(candidates[size_t(a)].prior * candidates[size_t(b)].prior);
-  auto matches = select_matches(candidates, payoff, options.game(), &compat);
+  auto matches = select_matches(candidates, payoff, options.game, &compat);
   out.seconds_game = timer.seconds();
   for (const auto& m : matches) {
     const auto& c = candidates[size_t(m.candidate)];

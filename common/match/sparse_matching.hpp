@@ -21,15 +21,8 @@ struct SparseMatchingOptions {
   /// area after the spectrum stage, so this is an absolute distance there).
   double distortion_scale = 0.05;
   bool use_prior = true;               ///< weight the payoff by sqrt(prior_a prior_b)
-  std::string dynamics = "iid";        ///< "iid" (infection-immunization, O(n) per step) or "replicator"
-  int rounds = 3;                      ///< peel rounds of the game
-  double support_threshold = 1e-3;     ///< in the support when x_a > threshold * max x
-  double min_consistency = 0.5;        ///< see GameOptions::min_consistency
-  bool extend = true;                  ///< see GameOptions::extend
-  int max_iterations = 100000;
-  double tolerance = 1e-10;
+  GameOptions game;                    ///< the game's keys of the section (dynamics, rounds, ...)
   void declare(config::OptionSet& s);
-  GameOptions game() const;
 };
 
 /// The selected matches and what it took to find them.

@@ -38,19 +38,26 @@ FpsResult farthest_points_euclidean(const mesh::TriMesh& mesh, int count, uint64
 /// @param[in] seed  chooses the first sample
 FpsResult farthest_points_geodesic(const geodesic::DistanceSolver& solver, int count, uint64_t seed);
 
+/// The distance farthest point sampling spreads the samples by.
+enum class Metric { kEuclidean, kGeodesic };
+inline const config::EnumNames<Metric>& metric_names() {
+  static const config::EnumNames<Metric> names = {{"euclidean", Metric::kEuclidean}, {"geodesic", Metric::kGeodesic}};
+  return names;
+}
+
 /// The "fps" config section.
 struct FpsOptions {
   int num_samples = 50;
   uint64_t seed = 0;
-  std::string metric = "euclidean";
-  std::string geodesic_method = "heat";
+  Metric metric = Metric::kEuclidean;
+  geodesic::Method geodesic_method = geodesic::Method::kHeat;
 
   void declare(config::OptionSet& s) {
     s.add("num_samples", &num_samples, "number of samples (the paper takes ~50)").at_least(1);
     s.add("seed", &seed, "chooses the first sample");
-    s.add("metric", &metric, "euclidean (the paper's choice) | geodesic").one_of({"euclidean", "geodesic"});
-    s.add("geodesic_method", &geodesic_method, "metric = geodesic: exact | heat | heat-cgal | heat-cgal-idt")
-        .one_of({"exact", "heat", "heat-cgal", "heat-cgal-idt"});
+    s.add_enum("metric", &metric, metric_names(), "euclidean (the paper's choice) | geodesic");
+    s.add_enum("geodesic_method", &geodesic_method, geodesic::method_names(),
+               "metric = geodesic: exact | heat | heat-cgal | heat-cgal-idt");
   }
 };
 

@@ -19,21 +19,14 @@
 
 namespace rfcorr::spectral {
 
-Factorization parse_factorization(const std::string& name, const std::string& key) {
-  if (name == "cholmod-simplicial") return Factorization::kCholmodSimplicial;
-  if (name == "cholmod-supernodal") return Factorization::kCholmodSupernodal;
-  if (name == "eigen-ldlt") return Factorization::kEigenLdlt;
-  throw UsageError(key + " = '" + name + "': expected cholmod-simplicial, cholmod-supernodal or eigen-ldlt");
+const config::EnumNames<Factorization>& factorization_names() {
+  static const config::EnumNames<Factorization> names = {{"cholmod-simplicial", Factorization::kCholmodSimplicial},
+                                                         {"cholmod-supernodal", Factorization::kCholmodSupernodal},
+                                                         {"eigen-ldlt", Factorization::kEigenLdlt}};
+  return names;
 }
 
-std::string to_string(Factorization f) {
-  switch (f) {
-    case Factorization::kCholmodSimplicial: return "cholmod-simplicial";
-    case Factorization::kCholmodSupernodal: return "cholmod-supernodal";
-    case Factorization::kEigenLdlt: return "eigen-ldlt";
-  }
-  return "?";
-}
+const std::string& to_string(Factorization f) { return config::enum_name(factorization_names(), f); }
 
 nlohmann::json EigenSolverStats::to_json() const {
   return {{"factorize_seconds", factorize_seconds},

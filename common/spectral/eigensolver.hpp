@@ -20,9 +20,9 @@ enum class Factorization {
   kEigenLdlt,          ///< Eigen's SimplicialLDLT, AMD ordering
 };
 
-/// "cholmod-simplicial", "cholmod-supernodal" or "eigen-ldlt"; anything else is a UsageError naming `key`.
-Factorization parse_factorization(const std::string& name, const std::string& key = "factorization");
-std::string to_string(Factorization f);
+/// "cholmod-simplicial", "cholmod-supernodal", "eigen-ldlt".
+const config::EnumNames<Factorization>& factorization_names();
+const std::string& to_string(Factorization f);
 
 /// Tunables of the Lanczos iteration.
 struct EigenSolverOptions {

@@ -12,13 +12,12 @@
 
 namespace rfcorr::spectral {
 
-MassType parse_mass_type(const std::string& name, const std::string& key) {
-  if (name == "barycentric") return MassType::kBarycentric;
-  if (name == "voronoi") return MassType::kVoronoi;
-  throw UsageError(key + " = '" + name + "': expected barycentric or voronoi");
+const config::EnumNames<MassType>& mass_type_names() {
+  static const config::EnumNames<MassType> names = {{"barycentric", MassType::kBarycentric}, {"voronoi", MassType::kVoronoi}};
+  return names;
 }
 
-std::string to_string(MassType type) { return type == MassType::kVoronoi ? "voronoi" : "barycentric"; }
+const std::string& to_string(MassType type) { return config::enum_name(mass_type_names(), type); }
 
 namespace {
 

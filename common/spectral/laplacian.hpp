@@ -7,6 +7,7 @@
 #include <Eigen/SparseCore>
 #include <string>
 
+#include "config/options.hpp"
 #include "mesh/mesh.hpp"
 
 namespace rfcorr::spectral {
@@ -19,9 +20,9 @@ enum class MassType {
   kVoronoi,      ///< mixed Voronoi area (Meyer et al. 2003): Voronoi cells, halved/quartered on obtuse faces
 };
 
-/// "barycentric" or "voronoi"; anything else is a UsageError naming `key`.
-MassType parse_mass_type(const std::string& name, const std::string& key = "mass");
-std::string to_string(MassType type);
+/// "barycentric", "voronoi".
+const config::EnumNames<MassType>& mass_type_names();
+const std::string& to_string(MassType type);
 
 /// Cotangent stiffness, positive semi-definite: for an edge ij with opposite angles a, b (one of them on a
 /// boundary edge) W_ij = -(cot a + cot b) / 2, and W_ii = -sum_j W_ij, so that W 1 = 0.

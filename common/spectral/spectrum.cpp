@@ -41,12 +41,10 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
               " vectors, and its cost grows as n x ncv^2 (this can take minutes); the WKS uses the first few "
               "hundred at most");
   }
-  if (options.disconnected != "warn" && options.disconnected != "error")
-    throw UsageError("spectrum.disconnected = '" + options.disconnected + "': expected warn or error");
   if (problem.num_components > 1) {
     const std::string what = std::to_string(problem.num_components) + " connected components, so the first " +
                              std::to_string(problem.num_components) + " eigenvalues are 0";
-    if (options.disconnected == "error")
+    if (options.disconnected == Disconnected::kError)
       throw InputError(name, "", what + " (spectrum.disconnected = error)");
     log::warn(name + ": " + what + "; the WKS skips them");
   }
@@ -55,7 +53,7 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
   eo.tolerance = options.tolerance;
   eo.max_restarts = options.max_restarts;
   EigenDecomposition d = smallest_eigenpairs(problem.W, problem.mass, k, options.shift,
-                                             parse_factorization(options.factorization, "spectrum.factorization"), eo);
+                                             options.factorization, eo);
   Spectrum s;
   s.mesh = problem.mesh;
   s.scale = problem.scale;
@@ -71,7 +69,7 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
 Spectrum compute_spectrum(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
   mesh::TriMesh oriented = mesh;
   if (options.orient) mesh::orient_faces(oriented);
-  return solve_spectrum(make_laplacian_problem(oriented, parse_mass_type(options.mass, "spectrum.mass"), name), options,
+  return solve_spectrum(make_laplacian_problem(oriented, options.mass, name), options,
                         name);
 }
 

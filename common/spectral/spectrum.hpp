@@ -13,6 +13,13 @@
 
 namespace rfcorr::spectral {
 
+/// What a mesh of several connected components gets (spectrum.disconnected).
+enum class Disconnected { kWarn, kError };
+inline const config::EnumNames<Disconnected>& disconnected_names() {
+  static const config::EnumNames<Disconnected> names = {{"warn", Disconnected::kWarn}, {"error", Disconnected::kError}};
+  return names;
+}
+
 /// Config section "spectrum".
 struct SpectrumOptions {
   int num_eigenpairs = 100;
@@ -20,9 +27,9 @@ struct SpectrumOptions {
   int ncv = 0;
   double tolerance = 1e-10;
   int max_restarts = 1000;
-  std::string mass = "barycentric";
-  std::string factorization = "cholmod-simplicial";
-  std::string disconnected = "warn";
+  MassType mass = MassType::kBarycentric;
+  Factorization factorization = Factorization::kCholmodSimplicial;
+  Disconnected disconnected = Disconnected::kWarn;
   bool orient = true;
 
   void declare(config::OptionSet& s) {
@@ -32,13 +39,11 @@ struct SpectrumOptions {
     s.add("ncv", &ncv, "Lanczos subspace dimension; 0 = 2k + 1").at_least(0);
     s.add("tolerance", &tolerance, "relative tolerance on the Ritz residual").above(0).below(1);
     s.add("max_restarts", &max_restarts, "implicit restarts before giving up").at_least(0);
-    s.add("mass", &mass, "lumped mass: barycentric | voronoi (mixed Voronoi, Meyer et al. 2003)")
-        .one_of({"barycentric", "voronoi"});
-    s.add("factorization", &factorization, "cholmod-simplicial | cholmod-supernodal | eigen-ldlt")
-        .one_of({"cholmod-simplicial", "cholmod-supernodal", "eigen-ldlt"});
-    s.add("disconnected", &disconnected,
-          "a mesh of several components (one zero eigenvalue each): warn | error")
-        .one_of({"warn", "error"});
+    s.add_enum("mass", &mass, mass_type_names(), "lumped mass: barycentric | voronoi (mixed Voronoi, Meyer et al. 2003)");
+    s.add_enum("factorization", &factorization, factorization_names(),
+               "cholmod-simplicial | cholmod-supernodal | eigen-ldlt");
+    s.add_enum("disconnected", &disconnected, disconnected_names(),
+               "a mesh of several components (one zero eigenvalue each): warn | error");
     s.add("orient", &orient,
           "orient the faces of every component consistently, outward by signed volume (mesh/orient.hpp; the "
           "vertex indices and the spectrum do not change, the orientation-aware steps need it)");

@@ -34,21 +34,15 @@ void check_grid_arguments(int num_energies, double variance) {
 
 }  // namespace
 
-std::string to_string(Normalisation n) { return n == Normalisation::kNone ? "none" : "per_energy"; }
-
-Normalisation parse_normalisation(const std::string& name) {
-  if (name == "per_energy") return Normalisation::kPerEnergy;
-  if (name == "none") return Normalisation::kNone;
-  throw std::invalid_argument("unknown WKS normalisation '" + name + "' (expected per_energy or none)");
+const config::EnumNames<Normalisation>& normalisation_names() {
+  static const config::EnumNames<Normalisation> names = {{"none", Normalisation::kNone},
+                                                         {"per_energy", Normalisation::kPerEnergy}};
+  return names;
 }
 
-Normalisation resolve_normalisation(const WksOptions& options) {
-  try {
-    return parse_normalisation(options.normalisation);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("wks.normalisation: ") + e.what());
-  }
-}
+const std::string& to_string(Normalisation n) { return config::enum_name(normalisation_names(), n); }
+
+Normalisation parse_normalisation(const std::string& name) { return config::parse_enum(normalisation_names(), name); }
 
 EnergyGrid aubry_energy_grid(const Eigen::VectorXd& eigenvalues, int num_zero_modes, int num_energies,
                              double variance) {

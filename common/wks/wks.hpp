@@ -31,7 +31,7 @@ struct WksOptions {
   /// TOSCA class.
   std::vector<double> log_energy_range = {1.0, 6.95};
   /// See Normalisation; measured on TOSCA cats in bench/forest/README.md.
-  std::string normalisation = "none";
+  Normalisation normalisation = Normalisation::kNone;
 
   void declare(config::OptionSet& s) {
     s.add("num_energies", &num_energies, "energies e of the grid (Aubry: 100)").at_least(2);
@@ -48,10 +48,9 @@ struct WksOptions {
         .ascending()
         .at_least(-700)  // exp() of the bounds must stay finite and non-zero in double precision
         .at_most(700);
-    s.add("normalisation", &normalisation,
-          "per_energy: weights divided by their sum (Aubry's WKS, every feature integrates to 1); none: "
-          "paper Eq. 5 as written, the weighted sum alone")
-        .one_of({"none", "per_energy"});
+    s.add_enum("normalisation", &normalisation, normalisation_names(),
+               "per_energy: weights divided by their sum (Aubry's WKS, every feature integrates to 1); none: "
+               "paper Eq. 5 as written, the weighted sum alone");
   }
 };
 
@@ -103,9 +102,6 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
 /// descriptor baselines compare in (e.g. the WKS-affinity baseline). Rows whose weight sum underflowed are 0.
 /// Throws InputError (naming `table_name`) for an unnormalised table without weight sums.
 Eigen::VectorXf per_energy_row(const WksTable& table, int feature, const std::string& table_name);
-
-/// The normalisation the options ask for (UsageError naming wks.normalisation otherwise).
-Normalisation resolve_normalisation(const WksOptions& options);
 
 /// The grid and k values the options ask for on a spectrum of K eigenpairs with c zero modes: checks the
 /// options (UsageError naming the key), sorts and deduplicates k_values and adds K - 1.

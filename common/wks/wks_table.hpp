@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "config/options.hpp"
+
 namespace rfcorr::wks {
 
 /// How the weights of p(x; e, k) are scaled (docs/artifacts.md). kPerEnergy: divided by their sum over
@@ -13,9 +15,10 @@ namespace rfcorr::wks {
 /// spectrum lies near e).
 enum class Normalisation { kPerEnergy, kNone };
 
-/// "per_energy" or "none".
-std::string to_string(Normalisation n);
-/// Inverse of to_string; std::invalid_argument for anything else.
+/// "none", "per_energy" (wks.normalisation, the tables' attribute).
+const config::EnumNames<Normalisation>& normalisation_names();
+const std::string& to_string(Normalisation n);
+/// Inverse of to_string; std::invalid_argument "'name': must be one of none | per_energy" for anything else.
 Normalisation parse_normalisation(const std::string& name);
 
 using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;

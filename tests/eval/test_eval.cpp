@@ -41,7 +41,7 @@ eval::VertexMap mirror_of_grid_square(int k) {
 
 eval::EvalOptions all_vertices(const std::string& method) {
   eval::EvalOptions o;
-  o.method = method;
+  o.method = config::parse_enum(eval::distance_method_names(), method);
   o.num_samples = 0;
   return o;
 }

@@ -133,8 +133,8 @@ TEST_CASE("the orientation score tells a map from its mirror, and choose_side ke
   CHECK(across.global < -0.95);
 
   fmap::OrientationOptions o;
-  for (const std::string mode : {"global", "local"}) {
-    INFO(mode);
+  for (const auto mode : {fmap::OrientationMode::kGlobal, fmap::OrientationMode::kLocal}) {
+    INFO(config::enum_name(fmap::orientation_mode_names(), mode));
     o.mode = mode;
     std::vector<int> T = sym;  // the mirrored map goes back whole
     auto d = fmap::choose_side(T, s.mesh, s.eigenvectors, s.mass, s.mesh, sym, o);
@@ -157,11 +157,11 @@ TEST_CASE("the orientation score tells a map from its mirror, and choose_side ke
     for (size_t v = 0; v < T.size(); ++v) n += T[v] == int(v);
     return n;
   };
-  o.mode = "global";
+  o.mode = fmap::OrientationMode::kGlobal;
   std::vector<int> T = limb;
   fmap::choose_side(T, s.mesh, s.eigenvectors, s.mass, s.mesh, sym, o);
   CHECK(T == limb);  // most of the map is right: global keeps it, limb and all
-  o.mode = "local";
+  o.mode = fmap::OrientationMode::kLocal;
   const auto d = fmap::choose_side(T, s.mesh, s.eigenvectors, s.mass, s.mesh, sym, o);
   INFO("right before " << count_right(limb) << ", after " << count_right(T) << " of " << T.size());
   CHECK(count_right(T) > count_right(limb) + in_cap / 2);

@@ -104,9 +104,9 @@ TEST_CASE("ZoomOut keeps the ground truth between two poses of a real shape", "[
   o.k_start = 20;
   o.k_end = 60;
   o.num_samples = 2000;  // fewer than the 4,344 vertices: the sampled path
-  o.final_nearest = "exact";
+  o.final_nearest = FinalNearest::kExact;
   const auto exact = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
-  o.final_nearest = "surface";
+  o.final_nearest = FinalNearest::kSurface;
   const auto surface = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
   for (const auto* refined : {&exact, &surface}) {
     int close = 0;

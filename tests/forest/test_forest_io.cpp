@@ -22,7 +22,7 @@ Forest small_forest(std::vector<wks::WksTable>& tables) {
   TrainOptions o;
   o.num_trees = 3;
   o.seed = 12345678901234ULL;
-  o.threshold_sampling = "sample_value";
+  o.threshold_sampling = ThresholdSampling::kSampleValue;
   o.sample_fraction = 0.9;
   return train(shapes, 80, o);
 }
@@ -57,6 +57,43 @@ TEST_CASE("a forest survives the round trip through its artifact", "[forest][io]
   const Prediction a = predict(forest, tables[0]), b = predict(back, tables[0]);
   CHECK(LabelMatrix(a.X - b.X).norm() == 0.0f);
   CHECK((a.label.array() == b.label.array()).all());
+}
+
+TEST_CASE("the stored training options are the declaration's, and read back as forests before it wrote them",
+          "[forest][io]") {
+  TrainOptions o;
+  o.num_trees = 7;
+  o.threshold_sampling = ThresholdSampling::kSampleValue;
+  o.seed = 18446744073709551615ULL;
+  TrainOptions copy = o;
+  CHECK(to_json(o) == config::bind("train", &copy).to_json());
+  // The attribute as the hand-written writer stored it (every forest artifact before the declaration did).
+  const auto stored = nlohmann::json::parse(
+      R"({"features_per_node":30,"max_depth":64,"min_entropy":0.0,"min_samples_split":4,"num_trees":7,)"
+      R"("sample_fraction":1.0,"seed":18446744073709551615,"threshold_sampling":"sample_value",)"
+      R"("thresholds_per_feature":16})");
+  CHECK(to_json(o).dump() == stored.dump());
+  const TrainOptions back = options_from_json(stored, "f.h5");
+  CHECK(to_json(back) == to_json(o));
+  CHECK(back.threshold_sampling == ThresholdSampling::kSampleValue);
+  auto message = [](const nlohmann::json& j) {
+    try {
+      options_from_json(j, "f.h5");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no InputError)");
+  };
+  auto without = stored;
+  without.erase("seed");
+  CHECK_THAT(message(without), Catch::Contains("f.h5") && Catch::Contains("no 'seed'"));
+  auto bad = stored;
+  bad["threshold_sampling"] = "median";
+  CHECK_THAT(message(bad), Catch::Contains("must be one of uniform_range | sample_value"));
+  bad = stored;
+  bad["num_trees"] = 0;
+  CHECK_THAT(message(bad), Catch::Contains("train.num_trees"));
+  CHECK_THAT(message(nlohmann::json::array()), Catch::Contains("not a JSON object"));
 }
 
 TEST_CASE("a malformed or foreign forest artifact is rejected", "[forest][io]") {

@@ -85,11 +85,16 @@ TEST_CASE("matching selects the consistent candidates of an isometric point set"
   Eigen::MatrixXd pi = distortion_payoff(cand, dM, dR, 0.02, false);
   CHECK(pi.isApprox(pi.transpose()));
   CHECK(pi.diagonal().isZero());
-  for (std::string dynamics : {"iid", "replicator"}) {
+  for (Dynamics dynamics : {Dynamics::kIid, Dynamics::kReplicator}) {
+    // The rounds of the game alone, with a looser support than the stage's (what this test was written for
+    // when GameOptions had defaults of its own).
     GameOptions options;
     options.dynamics = dynamics;
+    options.support_threshold = 1e-5;
+    options.min_consistency = 0;
+    options.extend = false;
     auto matches = select_matches(cand, pi, options);
-    INFO(dynamics);
+    INFO(rfcorr::config::enum_name(dynamics_names(), dynamics));
     REQUIRE(matches.size() >= 20);
     std::set<int> ps, qs;
     for (const auto& m : matches) {
@@ -131,6 +136,7 @@ TEST_CASE("later rounds and the extension stay with one of two symmetric solutio
   options.rounds = 4;
   options.min_consistency = 0.5;
   options.extend = true;
+  options.support_threshold = 1e-5;
   auto matches = select_matches(cand, pi, options, &compat);
   int identity = 0, mirrored = 0;
   for (const auto& m : matches) {

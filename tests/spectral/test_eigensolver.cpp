@@ -115,8 +115,8 @@ TEST_CASE("all factorisations give the same eigenpairs", "[spectral]") {
     CHECK((b.vectors - a.vectors).cwiseAbs().maxCoeff() < 1e-6);
     CHECK(b.stats.factor_nonzeros > op.W.rows());
   }
-  CHECK(spectral::parse_factorization("eigen-ldlt") == Factorization::kEigenLdlt);
-  CHECK_THROWS_AS(spectral::parse_factorization("lu"), UsageError);
+  CHECK(config::parse_enum(spectral::factorization_names(), "eigen-ldlt") == Factorization::kEigenLdlt);
+  CHECK_THROWS_AS(config::parse_enum(spectral::factorization_names(), "lu"), std::invalid_argument);
 }
 
 TEST_CASE("the eigenpairs are bit-identical for one and two threads", "[spectral]") {

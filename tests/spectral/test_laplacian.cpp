@@ -7,6 +7,7 @@
 
 #include "mesh/geometry.hpp"
 #include "spectral/laplacian.hpp"
+#include "spectral/spectrum.hpp"
 #include "spectral_test_util.hpp"
 #include "test_support.hpp"
 #include "util/error.hpp"
@@ -109,9 +110,15 @@ TEST_CASE("both lumped masses sum to the surface area", "[spectral]") {
 }
 
 TEST_CASE("mass and factorisation names parse, and others are usage errors", "[spectral]") {
-  CHECK(spectral::parse_mass_type("voronoi") == MassType::kVoronoi);
-  CHECK(spectral::to_string(spectral::parse_mass_type("barycentric")) == "barycentric");
-  CHECK_THROWS_AS(spectral::parse_mass_type("cotan"), UsageError);
+  CHECK(config::parse_enum(spectral::mass_type_names(), "voronoi") == MassType::kVoronoi);
+  CHECK(spectral::to_string(MassType::kBarycentric) == "barycentric");
+  spectral::SpectrumOptions o;
+  auto set = config::bind("spectrum", &o);
+  CHECK_THROWS_AS(set.apply_text("mass", "cotan", "--set"), UsageError);
+  set.apply_text("factorization", "eigen-ldlt", "--set");
+  CHECK(o.factorization == spectral::Factorization::kEigenLdlt);
+  CHECK_THROWS_WITH(set.apply_text("factorization", "lu", "--set"),
+                    Catch::Contains("must be one of cholmod-simplicial | cholmod-supernodal | eigen-ldlt"));
 }
 
 TEST_CASE("meshes the Laplacian cannot use are input errors naming the file and element", "[spectral]") {

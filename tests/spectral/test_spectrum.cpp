@@ -162,11 +162,14 @@ TEST_CASE("bad meshes get their errors from compute_spectrum", "[spectral]") {
   const auto warned = spectral::compute_spectrum(two, o, "two.off");
   CHECK(warned.num_components == 2);
   CHECK(std::abs(warned.eigenvalues(1)) < 1e-8);
-  o.disconnected = "error";
+  o.disconnected = spectral::Disconnected::kError;
   CHECK_THAT(input_error_of([&] { spectral::compute_spectrum(two, o, "two.off"); }),
              Catch::Contains("two.off") && Catch::Contains("2 connected components"));
-  o.disconnected = "ignore";
-  CHECK_THROWS_AS(spectral::compute_spectrum(two, o, "two.off"), UsageError);
+  // Another value is refused when the config is read, with the accepted names.
+  auto set = config::bind("spectrum", &o);
+  CHECK_THROWS_WITH(set.apply_text("disconnected", "ignore", "--set"),
+                    Catch::Contains("spectrum.disconnected = \"ignore\": must be one of warn | error"));
+  CHECK(o.disconnected == spectral::Disconnected::kError);
 }
 
 TEST_CASE("TOSCA wolf0: residuals, orthonormality, and the same spectrum from its .mat twin", "[spectral][data]") {

@@ -118,11 +118,11 @@ TEST_CASE("unnormalised WKS (paper Eq. 5 as written) integrates to its sum of we
   wks::WksOptions o;
   o.k_values = {2, 10, 25};
   o.num_energies = 20;
-  o.normalisation = "none";
+  o.normalisation = wks::Normalisation::kNone;
   const auto k_values = wks::resolve_k_values(o, s.num_eigenpairs(), s.num_components, "test.h5");
   const auto grid = wks::resolve_energy_grid(o, s.eigenvalues, s.num_components);
   const auto t = wks::compute_wks_table(s.eigenvalues, s.eigenvectors, s.num_components, grid, k_values,
-                                        wks::resolve_normalisation(o));
+                                        o.normalisation);
   const auto normalised = wks::compute_wks_table(s.eigenvalues, s.eigenvectors, s.num_components, grid, k_values);
   CHECK(t.normalisation == wks::Normalisation::kNone);
   CHECK(normalised.normalisation == wks::Normalisation::kPerEnergy);
@@ -154,8 +154,11 @@ TEST_CASE("unnormalised WKS (paper Eq. 5 as written) integrates to its sum of we
   without_sums.weight_sums.resize(0);
   CHECK_THAT(input_error_of([&] { wks::per_energy_row(without_sums, 0, "old.h5"); }),
              Catch::Contains("old.h5") && Catch::Contains("weight sums"));
-  o.normalisation = "aubry";
-  CHECK_THROWS_MATCHES(wks::resolve_normalisation(o), UsageError, Catch::Message("wks.normalisation: unknown WKS normalisation 'aubry' (expected per_energy or none)"));
+  // Another name is refused when the config is read, with the accepted names.
+  auto set = config::bind("wks", &o);
+  CHECK_THROWS_MATCHES(set.apply_text("normalisation", "aubry", "--set"), UsageError,
+                       Catch::Message("--set: wks.normalisation = \"aubry\": must be one of none | per_energy"));
+  CHECK(o.normalisation == wks::Normalisation::kNone);
 }
 
 TEST_CASE("Aubry's energy grid: log-spaced from lambda_1 to lambda_max^(1/1.02), sigma = 6 x spacing", "[wks]") {
