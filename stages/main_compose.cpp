@@ -1,6 +1,7 @@
 // rfcorr-compose: a map A -> B through a reference R from the maps A -> R and B -> R (matching two shapes
 // neither of which is the reference; docs/correspondence.md). rfcorr-refine then refines it between A and B.
 #include "correspondence/correspondence.hpp"
+#include "fmap/map_io.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "io/hdf5.hpp"
@@ -8,15 +9,6 @@
 #include "util/error.hpp"
 
 using namespace rfcorr;
-
-namespace {
-std::vector<int> read_map(const std::string& path, const std::string& dataset) {
-  io::ArtifactReader in(path, "");
-  if (!in.root().has(dataset)) throw InputError(path, "", "has no dataset '" + dataset + "'");
-  Eigen::VectorXi m = io::read_vector<int32_t>(in.root(), dataset);
-  return std::vector<int>(m.data(), m.data() + m.size());
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
@@ -33,10 +25,10 @@ int main(int argc, char** argv) {
   cli.add_path("--out", &out, "output artifact (.h5)");
   return stage::run(cli, argc, argv, [&] {
     const mesh::TriMesh R = geodesic::load_mesh(reference);
-    const std::vector<int> a = read_map(a_path, a_dataset), b = read_map(b_path, b_dataset);
+    const std::vector<int> a = fmap::read_point_map(a_path, a_dataset), b = fmap::read_point_map(b_path, b_dataset);
     const std::vector<int> ab = correspondence::compose_through(a, b, R.V);
     io::ArtifactWriter w(out, cli.provenance("map", {a_path, b_path, reference}));
-    io::write_vector(w.root(), "map", Eigen::Map<const Eigen::VectorXi>(ab.data(), Eigen::Index(ab.size())));
+    fmap::write_point_map(w.root(), "map", ab);
     w.commit();
   });
 }

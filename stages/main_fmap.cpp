@@ -1,10 +1,12 @@
 // rfcorr-fmap: the functional map induced by the prediction and its least-squares regularisation by the
 // sparse matches (paper Eqs. 8, 13-16), with the point maps before and after.
 #include "eval/inputs.hpp"
+#include "fmap/fmap_io.hpp"
 #include "fmap/orientation.hpp"
 #include "fmap/regularize.hpp"
 #include "geodesic/solver.hpp"
 #include "io/artifact.hpp"
+#include "match/matches_io.hpp"
 #include "match/problem.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
@@ -39,20 +41,11 @@ int main(int argc, char** argv) {
     log::Timer total;
     auto problem = match::load_problem(test, reference, prediction, reference_prediction);
     Eigen::MatrixXd C_pred = match::predicted_fmap(problem);
-    std::vector<int> p, q;
-    std::vector<double> w;
-    if (!matches_file.empty()) {
-      io::ArtifactReader r(matches_file, "matches");
-      Eigen::VectorXi pv = io::read_vector<int32_t>(r.root(), "p"), qv = io::read_vector<int32_t>(r.root(), "q", pv.size());
-      Eigen::VectorXd wv = io::read_vector<double>(r.root(), "weight", pv.size());
-      for (Eigen::Index i = 0; i < pv.size(); ++i) {
-        if (pv[i] < 0 || pv[i] >= problem.M.num_vertices() || qv[i] < 0 || qv[i] >= problem.R.num_vertices())
-          throw InputError(matches_file, "match " + std::to_string(i), "vertex out of range for these shapes");
-        p.push_back(pv[i]);
-        q.push_back(qv[i]);
-        w.push_back(wv[i]);
-      }
-    }
+    const match::SparseMatches matches =
+        matches_file.empty() ? match::SparseMatches{}
+                             : match::read_matches(matches_file, problem.M.num_vertices(), problem.R.num_vertices());
+    const std::vector<int>&p = matches.p, &q = matches.q;
+    const std::vector<double>& w = matches.weight;
     log::Timer setup;
     std::unique_ptr<geodesic::DistanceSolver> solver_M, solver_R;
     if (!p.empty()) {
@@ -88,34 +81,18 @@ int main(int argc, char** argv) {
     if (!matches_file.empty()) inputs.push_back(matches_file);
     if (!reference_prediction.empty()) inputs.push_back(reference_prediction);
     if (!sym_file.empty()) inputs.push_back(sym_file);
+    fmap::FmapRecord record;
+    record.map_forest = std::move(forest_map);
+    record.num_matches = int(p.size());
+    record.reference_free = problem.reference_free();
+    record.seconds_solver_setup = seconds_setup;
+    record.orientation_term = options.orientation_weight > 0;
+    record.side = side;
+    record.side_decided = !sym_file.empty();
+    record.seconds_orientation = seconds_side;
+    record.seconds_total = total.seconds();
     io::ArtifactWriter writer(out, cli.provenance("fmap", inputs));
-    auto root = writer.root();
-    auto as_vector = [](const std::vector<int>& v) { return Eigen::Map<const Eigen::VectorXi>(v.data(), Eigen::Index(v.size())); };
-    io::write_matrix(root, "C_pred", result.C_pred);
-    io::write_matrix(root, "C", result.C_reg);
-    io::write_vector(root, "map", as_vector(result.map_reg));
-    if (!result.map_pred.empty()) io::write_vector(root, "map_pred", as_vector(result.map_pred));
-    io::write_vector(root, "map_forest", as_vector(forest_map));
-    io::write_attr(root, "num_matches", int64_t(p.size()));
-    io::write_attr(root, "reference_free", int64_t(problem.reference_free()));
-    io::write_attr(root, "seconds_solver_setup", seconds_setup);
-    io::write_attr(root, "seconds_distance_maps", result.seconds_distance_maps);
-    io::write_attr(root, "seconds_solve", result.seconds_solve);
-    if (options.orientation_weight > 0) {
-      io::write_attr(root, "seconds_orientation_operators", result.seconds_orientation_operators);
-      io::write_attr(root, "orientation_iterations", int64_t(result.orientation_iterations));
-    }
-    io::write_attr(root, "seconds_conversion", result.seconds_conversion);
-    io::write_attr(root, "seconds_conversion_pred", result.seconds_conversion_pred);
-    io::write_attr(root, "orientation_score", side.score_after);
-    if (!sym_file.empty()) {
-      io::write_attr(root, "orientation_before", side.score_before);
-      io::write_attr(root, "orientation_after", side.score_after);
-      io::write_attr(root, "orientation_mirrored_area", side.mirrored_area);
-      io::write_attr(root, "orientation_mirrored_whole", int64_t(side.mirrored_whole));
-      io::write_attr(root, "seconds_orientation", seconds_side);
-    }
-    io::write_attr(root, "seconds_total", total.seconds());
+    fmap::write_fmap(writer.root(), result, record);
     writer.commit();
   });
 }

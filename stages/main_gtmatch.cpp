@@ -2,6 +2,7 @@
 // of the prediction's candidates at the test shape's farthest point samples (paper Sec. 3.1, Eq. 15).
 #include "geodesic/solver.hpp"
 #include "io/artifact.hpp"
+#include "match/matches_io.hpp"
 #include "match/problem.hpp"
 #include "match/sparse_matching.hpp"
 #include "sampling/index_list.hpp"
@@ -50,21 +51,9 @@ int main(int argc, char** argv) {
     std::vector<std::string> inputs = {test, reference, prediction, samples_file};
     if (!reference_prediction.empty()) inputs.push_back(reference_prediction);
     io::ArtifactWriter w(out, cli.provenance("matches", inputs));
-    auto root = w.root();
-    auto as_vector = [](const std::vector<int>& v) { return Eigen::Map<const Eigen::VectorXi>(v.data(), Eigen::Index(v.size())); };
-    io::write_vector(root, "p", as_vector(result.p));
-    io::write_vector(root, "q", as_vector(result.q));
-    io::write_vector(root, "weight", Eigen::Map<const Eigen::VectorXd>(result.weight.data(), Eigen::Index(result.weight.size())));
-    io::write_vector(root, "round", as_vector(result.round));
-    io::write_attr(root, "num_candidates", int64_t(result.num_candidates));
-    io::write_attr(root, "num_targets", int64_t(result.num_targets));
-    io::write_attr(root, "num_samples", int64_t(samples.size()));
-    io::write_attr(root, "reference_free", int64_t(problem.reference_free()));
-    io::write_attr(root, "geodesic_method", geodesic::method_name(geodesics.method));
-    io::write_attr(root, "seconds_solver_setup", seconds_setup);
-    io::write_attr(root, "seconds_distances", result.seconds_distances);
-    io::write_attr(root, "seconds_game", result.seconds_game);
-    io::write_attr(root, "seconds_total", total.seconds());
+    match::write_matches(w.root(), result,
+                         {int(samples.size()), problem.reference_free(), geodesic::method_name(geodesics.method),
+                          seconds_setup, total.seconds()});
     w.commit();
   });
 }

@@ -1,5 +1,6 @@
 // rfcorr-refine: ZoomOut refinement of a point map (Melzi et al. 2019), beyond the paper.
 #include "eval/inputs.hpp"
+#include "fmap/map_io.hpp"
 #include "fmap/orientation.hpp"
 #include "fmap/zoomout.hpp"
 #include "io/artifact.hpp"
@@ -31,12 +32,7 @@ int main(int argc, char** argv) {
     log::Timer total;
     auto M = spectral::read_spectrum(test);
     auto R = spectral::read_spectrum(reference);
-    io::ArtifactReader in(map_file, "");
-    Eigen::VectorXi start = io::read_vector<int32_t>(in.root(), dataset, M.num_vertices());
-    std::vector<int> T(start.data(), start.data() + start.size());
-    for (size_t m = 0; m < T.size(); ++m)
-      if (T[m] < 0 || T[m] >= R.num_vertices())
-        throw InputError(map_file, "/" + dataset + " entry " + std::to_string(m), "target " + std::to_string(T[m]) + " is not a vertex of the reference");
+    std::vector<int> T = fmap::read_point_map(map_file, dataset, M.num_vertices(), R.num_vertices());
     const fmap::OrientationAt at = options.orientation_at;
     const bool orient = !sym_file.empty() && options.orientation.mode != fmap::OrientationMode::kNone;
     std::vector<int> sym;
@@ -50,25 +46,19 @@ int main(int argc, char** argv) {
       return d;
     };
     if (orient && at != fmap::OrientationAt::kAfter) before = decide(T, "before");
-    Eigen::MatrixXd C;
-    auto refined = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &C, &R.mesh.F);
-    if (orient && at != fmap::OrientationAt::kBefore) after = decide(refined, "after");
+    fmap::RefinedMap refined;
+    refined.map = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &refined.C, &R.mesh.F);
+    if (orient && at != fmap::OrientationAt::kBefore) after = decide(refined.map, "after");
     log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
               std::to_string(total.seconds()) + " s");
     std::vector<std::string> inputs = {test, reference, map_file};
     if (!sym_file.empty()) inputs.push_back(sym_file);
+    refined.oriented = orient;
+    refined.before = before;
+    refined.after = after;
+    refined.seconds_total = total.seconds();
     io::ArtifactWriter w(out, cli.provenance("map", inputs));
-    io::write_vector(w.root(), "map", Eigen::Map<const Eigen::VectorXi>(refined.data(), Eigen::Index(refined.size())));
-    io::write_matrix(w.root(), "C", C);
-    if (orient) {
-      io::write_attr(w.root(), "orientation_input", before.score_before);
-      io::write_attr(w.root(), "orientation_before", before.score_after);
-      io::write_attr(w.root(), "orientation_zoomout", after.score_before);
-      io::write_attr(w.root(), "orientation_after", after.score_after);
-      io::write_attr(w.root(), "orientation_mirrored_area_before", before.mirrored_area);
-      io::write_attr(w.root(), "orientation_mirrored_area_after", after.mirrored_area);
-    }
-    io::write_attr(w.root(), "seconds_total", total.seconds());
+    fmap::write_refined_map(w.root(), refined);
     w.commit();
   });
 }

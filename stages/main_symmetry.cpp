@@ -8,6 +8,7 @@
 #include "io/artifact.hpp"
 #include "stage/cli.hpp"
 #include "symmetry/symmetry.hpp"
+#include "symmetry/symmetry_io.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -52,18 +53,7 @@ int main(int argc, char** argv) {
     io::ArtifactWriter writer(out_path, cli.provenance("symmetry", compare_path.empty()
                                                                       ? std::vector<std::string>{mesh_path}
                                                                       : std::vector<std::string>{mesh_path, compare_path}));
-    const io::Group root = writer.root();
-    io::write_vector(root, "symmetry", Eigen::Map<const Eigen::VectorXi>(sym.map.data(), Eigen::Index(sym.map.size())));
-    io::write_vector(root, "residual",
-                     Eigen::Map<const Eigen::VectorXd>(sym.residual.data(), Eigen::Index(sym.residual.size())).cast<float>().eval());
-    Eigen::Vector4d plane(sym.normal.x(), sym.normal.y(), sym.normal.z(), sym.offset);
-    io::write_vector(root, "plane", plane);
-    io::write_attr(root, "mean_residual", sym.mean_residual);
-    io::write_attr(root, "max_residual", sym.max_residual);
-    io::write_attr(root, "involution", sym.involution);
-    io::write_attr(root, "sqrt_area", sym.sqrt_area);
-    io::write_attr(root, "num_vertices", int64_t(mesh.num_vertices()));
-
+    symmetry::write_symmetry(writer.root(), sym, mesh.num_vertices());
     if (!compare_path.empty()) {
       eval::VertexMap shipped = eval::read_symmetry(compare_path, mesh.num_vertices(), compare_base);
       eval::EvalOptions eo;
@@ -80,14 +70,9 @@ int main(int argc, char** argv) {
                 std::to_string(agreement.summary.mean) + ", median " + std::to_string(median) + ", max " +
                 std::to_string(sorted.empty() ? 0.0 : sorted.back()) + " sqrt(area); within 0.05: " +
                 std::to_string(100 * agreement.summary.within_005) + "%");
-      io::write_attr(root, "compare_file", compare_path);
-      io::write_attr(root, "compare_vertices", int64_t(agreement.vertices.size()));
-      io::write_attr(root, "compare_identical", double(equal) / n);
-      io::write_attr(root, "compare_mean", agreement.summary.mean);
-      io::write_attr(root, "compare_median", median);
-      io::write_attr(root, "compare_max", sorted.empty() ? 0.0 : sorted.back());
-      io::write_attr(root, "compare_within_005", agreement.summary.within_005);
-      io::write_attr(root, "compare_within_010", agreement.summary.within_010);
+      symmetry::write_comparison(writer.root(), {compare_path, long(agreement.vertices.size()), double(equal) / n,
+                                                 agreement.summary.mean, median, sorted.empty() ? 0.0 : sorted.back(),
+                                                 agreement.summary.within_005, agreement.summary.within_010});
     }
     writer.commit();
   });

@@ -5,28 +5,13 @@
 #include "io/artifact.hpp"
 #include "io/hdf5.hpp"
 #include "sampling/index_list.hpp"
+#include "symmetry/symmetry_io.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::eval {
 
-namespace {
-
-VertexMap read_map_dataset(const std::string& path, const char* dataset, int num_target, bool allow_none) {
-  io::ArtifactReader reader(path, "");
-  if (!reader.root().has(dataset))
-    throw InputError(path, "", std::string("has no dataset '") + dataset + "'");
-  Eigen::VectorXi m = io::read_vector<int32_t>(reader.root(), dataset);
-  for (Eigen::Index i = 0; i < m.size(); ++i)
-    if ((m[i] < 0 && !(allow_none && m[i] == -1)) || m[i] >= num_target)
-      throw InputError(path, std::string("/") + dataset + "[" + std::to_string(i) + "]",
-                       "vertex index " + std::to_string(m[i]) + " is outside 0.." + std::to_string(num_target - 1));
-  return VertexMap(m.data(), m.data() + m.size());
-}
-
-}  // namespace
-
 VertexMap read_map(const std::string& path, int num_target, int base, const std::string& dataset) {
-  if (geodesic::is_hdf5_path(path)) return read_map_dataset(path, dataset.c_str(), num_target, false);
+  if (geodesic::is_hdf5_path(path)) return io::read_index_dataset(path, dataset, num_target, false);
   return sampling::read_vertex_list(path, base, num_target);
 }
 
@@ -43,7 +28,7 @@ VertexMap identity_truth(int num_source, int num_target) {
 VertexMap read_truth(const std::string& path, int num_source, int num_target, int base) {
   VertexMap g;
   if (geodesic::is_hdf5_path(path)) {
-    g = read_map_dataset(path, "map", num_target, true);
+    g = io::read_index_dataset(path, "map", num_target, true);
   } else {
     sampling::IndexTable table = sampling::read_index_table(path);
     bool pairs = !table.rows.empty();
@@ -73,7 +58,7 @@ VertexMap read_truth(const std::string& path, int num_source, int num_target, in
 }
 
 VertexMap read_symmetry(const std::string& path, int num_vertices, int base) {
-  VertexMap s = geodesic::is_hdf5_path(path) ? read_map_dataset(path, "symmetry", num_vertices, true)
+  VertexMap s = geodesic::is_hdf5_path(path) ? symmetry::read_symmetry_map(path, num_vertices)
                                              : sampling::read_vertex_list(path, base, num_vertices, true);
   if (int(s.size()) != num_vertices)
     throw InputError(path, "", "has " + std::to_string(s.size()) + " entries, but the target has " +

@@ -109,4 +109,16 @@ nlohmann::json ArtifactReader::config() const {
   }
 }
 
+std::vector<int> read_index_dataset(const std::string& path, const std::string& dataset, int num_target,
+                                    bool allow_none) {
+  ArtifactReader reader(path, "");
+  if (!reader.root().has(dataset)) throw InputError(path, "", "has no dataset '" + dataset + "'");
+  Eigen::VectorXi m = read_vector<int32_t>(reader.root(), dataset);
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+    if ((m[i] < 0 && !(allow_none && m[i] == -1)) || m[i] >= num_target)
+      throw InputError(path, "/" + dataset + "[" + std::to_string(i) + "]",
+                       "vertex index " + std::to_string(m[i]) + " is outside 0.." + std::to_string(num_target - 1));
+  return std::vector<int>(m.data(), m.data() + m.size());
+}
+
 }  // namespace rfcorr::io

@@ -46,6 +46,13 @@ class ArtifactWriter {
   bool committed_ = false;
 };
 
+/// Reads an int32 vector of vertex indices (`dataset`) of an artifact of any kind, e.g. a point map or a
+/// symmetry map.
+/// @param[in] num_target  every entry must be a vertex 0..num_target-1 (or -1, with allow_none)
+/// @throws InputError "FILE: has no dataset 'X'", "FILE: /X[i]: vertex index V is outside 0..N-1"
+std::vector<int> read_index_dataset(const std::string& path, const std::string& dataset, int num_target,
+                                    bool allow_none);
+
 /// Opens an artifact for reading and checks its kind, so that passing the wrong file gets a clear error.
 class ArtifactReader {
  public:

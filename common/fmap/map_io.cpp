@@ -1,0 +1,39 @@
+#include "fmap/map_io.hpp"
+
+#include "io/artifact.hpp"
+#include "util/error.hpp"
+
+namespace rfcorr::fmap {
+
+void write_point_map(const io::Group& root, const std::string& name, const std::vector<int>& map) {
+  io::write_vector(root, name, Eigen::Map<const Eigen::VectorXi>(map.data(), Eigen::Index(map.size())));
+}
+
+std::vector<int> read_point_map(const std::string& path, const std::string& dataset, long num_source, int num_target) {
+  io::ArtifactReader in(path, "");
+  if (!in.root().has(dataset)) throw InputError(path, "", "has no dataset '" + dataset + "'");
+  const Eigen::VectorXi m = io::read_vector<int32_t>(in.root(), dataset, num_source);
+  std::vector<int> map(m.data(), m.data() + m.size());
+  if (num_target >= 0)
+    for (size_t i = 0; i < map.size(); ++i)
+      if (map[i] < 0 || map[i] >= num_target)
+        throw InputError(path, "/" + dataset + " entry " + std::to_string(i),
+                         "target " + std::to_string(map[i]) + " is not a vertex of the reference");
+  return map;
+}
+
+void write_refined_map(const io::Group& root, const RefinedMap& r) {
+  write_point_map(root, "map", r.map);
+  io::write_matrix(root, "C", r.C);
+  if (r.oriented) {
+    io::write_attr(root, "orientation_input", r.before.score_before);
+    io::write_attr(root, "orientation_before", r.before.score_after);
+    io::write_attr(root, "orientation_zoomout", r.after.score_before);
+    io::write_attr(root, "orientation_after", r.after.score_after);
+    io::write_attr(root, "orientation_mirrored_area_before", r.before.mirrored_area);
+    io::write_attr(root, "orientation_mirrored_area_after", r.after.mirrored_area);
+  }
+  io::write_attr(root, "seconds_total", r.seconds_total);
+}
+
+}  // namespace rfcorr::fmap
