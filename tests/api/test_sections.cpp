@@ -25,8 +25,8 @@ TEST_CASE("every registered config section has its declaration, and only those",
   }
 }
 
-TEST_CASE("configs/default.json is the code's declarations as rfcorr-plan --print-default-config prints them",
-          "[api][config]") {
+TEST_CASE("drift: configs/default.json is the code's declarations as rfcorr-plan --print-default-config prints them",
+          "[api][config][drift]") {
   const std::string generated = api::default_config_text();
   INFO("regenerate it: build/bin/rfcorr-plan --print-default-config > configs/default.json");
   CHECK(test::slurp(test::source_file("configs/default.json")) == generated);
