@@ -27,7 +27,7 @@ void report(const std::string& what, const eval::Summary& s) {
 int main(int argc, char** argv) {
   stage::tune_process(argv);
   stage::Cli cli(
-      "rfcorr-eval",
+      stage::stage_info("eval"),
       "Evaluates a map M -> N against the ground truth: per-vertex error d_N(f(m), g(m)) / sqrt(Area(N)),\n"
       "plain and symmetry-aware, its cumulative curve on [0, curve_max], mean, fractions within 0.05 and 0.1,\n"
       "area under the curve ('eval' artifact, and CSV with --csv PREFIX).\n"
@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
                                             : std::filesystem::path(map_paths[i]).stem().string();
       info.truth = truth_name;
       info.symmetry = sym_path.empty() ? sym_points_path : sym_path;
-      info.method = options.method;
+      info.method = config::enum_name(eval::distance_method_names(), options.method);
       const std::string prefix = K > 1 ? info.label + ": " : "";
       report(prefix + "plain", results[i].summary);
       if (with_sym) report(prefix + "symmetry-aware", results[i].summary_sym);

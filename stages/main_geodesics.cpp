@@ -16,7 +16,7 @@ using namespace rfcorr;
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
-  stage::Cli cli("rfcorr-geodesics",
+  stage::Cli cli(stage::stage_info("geodesics"),
                  "Distance maps from source vertices to every vertex, exact (CGAL shortest paths) or by the heat\n"
                  "method. Writes a 'geodesics' artifact: /distances float32 [S, #V] (+inf where a vertex cannot\n"
                  "be reached from the source), /sources int32 [S], /unreachable int64 [S].");
@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   cli.add_output("--out", &out_path, "output artifact (.h5)");
   cli.add_section("geodesics", &options);
   return stage::run(cli, argc, argv, [&] {
-    const geodesic::Method method = options.parsed_method();
+    const geodesic::Method method = options.method;
     mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
     std::vector<int> sources = sampling::read_samples(sources_path, mesh.num_vertices());
     if (sources.empty()) throw InputError(sources_path, "", "no source vertices");
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
                           "the number of --sources");
 
     log::Timer timer;
-    auto solver = geodesic::make_solver(mesh, method, options.heat());
+    auto solver = geodesic::make_solver(mesh, method, options.heat);
     const double setup = timer.seconds();
     if (auto* exact = dynamic_cast<const geodesic::ExactSolver*>(solver.get()))
       log::info("half-edge mesh: " + exact->repair_summary());

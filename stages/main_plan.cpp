@@ -2,7 +2,9 @@
 // stages file to file (Makefile.experiments calls it, then make), or writes an experiment's summary.
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
+#include "api/sections.hpp"
 #include "eval/colorize_html.hpp"
 #include "pipeline/makefile.hpp"
 #include "pipeline/plan.hpp"
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
   std::string curves;
   std::string eval_config, format = "make", stage_threads = "1";
   bool summary = false, viewer_pages = false;
-  stage::Cli cli("rfcorr-plan",
+  stage::Cli cli(stage::stage_info("plan"),
                  "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
                  "stages file to file, and writes one config file per section so that make redoes only what a "
                  "changed section affects. Where DATA holds the compressed datasets (with their `unpack` script) "
@@ -66,6 +68,11 @@ int main(int argc, char** argv) {
   cli.add_flag("--viewer-pages", &viewer_pages,
                "summary mode: the exports include their viewer pages (export/TEST.METHOD.html), which the summary "
                "links; the plan passes it when this build writes them");
+  // rfcorr-plan prints the defaults because it is the program that reads them (--defaults): the one place
+  // where every stage's sections come together.
+  cli.add_action("--print-default-config",
+                 "print the defaults of every config section from the code's declarations (configs/default.json) and exit",
+                 [] { std::cout << api::default_config_text(); });
   return stage::run(cli, argc, argv, [&] {
     nlohmann::json pipeline = read_json(pipeline_file);
     if (summary) {

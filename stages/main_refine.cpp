@@ -1,5 +1,6 @@
 // rfcorr-refine: ZoomOut refinement of a point map (Melzi et al. 2019), beyond the paper.
 #include "eval/inputs.hpp"
+#include "fmap/map_io.hpp"
 #include "fmap/orientation.hpp"
 #include "fmap/zoomout.hpp"
 #include "io/artifact.hpp"
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
   stage::tune_process(argv);
   fmap::ZoomOutOptions options;
   std::string test, reference, map_file, dataset = "map", sym_file, out;
-  stage::Cli cli("rfcorr-refine",
+  stage::Cli cli(stage::stage_info("refine"),
                  "Refines a point map M -> R with ZoomOut: alternately the pull-back functional map of the current "
                  "map on the first k eigenpairs and the point map it encodes, k growing from refine.k_start to "
                  "refine.k_end. Writes /map (int32 [|M|]) and /C (the last pull-back map, float64 [k, k]).");
@@ -31,17 +32,10 @@ int main(int argc, char** argv) {
     log::Timer total;
     auto M = spectral::read_spectrum(test);
     auto R = spectral::read_spectrum(reference);
-    io::ArtifactReader in(map_file, "");
-    Eigen::VectorXi start = io::read_vector<int32_t>(in.root(), dataset, M.num_vertices());
-    std::vector<int> T(start.data(), start.data() + start.size());
-    for (size_t m = 0; m < T.size(); ++m)
-      if (T[m] < 0 || T[m] >= R.num_vertices())
-        throw InputError(map_file, "/" + dataset + " entry " + std::to_string(m), "target " + std::to_string(T[m]) + " is not a vertex of the reference");
-    const std::string& at = options.orientation_at;
-    if (at != "before" && at != "after" && at != "both")
-      throw UsageError("refine.orientation_at = '" + at + "': expected before, after or both");
+    std::vector<int> T = fmap::read_point_map(map_file, dataset, M.num_vertices(), R.num_vertices());
+    const fmap::OrientationAt at = options.orientation_at;
     std::vector<int> sym;
-    if (!sym_file.empty() && options.orientation.mode != "none")
+    if (!sym_file.empty() && options.orientation.mode != fmap::OrientationMode::kNone)
       sym = eval::read_trusted_symmetry(sym_file, R.num_vertices(), options.orientation.max_symmetry_residual);
     const bool orient = !sym.empty();
     fmap::SideDecision before, after;
@@ -52,26 +46,20 @@ int main(int argc, char** argv) {
                 std::to_string(100 * d.mirrored_area) + "% of the area on the mirror side");
       return d;
     };
-    if (orient && at != "after") before = decide(T, "before");
-    Eigen::MatrixXd C;
-    auto refined = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &C, &R.mesh.F);
-    if (orient && at != "before") after = decide(refined, "after");
+    if (orient && at != fmap::OrientationAt::kAfter) before = decide(T, "before");
+    fmap::RefinedMap refined;
+    refined.map = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &refined.C, &R.mesh.F);
+    if (orient && at != fmap::OrientationAt::kBefore) after = decide(refined.map, "after");
     log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
               std::to_string(total.seconds()) + " s");
     std::vector<std::string> inputs = {test, reference, map_file};
     if (!sym_file.empty()) inputs.push_back(sym_file);
+    refined.oriented = orient;
+    refined.before = before;
+    refined.after = after;
+    refined.seconds_total = total.seconds();
     io::ArtifactWriter w(out, cli.provenance("map", inputs));
-    io::write_vector(w.root(), "map", Eigen::Map<const Eigen::VectorXi>(refined.data(), Eigen::Index(refined.size())));
-    io::write_matrix(w.root(), "C", C);
-    if (orient) {
-      io::write_attr(w.root(), "orientation_input", before.score_before);
-      io::write_attr(w.root(), "orientation_before", before.score_after);
-      io::write_attr(w.root(), "orientation_zoomout", after.score_before);
-      io::write_attr(w.root(), "orientation_after", after.score_after);
-      io::write_attr(w.root(), "orientation_mirrored_area_before", before.mirrored_area);
-      io::write_attr(w.root(), "orientation_mirrored_area_after", after.mirrored_area);
-    }
-    io::write_attr(w.root(), "seconds_total", total.seconds());
+    fmap::write_refined_map(w.root(), refined);
     w.commit();
   });
 }

@@ -1,9 +1,12 @@
 #pragma once
 // Every config section with the options struct that declares it, in one list: what needs all of them at once
 // (rfcorr-plan's check of a pipeline's values, Python's defaults(), the tests of every declaration) binds
-// these, so that a rule is written once, in the section's declare(), and holds everywhere.
+// these, so that a rule is written once, in the section's declare(), and holds everywhere. configs/default.json
+// is default_config_text(), printed by `rfcorr-plan --print-default-config` (a test fails when the checked-in
+// copy differs).
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "api/steps.hpp"
 #include "config/options.hpp"
@@ -69,5 +72,17 @@ nlohmann::json section_defaults(const std::string& section);
 /// @param[in] origin  names the source in messages, e.g. "pipelines/demo.json: run 'cats'"
 /// @throws UsageError "origin: section.key = value: rule", or "origin: unknown section ..."
 void check_config_values(const nlohmann::json& config, const std::string& origin);
+
+/// The sections this module has a declaration for (sorted): the registry's known sections, when the two
+/// agree (tests/stage/test_drift.cpp).
+std::vector<std::string> declared_sections();
+
+/// The defaults of every section, in the registry's order (stage::known_sections()), each section's keys in
+/// declaration order, under a "_comment" that says where the file comes from.
+nlohmann::ordered_json default_config();
+
+/// default_config() as configs/default.json holds it: indented by two, lists of numbers on one line, a final
+/// newline.
+std::string default_config_text();
 
 }  // namespace rfcorr::api

@@ -31,7 +31,7 @@ struct WksOptions {
   /// TOSCA class.
   std::vector<double> log_energy_range = {1.0, 6.95};
   /// See Normalisation; measured on TOSCA cats in bench/forest/README.md.
-  std::string normalisation = "none";
+  Normalisation normalisation = Normalisation::kNone;
   /// Measured on FAUST_r (20 training shapes, 5 test shapes, the forest's own labels): within 0.05 of the true
   /// point 52.2% without these rows, 81.7% with them (docs/orientation.md).
   std::vector<double> orientation_energies = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
@@ -52,10 +52,9 @@ struct WksOptions {
         .ascending()
         .at_least(-700)  // exp() of the bounds must stay finite and non-zero in double precision
         .at_most(700);
-    s.add("normalisation", &normalisation,
-          "per_energy: weights divided by their sum (Aubry's WKS, every feature integrates to 1); none: "
-          "paper Eq. 5 as written, the weighted sum alone")
-        .one_of({"none", "per_energy"});
+    s.add_enum("normalisation", &normalisation, normalisation_names(),
+               "per_energy: weights divided by their sum (Aubry's WKS, every feature integrates to 1); none: "
+               "paper Eq. 5 as written, the weighted sum alone");
     s.add("orientation_energies", &orientation_energies,
           "positions in the energy grid (0 = lowest energy, 1 = highest) of the WKS functions f whose pairwise "
           "pseudo-scalars <n, grad f_a x grad f_b> are added as orientation rows (they tell left from right, "
@@ -116,9 +115,6 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
 /// descriptor baselines compare in (e.g. the WKS-affinity baseline). Rows whose weight sum underflowed are 0.
 /// Throws InputError (naming `table_name`) for an unnormalised table without weight sums.
 Eigen::VectorXf per_energy_row(const WksTable& table, int feature, const std::string& table_name);
-
-/// The normalisation the options ask for (UsageError naming wks.normalisation otherwise).
-Normalisation resolve_normalisation(const WksOptions& options);
 
 /// The grid and k values the options ask for on a spectrum of K eigenpairs with c zero modes: checks the
 /// options (UsageError naming the key), sorts and deduplicates k_values and adds K - 1.

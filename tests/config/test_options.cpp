@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "config/options.hpp"
+#include "stage/registry.hpp"
 #include "test_support.hpp"
 #include "util/error.hpp"
 
@@ -88,7 +89,7 @@ TEST_CASE("configs/default.json names only known sections", "[config]") {
   std::ifstream in(rfcorr::test::source_file("configs/default.json"));
   REQUIRE(in);
   auto j = nlohmann::json::parse(in);
-  const auto& known = rfcorr::config::known_sections();
+  const auto& known = rfcorr::stage::known_sections();
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key()[0] == '_') continue;
     INFO("section " << it.key());
@@ -194,7 +195,7 @@ TEST_CASE("every stage option's default passes its own declared checks", "[confi
     CHECK(rfcorr::config::bind(name, &options).check_defaults() == "");
     ++sections;
   });
-  CHECK(sections == int(rfcorr::config::known_sections().size()));
+  CHECK(sections == int(rfcorr::stage::known_sections().size()));
 }
 
 TEST_CASE("the list of all sections is the list of known sections, with configs/default.json's defaults",
@@ -202,7 +203,7 @@ TEST_CASE("the list of all sections is the list of known sections, with configs/
   std::vector<std::string> names;
   rfcorr::api::AllSections all;
   all.for_each_section([&](const char* name, auto&) { names.push_back(name); });
-  CHECK(names == rfcorr::config::known_sections());
+  CHECK(names == rfcorr::stage::known_sections());
   std::ifstream in(rfcorr::test::source_file("configs/default.json"));
   auto defaults = nlohmann::json::parse(in);
   for (const auto& name : names) {
@@ -276,7 +277,7 @@ TEST_CASE("check_config_values refuses what each section's declaration refuses, 
     CHECK_THAT(msg(config), Catch::Contains(fragment));
     sections.insert(config.begin().key());
   }
-  CHECK(sections.size() == rfcorr::config::known_sections().size() + 1);  // every section, and a misspelt one
+  CHECK(sections.size() == rfcorr::stage::known_sections().size() + 1);  // every section, and a misspelt one
   // What the declarations accept passes, defaults and comments included.
   nlohmann::json good = {{"refine", {{"k_start", 10}, {"k_end", 10}, {"_comment", "x"}}},
                          {"fmap", {{"match_weight", 0}, {"nearest", "prefix"}}},

@@ -121,11 +121,11 @@ TEST_CASE("unnormalised WKS (paper Eq. 5 as written) integrates to its sum of we
   wks::WksOptions o;
   o.k_values = {2, 10, 25};
   o.num_energies = 20;
-  o.normalisation = "none";
+  o.normalisation = wks::Normalisation::kNone;
   const auto k_values = wks::resolve_k_values(o, s.num_eigenpairs(), s.num_components, "test.h5");
   const auto grid = wks::resolve_energy_grid(o, s.eigenvalues, s.num_components);
   const auto t = wks::compute_wks_table(s.eigenvalues, s.eigenvectors, s.num_components, grid, k_values,
-                                        wks::resolve_normalisation(o));
+                                        o.normalisation);
   const auto normalised = wks::compute_wks_table(s.eigenvalues, s.eigenvectors, s.num_components, grid, k_values);
   CHECK(t.normalisation == wks::Normalisation::kNone);
   CHECK(normalised.normalisation == wks::Normalisation::kPerEnergy);
@@ -157,8 +157,11 @@ TEST_CASE("unnormalised WKS (paper Eq. 5 as written) integrates to its sum of we
   without_sums.weight_sums.resize(0);
   CHECK_THAT(input_error_of([&] { wks::per_energy_row(without_sums, 0, "old.h5"); }),
              Catch::Contains("old.h5") && Catch::Contains("weight sums"));
-  o.normalisation = "aubry";
-  CHECK_THROWS_MATCHES(wks::resolve_normalisation(o), UsageError, Catch::Message("wks.normalisation: unknown WKS normalisation 'aubry' (expected per_energy or none)"));
+  // Another name is refused when the config is read, with the accepted names.
+  auto set = config::bind("wks", &o);
+  CHECK_THROWS_MATCHES(set.apply_text("normalisation", "aubry", "--set"), UsageError,
+                       Catch::Message("--set: wks.normalisation = \"aubry\": must be one of none | per_energy"));
+  CHECK(o.normalisation == wks::Normalisation::kNone);
 }
 
 TEST_CASE("Aubry's energy grid: log-spaced from lambda_1 to lambda_max^(1/1.02), sigma = 6 x spacing", "[wks]") {
@@ -238,7 +241,7 @@ TEST_CASE("k values are sorted, deduplicated, completed by the standard WKS and 
   CHECK_THROWS_AS(wks::resolve_energy_grid(o, Eigen::VectorXd::LinSpaced(10, 0, 9), 1), UsageError);
 }
 
-TEST_CASE("a WKS table survives writing and reading; malformed files are input errors", "[wks]") {
+TEST_CASE("a WKS table survives writing and reading, and malformed files are input errors", "[wks]") {
   const auto s = spectrum_of(test::perturbed(test::icosphere(2), 0.05, 26), 20);
   const auto t = table_of(s, {3, 8});
   const auto dir = test::scratch_dir("wks_io");
