@@ -17,20 +17,6 @@
 
 namespace rfcorr::correspondence {
 
-/// Config section "labels" (rfcorr-labels: training labels from correspondence files).
-struct LabelsOptions {
-  int base = 1;
-  std::string uncovered = "nearest";
-
-  void declare(config::OptionSet& s) {
-    s.add("base", &base, "index base (0 or 1) of the correspondence files (FAUST_r .vts: 1)").base();
-    s.add("uncovered", &uncovered,
-          "vertices no correspondence names: nearest (the label of the nearest named vertex along the mesh's "
-          "edges) | exclude (unlabelled: not trained on)")
-        .one_of({"nearest", "exclude"});
-  }
-};
-
 /// The common points of one shape: entry k is the shape's vertex (0-based) at common point k.
 using CommonPoints = std::vector<int>;
 
@@ -102,10 +88,10 @@ struct LabelsOptions {
   Uncovered uncovered = Uncovered::kNearest;
 
   void declare(config::OptionSet& s) {
-    s.add("base", &base, "index base (0 or 1) of the correspondence files (FAUST_r .vts: 1)");
+    s.add("base", &base, "index base (0 or 1) of the correspondence files (FAUST_r .vts: 1)").base();
     s.add_enum("uncovered", &uncovered, uncovered_names(),
-          "vertices no correspondence names: nearest (the label of the nearest named vertex along the mesh's "
-          "edges) | exclude (unlabelled: not trained on)");
+               "vertices no correspondence names: nearest (the label of the nearest named vertex along the mesh's "
+               "edges) | exclude (unlabelled: not trained on)");
   }
 };
 
