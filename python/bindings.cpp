@@ -23,6 +23,8 @@
 #include "forest/forest_io.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
+#include "mesh/geometry.hpp"
+#include "mesh/orient.hpp"
 #include "mesh/read.hpp"
 #include "mesh/validate.hpp"
 #include "util/error.hpp"
@@ -586,7 +588,8 @@ PYBIND11_MODULE(_rfcorr, m) {
       .def_property_readonly("num_features", &wks::WksTable::num_features)
       .def_static("read", [](const std::string& path) { return wks::read_wks_table(path); }, "path"_a);
 
-  m.def("wks", [](py::handle evals, py::handle evecs, int num_components, py::kwargs kwargs) {
+  m.def("wks", [](py::handle evals, py::handle evecs, int num_components, py::object V, py::object F,
+                  py::object mass, py::kwargs kwargs) {
     wks::WksOptions options;
     Sections sections("rfcorr.wks");
     sections.add("wks", &options, true);
@@ -601,9 +604,25 @@ PYBIND11_MODULE(_rfcorr, m) {
     s.eigenvectors = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
         v.data(), v.shape(0), v.shape(1));
     s.num_components = num_components;
+    if (!F.is_none()) {
+      // The orientation rows need the surface the spectrum was computed on: the mesh as rfcorr.spectrum
+      // takes it, oriented and scaled to unit area as the spectrum stage does before its eigenproblem.
+      if (V.is_none() || mass.is_none())
+        throw UsageError("rfcorr.wks: the orientation rows need V, F and mass (the third result of rfcorr.spectrum)");
+      s.mesh = to_mesh(V, F, "rfcorr.wks");
+      if (s.mesh.num_vertices() != s.eigenvectors.rows())
+        throw InputError("V", "", std::to_string(s.mesh.num_vertices()) + " vertices, but evecs has " +
+                                      std::to_string(s.eigenvectors.rows()) + " rows");
+      mesh::orient_faces(s.mesh);
+      mesh::scale_to_unit_area(s.mesh);
+      auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(mass);
+      if (!a || a.ndim() != 1 || a.shape(0) != s.eigenvectors.rows())
+        throw InputError("mass", "", "expected a 1-D array of one mass per vertex");
+      s.mass = Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
+    }
     LongCall call;
     return api::wks_table(s, options, "spectrum");
-  }, "evals"_a, "evecs"_a, "num_components"_a = 1);
+  }, "evals"_a, "evecs"_a, "num_components"_a = 1, "V"_a = py::none(), "F"_a = py::none(), "mass"_a = py::none());
 
   m.def("fps", [](py::handle V, py::handle F, py::object n, bool return_radius, py::kwargs kwargs) -> py::object {
     sampling::FpsOptions options;

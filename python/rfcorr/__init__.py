@@ -58,14 +58,19 @@ def spectrum(V, F, k=None, **options):
     return _core.spectrum(V, F, k=k, **options)
 
 
-def wks(evals, evecs, num_components=1, **options):
+def wks(evals, evecs, num_components=1, V=None, F=None, mass=None, **options):
     """The WKS table of rfcorr-wks from a spectrum: p(x; e, k) over the "wks" section's grid of energies and
-    eigenpair counts (paper Eq. 5), the forest's features.
+    eigenpair counts (paper Eq. 5), the forest's features, followed by its orientation rows (pseudo-scalars
+    that tell left from right, ``wks.orientation_energies``; docs/orientation.md) when the mesh is given.
 
-    Returns a ``WksTable``: ``.values`` float32 (n_k * n_e, n) feature-major (row ik * n_e + ie is
+    ``V, F``: the mesh given to ``rfcorr.spectrum`` and ``mass`` its third result; with them the table is
+    the one rfcorr-wks writes, row for row. Without them it has the WKS rows only (a forest trained on the
+    stages' tables refuses it).
+
+    Returns a ``WksTable``: ``.values`` float32 (n_k * n_e + n_pairs, n) feature-major (row ik * n_e + ie is
     p(.; energies[ie], k_values[ik]), as the artifact's /values), ``.energies``, ``.k_values``, ``.sigma``.
     """
-    return _core.wks(evals, evecs, num_components=num_components, **options)
+    return _core.wks(evals, evecs, num_components=num_components, V=V, F=F, mass=mass, **options)
 
 
 def fps(V, F, n=None, return_radius=False, **options):

@@ -56,11 +56,17 @@ def test_float32_vertices_are_their_float64_values(wolf0):
     np.testing.assert_array_equal(a[1], b[1])
 
 
-def test_wks_bit_for_bit(wolves):
+def test_wks_bit_for_bit(wolves, wolf0):
     spectrum = wolves["wolf0"][1]
-    table = rfcorr.wks(read(spectrum, "eigenvalues"), read(spectrum, "eigenvectors"))
+    V, F = wolf0
+    evals, evecs, mass = read(spectrum, "eigenvalues"), read(spectrum, "eigenvectors"), read(spectrum, "mass")
+    table = rfcorr.wks(evals, evecs, V=V, F=F, mass=mass)
     wks = wolves["wolf0"][2]
     np.testing.assert_array_equal(table.values, read(wks, "values"))
+    # Without the mesh: the WKS rows alone, the same values.
+    bare = rfcorr.wks(evals, evecs)
+    assert bare.values.shape[0] < table.values.shape[0]
+    np.testing.assert_array_equal(bare.values, table.values[: bare.values.shape[0]])
     np.testing.assert_array_equal(table.energies, read(wks, "energies"))
     np.testing.assert_array_equal(table.k_values, read(wks, "k_values"))
     # The Shape path (spectrum then WKS in memory) is the same table.

@@ -52,14 +52,15 @@ TEST_CASE("rfcorr-spectrum then rfcorr-wks on an icosphere: artifacts read back 
               err) == 0);
   const wks::WksTable t = wks::read_wks_table(wks_path.string());
   CHECK(t.k_values == Eigen::Vector3i(4, 9, 19));
-  REQUIRE(t.num_features() == 75);
+  REQUIRE(t.num_wks_features() == 75);
+  CHECK(t.num_orientation_features() == 28);  // every pair of the 8 default orientation energies
   REQUIRE(t.num_vertices() == 642);
   CHECK(t.energies(0) == Approx(s.eigenvalues(1)));  // Aubry's per-shape recipe, asked for with the empty range
   // The default form is paper Eq. 5 as written: a feature integrates to its sum of weights (1 per energy
   // once divided by it, Aubry's form).
   CHECK(t.normalisation == wks::Normalisation::kNone);
-  REQUIRE(t.weight_sums.size() == t.num_features());
-  for (int f = 0; f < t.num_features(); ++f)
+  REQUIRE(t.weight_sums.size() == t.num_wks_features());
+  for (int f = 0; f < t.num_wks_features(); ++f)
     CHECK(double(t.values.row(f).cast<double>().dot(s.mass.transpose())) == Approx(t.weight_sums(f)).epsilon(1e-5));
 }
 

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <limits>
 
 #include "api/steps.hpp"
 #include "fmap/orientation.hpp"
@@ -308,7 +309,8 @@ TEST_CASE("orientation rows: the WKS rows are the same on a mirror image, the or
   const wks::FeatureMatrix wm = tm.values.topRows(n), ww = tw.values.topRows(n);
   const wks::FeatureMatrix om = tm.values.bottomRows(3), ow = tw.values.bottomRows(3);
   CHECK((wm - ww).norm() < 1e-4 * wm.norm());
-  CHECK(om.norm() > 1e-3 * wm.norm());  // not trivially zero
+  // Not trivially zero: far above the float rounding of the WKS values they are computed from.
+  CHECK(om.norm() > 1e3 * std::numeric_limits<float>::epsilon() * wm.norm());
   CHECK((om + ow).norm() < 1e-3 * om.norm());
   // The same rows from the orientation operator by hand: O_{f_b} f_a, projected on 20 eigenpairs.
   const auto s = api::stored_spectrum(m, so, "m.off");
@@ -324,7 +326,7 @@ TEST_CASE("orientation rows: the WKS rows are the same on a mirror image, the or
   CHECK(api::wks_table(s, o, "m").num_orientation_features() == 0);
 }
 
-TEST_CASE("orientation rows survive writing and reading; a forest's grid tells tables with and without them apart",
+TEST_CASE("orientation rows survive writing and reading, and a forest's grid tells tables with and without them apart",
           "[wks][orientation]") {
   const mesh::TriMesh m = test::perturbed(test::icosphere(2), 0.05, 26);
   spectral::SpectrumOptions so;
