@@ -90,6 +90,13 @@ foreach(src ${RFCORR_STAGE_SOURCES})
   list(APPEND RFCORR_STAGES rfcorr-${name})
 endforeach()
 
+# Experiment tools (experiments/*/main_*.cpp): not part of the normal build or CI, built on demand by name,
+# e.g. cmake --build build --target rfcorr-remesh-dataset (experiments/remesh/README.md).
+add_executable(rfcorr-remesh-dataset EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/experiments/remesh/main_remesh_dataset.cpp)
+target_link_libraries(rfcorr-remesh-dataset PRIVATE rfcorr_common)
+target_compile_options(rfcorr-remesh-dataset PRIVATE -Wall -Wextra)
+set_target_properties(rfcorr-remesh-dataset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 if(RFCORR_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)

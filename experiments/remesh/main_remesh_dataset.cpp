@@ -1,0 +1,423 @@
+// rfcorr-remesh-dataset: a FAUST_r-like dataset made from shapes that share vertex order within a class
+// (TOSCA): every shape is remeshed on its own by CGAL's isotropic remeshing, and the correspondence is carried
+// to the new meshes by closest point, as common-point files (docs/correspondence.md). README.md beside this
+// file says what it does, why, and how the figures of issue 13 were made with it.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "eval/inputs.hpp"
+#include "geodesic/point_index.hpp"
+#include "mesh/geometry.hpp"
+#include "mesh/mesh.hpp"
+#include "mesh/orient.hpp"
+#include "mesh/read.hpp"
+#include "mesh/write.hpp"
+#include "util/error.hpp"
+
+namespace fs = std::filesystem;
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+
+namespace rfcorr {
+namespace {
+
+const char* kUsage = R"(usage: rfcorr-remesh-dataset --input DIR --out DIR --symmetry PATTERN [options]
+
+Makes a FAUST_r-like dataset from meshes that share vertex order within a class (TOSCA: catN.off, class =
+the name without its trailing digits): each shape is remeshed on its own (CGAL isotropic remeshing, a
+target edge length jittered per shape from the seed, so no two shapes share connectivity) into OUT/NAME.off,
+and the correspondence is carried by closest point into common-point files:
+  OUT/corres/NAME.vts      K lines; line k = the 1-based remeshed vertex closest to original vertex idx[k]
+  OUT/corres/NAME.sym.vts  line k = the remeshed vertex closest to original vertex sym(idx[k])
+idx = the same original vertices for every shape of a class: every stride-th, stride = ceil(#V / points)
+(--sampling stride), or the original vertices nearest to the remeshed first shape's vertices (remeshed).
+sym = the class's left/right symmetry map on the original meshes, read from --symmetry (an rfcorr-symmetry
+artifact of the class's first shape, e.g. made by rfcorr-symmetry --mesh DIR/cat0.off --out cat.sym.h5, or a
+text file of 1-based indices, 0 = none).
+
+arguments:
+  --input DIR          folder of .off meshes (only the top level is read)
+  --out DIR            output folder (created; existing files of the same names are replaced)
+  --symmetry PATTERN   symmetry map per class, '{class}' replaced by the class name (e.g. sym/{class}.sym.h5)
+options:
+  --classes A,B,...    only these classes (default: every class with at least --min-class-size shapes)
+  --min-class-size N   default 1
+  --edge-length R      target edge length / sqrt(area of the shape) (default 0.0163: about 5,000 vertices)
+  --jitter J           per-shape factor on the edge length, uniform in [1 - J, 1 + J] (default 0.05)
+  --seed N             seed of the jitter (default 1)
+  --iterations N       isotropic remeshing iterations (default 5)
+  --points K           common points per class, at most (default 5000)
+  --sampling S         stride (default) or remeshed: how the common points are chosen (above)
+  --help               this text
+
+exit codes: 0 ok, 1 usage, 2 bad input, 3 numerical failure, 4 I/O failure, 5 internal error
+)";
+
+struct Options {
+  std::string input, out, symmetry;
+  std::vector<std::string> classes;
+  size_t min_class_size = 1;
+  double edge_length = 0.0163;
+  double jitter = 0.05;
+  uint64_t seed = 1;
+  unsigned iterations = 5;
+  int points = 5000;
+  std::string sampling = "stride";
+};
+
+std::string class_of(const std::string& name) {
+  size_t end = name.size();
+  while (end > 0 && std::isdigit((unsigned char)name[end - 1])) --end;
+  return end == 0 ? name : name.substr(0, end);
+}
+
+// Digits compare as numbers (cat2 before cat10), as the pipeline planner orders shapes.
+bool natural_less(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit((unsigned char)a[i]) && std::isdigit((unsigned char)b[j])) {
+      size_t i2 = i, j2 = j;
+      while (i2 < a.size() && std::isdigit((unsigned char)a[i2])) ++i2;
+      while (j2 < b.size() && std::isdigit((unsigned char)b[j2])) ++j2;
+      const unsigned long long x = std::stoull(a.substr(i, i2 - i)), y = std::stoull(b.substr(j, j2 - j));
+      if (x != y) return x < y;
+      i = i2, j = j2;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+uint64_t fnv1a(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+template <class T>
+T parse_number(const std::string& flag, const std::string& text) {
+  try {
+    size_t used = 0;
+    T v;
+    if constexpr (std::is_floating_point_v<T>)
+      v = T(std::stod(text, &used));
+    else
+      v = T(std::stoull(text, &used));
+    if (used != text.size()) throw std::invalid_argument("");
+    if constexpr (std::is_floating_point_v<T>)
+      if (!std::isfinite(v)) throw std::invalid_argument("");
+    return v;
+  } catch (const std::exception&) {
+    throw UsageError(flag + ": '" + text + "' is not a number");
+  }
+}
+
+Options parse_args(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
+    static const std::vector<std::string> flags = {"--input", "--out", "--symmetry", "--classes", "--min-class-size",
+                                                   "--edge-length", "--jitter", "--seed", "--iterations", "--points",
+                                                   "--sampling"};
+    if (std::find(flags.begin(), flags.end(), a) == flags.end()) throw UsageError("unknown argument '" + a + "' (--help)");
+    if (i + 1 >= argc) throw UsageError(a + ": needs a value (--help)");
+    const std::string v = argv[++i];
+    if (a == "--input") o.input = v;
+    else if (a == "--out") o.out = v;
+    else if (a == "--symmetry") o.symmetry = v;
+    else if (a == "--classes") {
+      size_t start = 0;
+      while (start <= v.size()) {
+        size_t end = v.find(',', start);
+        if (end == std::string::npos) end = v.size();
+        if (end > start) o.classes.push_back(v.substr(start, end - start));
+        start = end + 1;
+      }
+    } else if (a == "--min-class-size") o.min_class_size = parse_number<size_t>(a, v);
+    else if (a == "--edge-length") o.edge_length = parse_number<double>(a, v);
+    else if (a == "--jitter") o.jitter = parse_number<double>(a, v);
+    else if (a == "--seed") o.seed = parse_number<uint64_t>(a, v);
+    else if (a == "--iterations") o.iterations = parse_number<unsigned>(a, v);
+    else if (a == "--points") o.points = int(parse_number<unsigned>(a, v));
+    else if (a == "--sampling") o.sampling = v;
+    else throw UsageError("unknown argument '" + a + "' (--help)");
+  }
+  if (o.input.empty() || o.out.empty() || o.symmetry.empty())
+    throw UsageError("--input, --out and --symmetry are required (--help)");
+  if (o.symmetry.find("{class}") == std::string::npos)
+    throw UsageError("--symmetry: '" + o.symmetry + "' has no '{class}' (one map per class)");
+  if (!(o.edge_length > 0 && o.edge_length < 1)) throw UsageError("--edge-length must be in (0, 1)");
+  if (!(o.jitter >= 0 && o.jitter < 0.5)) throw UsageError("--jitter must be in [0, 0.5)");
+  if (o.iterations < 1) throw UsageError("--iterations must be at least 1");
+  if (o.points < 1) throw UsageError("--points must be at least 1");
+  if (o.sampling != "stride" && o.sampling != "remeshed")
+    throw UsageError("--sampling: '" + o.sampling + "' (stride, remeshed)");
+  return o;
+}
+
+// The mesh as a CGAL Surface_mesh: the triangles oriented consistently (rfcorr's orient_faces, then CGAL's
+// soup orientation, which also splits non-manifold vertices so that the soup becomes a polygon mesh).
+SurfaceMesh to_surface_mesh(mesh::TriMesh m, const std::string& file) {
+  mesh::orient_faces(m);
+  std::vector<Point> points(size_t(m.num_vertices()));
+  for (int v = 0; v < m.num_vertices(); ++v) points[size_t(v)] = Point(m.V(v, 0), m.V(v, 1), m.V(v, 2));
+  std::vector<std::array<size_t, 3>> faces;
+  faces.reserve(size_t(m.num_faces()));
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const size_t a = size_t(m.F(f, 0)), b = size_t(m.F(f, 1)), c = size_t(m.F(f, 2));
+    if (a == b || b == c || a == c) continue;  // a face with a repeated vertex has no surface to remesh
+    faces.push_back({a, b, c});
+  }
+  if (!PMP::is_polygon_soup_a_polygon_mesh(faces)) {
+    PMP::orient_polygon_soup(points, faces);
+    if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
+      throw InputError(file, "", "CGAL could not make its triangles a polygon mesh (non-manifold beyond repair)");
+  }
+  SurfaceMesh sm;
+  PMP::polygon_soup_to_polygon_mesh(points, faces, sm);
+  return sm;
+}
+
+mesh::TriMesh to_trimesh(const SurfaceMesh& sm) {
+  mesh::TriMesh m;
+  std::map<SurfaceMesh::Vertex_index, int> index;
+  m.V.resize(long(sm.number_of_vertices()), 3);
+  int n = 0;
+  for (auto v : sm.vertices()) {
+    const Point& p = sm.point(v);
+    m.V.row(n) << p.x(), p.y(), p.z();
+    index[v] = n++;
+  }
+  m.F.resize(long(sm.number_of_faces()), 3);
+  int f = 0;
+  for (auto face : sm.faces()) {
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(sm.halfedge(face), sm)) {
+      if (k == 3) throw std::logic_error("remeshing produced a face with more than 3 vertices");
+      m.F(f, k++) = index.at(v);
+    }
+    if (k != 3) throw std::logic_error("remeshing produced a face with fewer than 3 vertices");
+    ++f;
+  }
+  return m;
+}
+
+void write_indices(const std::string& path, const std::vector<int>& idx) {
+  const std::string tmp = path + ".tmp.remesh";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw IoError(tmp + ": cannot open for writing");
+    for (int i : idx) out << (i + 1) << '\n';
+    out.flush();
+    if (!out) throw IoError(tmp + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw IoError(path + ": cannot rename " + tmp + " into place: " + ec.message());
+}
+
+struct Shape {
+  std::string name, path, klass;
+};
+
+int run(const Options& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!fs::is_directory(o.input)) throw InputError(o.input, "", "no such folder");
+  std::map<std::string, std::vector<Shape>> by_class;
+  for (const auto& e : fs::directory_iterator(o.input)) {
+    if (!e.is_regular_file()) continue;
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext != ".off") continue;
+    const std::string name = e.path().stem().string();
+    by_class[class_of(name)].push_back({name, e.path().string(), class_of(name)});
+  }
+  for (auto& [k, shapes] : by_class)
+    std::sort(shapes.begin(), shapes.end(), [](const Shape& a, const Shape& b) { return natural_less(a.name, b.name); });
+  std::vector<std::string> classes;
+  if (o.classes.empty()) {
+    for (const auto& [k, shapes] : by_class)
+      if (shapes.size() >= o.min_class_size) classes.push_back(k);
+  } else {
+    for (const auto& k : o.classes) {
+      if (!by_class.count(k)) throw InputError(o.input, "", "no .off meshes of class '" + k + "'");
+      classes.push_back(k);
+    }
+  }
+  if (classes.empty()) throw InputError(o.input, "", "no class with at least " + std::to_string(o.min_class_size) + " .off meshes");
+
+  std::error_code ec;
+  fs::create_directories(fs::path(o.out) / "corres", ec);
+  if (ec) throw IoError(o.out + "/corres: cannot create: " + ec.message());
+
+  long shapes_done = 0, v_min = -1, v_max = 0;
+  double v_sum = 0;
+  for (const auto& klass : classes) {
+    const auto& shapes = by_class.at(klass);
+    const std::string sym_file = [&] {
+      std::string s = o.symmetry;
+      for (size_t p; (p = s.find("{class}")) != std::string::npos;) s.replace(p, 7, klass);
+      return s;
+    }();
+    // The common points (every stride-th original vertex, or the original vertices nearest to the remeshed
+    // first shape's vertices) and their mirrors through the class's symmetry map; set before the first shape's
+    // correspondence is written.
+    mesh::TriMesh first = mesh::read_off(shapes.front().path);
+    const int nv = first.num_vertices();
+    const eval::VertexMap sym = eval::read_symmetry(sym_file, nv, 1);
+    std::vector<int> idx, sym_idx;
+    auto set_points = [&](std::vector<int> points, const std::string& how) {
+      idx = std::move(points);
+      sym_idx.assign(idx.size(), 0);
+      long no_mirror = 0;
+      for (size_t k = 0; k < idx.size(); ++k) {
+        const int m = sym[size_t(idx[k])];
+        sym_idx[k] = m >= 0 ? m : idx[k];  // no mirror: the point itself (its symmetric error is the plain one)
+        no_mirror += m < 0;
+      }
+      std::fprintf(stderr, "  class %s: K = %zu common points (%s)%s\n", klass.c_str(), idx.size(), how.c_str(),
+                   no_mirror ? (", " + std::to_string(no_mirror) + " without a mirror (their own vertex in sym.vts)").c_str() : "");
+    };
+    std::fprintf(stderr, "class %s: %zu shapes, %d vertices, symmetry %s\n", klass.c_str(), shapes.size(), nv, sym_file.c_str());
+    if (o.sampling == "stride") {
+      const int stride = (nv + o.points - 1) / o.points;
+      std::vector<int> points;
+      for (int v = 0; v < nv; v += stride) points.push_back(v);
+      set_points(points, "every " + std::to_string(stride) + "th original vertex");
+    }
+
+    std::vector<std::pair<std::string, mesh::Faces>> class_faces;  // to check that no two shapes share a mesh
+    for (const auto& shape : shapes) {
+      const auto ts = std::chrono::steady_clock::now();
+      mesh::TriMesh orig = mesh::read_off(shape.path);
+      if (orig.num_vertices() != nv)
+        throw InputError(shape.path, "", std::to_string(orig.num_vertices()) + " vertices, but " + shapes.front().path +
+                                             " has " + std::to_string(nv) + " (a class must share its vertex order)");
+      const double sqrt_area = std::sqrt(mesh::surface_area(orig));
+      if (!(sqrt_area > 0) || !std::isfinite(sqrt_area)) throw InputError(shape.path, "", "zero or non-finite surface area");
+      std::mt19937_64 rng(o.seed ^ fnv1a(shape.name));
+      const double factor = std::uniform_real_distribution<double>(1 - o.jitter, 1 + o.jitter)(rng);
+      const double target = o.edge_length * factor * sqrt_area;
+
+      SurfaceMesh sm = to_surface_mesh(orig, shape.path);
+      PMP::isotropic_remeshing(faces(sm), target, sm, CGAL::parameters::number_of_iterations(o.iterations));
+      sm.collect_garbage();
+      mesh::TriMesh re = to_trimesh(sm);
+      if (re.num_vertices() < 4 || re.num_faces() < 4)
+        throw NumericalError(shape.path + ": remeshing left " + std::to_string(re.num_vertices()) + " vertices");
+      mesh::orient_faces(re);
+
+      if (idx.empty()) {  // --sampling remeshed: the original vertex nearest to each remeshed vertex of the first shape
+        geodesic::PointIndex original{geodesic::PointIndex::Points(orig.V)};
+        std::vector<int> points;
+        for (int v = 0; v < re.num_vertices(); ++v) points.push_back(original.nearest(re.V.row(v).data()).first);
+        std::sort(points.begin(), points.end());
+        points.erase(std::unique(points.begin(), points.end()), points.end());
+        if (int(points.size()) > o.points) {  // keep at most --points, an even subset in index order
+          std::vector<int> kept;
+          for (int k = 0; k < o.points; ++k) kept.push_back(points[size_t(k) * points.size() / size_t(o.points)]);
+          points = kept;
+        }
+        set_points(points, "the original vertices nearest to " + shape.name + "'s remeshed vertices");
+      }
+
+      // Closest remeshed vertex to each common point and to its mirror.
+      geodesic::PointIndex tree(geodesic::PointIndex::Points(re.V));
+      std::vector<int> vts(idx.size()), svts(idx.size());
+      double dsum = 0, dmax = 0;
+      long differ = 0;
+      std::vector<char> named(size_t(re.num_vertices()), 0);
+      for (size_t k = 0; k < idx.size(); ++k) {
+        const Eigen::RowVector3d p = orig.V.row(idx[k]), q = orig.V.row(sym_idx[k]);
+        const auto [a, da] = tree.nearest(p.data());
+        const auto [b, db] = tree.nearest(q.data());
+        (void)db;
+        vts[k] = a, svts[k] = b;
+        const double d = std::sqrt(da) / sqrt_area;
+        dsum += d, dmax = std::max(dmax, d);
+        differ += a != b;
+        named[size_t(a)] = 1;
+      }
+      long covered = 0;
+      for (char c : named) covered += c;
+      double esum = 0;
+      long ecount = 0;
+      for (auto e : sm.edges()) {
+        esum += std::sqrt(CGAL::squared_distance(sm.point(sm.source(sm.halfedge(e))), sm.point(sm.target(sm.halfedge(e)))));
+        ++ecount;
+      }
+      const double mean_edge = esum / double(std::max(1L, ecount)) / sqrt_area;
+
+      for (const auto& [other, F] : class_faces)
+        if (F.rows() == re.F.rows() && F == re.F)
+          throw NumericalError(shape.name + " got the same connectivity as " + other + " (raise --jitter)");
+      class_faces.emplace_back(shape.name, re.F);
+
+      const std::string base = (fs::path(o.out) / shape.name).string();
+      mesh::write_off(base + ".off", re);
+      write_indices((fs::path(o.out) / "corres" / (shape.name + ".vts")).string(), vts);
+      write_indices((fs::path(o.out) / "corres" / (shape.name + ".sym.vts")).string(), svts);
+
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+      std::fprintf(stderr,
+                   "  %s: %d -> %d vertices, %d faces; edge %.4f sqrt(area) (target %.4f, x%.3f); common points named "
+                   "%ld vertices; point -> vertex %.4f mean, %.4f max sqrt(area); sym differs on %.1f%%; %.1f s\n",
+                   shape.name.c_str(), orig.num_vertices(), re.num_vertices(), re.num_faces(), mean_edge,
+                   o.edge_length * factor, factor, covered, dsum / double(idx.size()), dmax,
+                   100.0 * double(differ) / double(idx.size()), secs);
+      ++shapes_done;
+      v_sum += re.num_vertices();
+      v_min = v_min < 0 ? re.num_vertices() : std::min<long>(v_min, re.num_vertices());
+      v_max = std::max<long>(v_max, re.num_vertices());
+    }
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::fprintf(stderr, "remeshed %ld shapes of %zu classes into %s: vertices min %ld, mean %.0f, max %ld; %.0f s\n",
+               shapes_done, classes.size(), o.out.c_str(), v_min, v_sum / double(shapes_done), v_max, secs);
+  return 0;
+}
+
+}  // namespace
+}  // namespace rfcorr
+
+int main(int argc, char** argv) {
+  try {
+    return rfcorr::run(rfcorr::parse_args(argc, argv));
+  } catch (const rfcorr::Error& e) {
+    std::fprintf(stderr, "rfcorr-remesh-dataset: error: %s\n", e.what());
+    return int(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rfcorr-remesh-dataset: internal error: %s\n", e.what());
+    return int(rfcorr::ExitCode::kInternal);
+  }
+}
