@@ -82,7 +82,10 @@ inline const config::EnumNames<OrientationMode>& orientation_mode_names() {
 
 /// Options of the orientation score and of the side decision (fmap and refine sections: "orientation_*").
 struct OrientationOptions {
-  OrientationMode mode = OrientationMode::kLocal;
+  /// global: with the orientation rows the forest's labels keep the sides, and the local moves cost plain
+  /// accuracy on posed shapes (FAUST_r ZoomOut plain mean x 100: 3.49 local, 1.8 global or none), while the
+  /// whole-map check still catches a map that comes out mirrored (docs/orientation.md, section 9).
+  OrientationMode mode = OrientationMode::kGlobal;
   int smoothing = 30;          ///< eigenpairs of M the mapped positions and the local score are smoothed on
   /// A plane symmetry whose reflected surface lies farther than this (sqrt(area) units, mean) from the surface
   /// is not used: the pose is not mirror-symmetric and its map pairs points that do not correspond. FAUST_r
