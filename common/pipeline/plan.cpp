@@ -17,26 +17,6 @@ namespace {
 const std::vector<std::string> kMethods = {"forest", "regularized", "zoomout", "wks"};
 const std::vector<std::string> kMeshExtensions = {".off", ".ply", ".obj", ".mat"};
 
-// "cat2" < "cat10": compare digit runs by value.
-bool natural_less(const std::string& a, const std::string& b) {
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (std::isdigit((unsigned char)a[i]) && std::isdigit((unsigned char)b[j])) {
-      size_t i2 = i, j2 = j;
-      while (i2 < a.size() && std::isdigit((unsigned char)a[i2])) ++i2;
-      while (j2 < b.size() && std::isdigit((unsigned char)b[j2])) ++j2;
-      unsigned long long x = std::stoull(a.substr(i, i2 - i)), y = std::stoull(b.substr(j, j2 - j));
-      if (x != y) return x < y;
-      i = i2;
-      j = j2;
-    } else {
-      if (a[i] != b[j]) return a[i] < b[j];
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() - i < b.size() - j;
-}
 
 bool is_mesh(const fs::path& p) {
   std::string ext = p.extension().string();
@@ -182,6 +162,26 @@ void require_file(const std::string& path, const std::string& what) {
 
 std::string Correspondence::pair_file(const std::string& source, const std::string& target) const {
   return substitute(substitute(pairs, "{source}", source), "{target}", target);
+}
+
+bool natural_less(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit((unsigned char)a[i]) && std::isdigit((unsigned char)b[j])) {
+      size_t i2 = i, j2 = j;
+      while (i2 < a.size() && std::isdigit((unsigned char)a[i2])) ++i2;
+      while (j2 < b.size() && std::isdigit((unsigned char)b[j2])) ++j2;
+      unsigned long long x = std::stoull(a.substr(i, i2 - i)), y = std::stoull(b.substr(j, j2 - j));
+      if (x != y) return x < y;
+      i = i2;
+      j = j2;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
 }
 
 std::string class_of(const std::string& name) {

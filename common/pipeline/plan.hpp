@@ -91,4 +91,7 @@ Plan make_plan(const nlohmann::json& pipeline, const std::string& data_dir, cons
 /// The class of a shape file name: the name without its trailing digits ("cat10" -> "cat").
 std::string class_of(const std::string& name);
 
+/// Shape names in the planner's order: digit runs compare by value ("cat2" before "cat10").
+bool natural_less(const std::string& a, const std::string& b);
+
 }  // namespace rfcorr::pipeline

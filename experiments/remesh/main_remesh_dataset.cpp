@@ -34,6 +34,7 @@
 #include "mesh/orient.hpp"
 #include "mesh/read.hpp"
 #include "mesh/write.hpp"
+#include "pipeline/plan.hpp"
 #include "util/error.hpp"
 
 namespace fs = std::filesystem;
@@ -88,31 +89,6 @@ struct Options {
   int points = 5000;
   std::string sampling = "stride";
 };
-
-std::string class_of(const std::string& name) {
-  size_t end = name.size();
-  while (end > 0 && std::isdigit((unsigned char)name[end - 1])) --end;
-  return end == 0 ? name : name.substr(0, end);
-}
-
-// Digits compare as numbers (cat2 before cat10), as the pipeline planner orders shapes.
-bool natural_less(const std::string& a, const std::string& b) {
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (std::isdigit((unsigned char)a[i]) && std::isdigit((unsigned char)b[j])) {
-      size_t i2 = i, j2 = j;
-      while (i2 < a.size() && std::isdigit((unsigned char)a[i2])) ++i2;
-      while (j2 < b.size() && std::isdigit((unsigned char)b[j2])) ++j2;
-      const unsigned long long x = std::stoull(a.substr(i, i2 - i)), y = std::stoull(b.substr(j, j2 - j));
-      if (x != y) return x < y;
-      i = i2, j = j2;
-    } else {
-      if (a[i] != b[j]) return a[i] < b[j];
-      ++i, ++j;
-    }
-  }
-  return a.size() - i < b.size() - j;
-}
 
 uint64_t fnv1a(const std::string& s) {
   uint64_t h = 1469598103934665603ull;
@@ -260,10 +236,10 @@ int run(const Options& o) {
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
     if (ext != ".off") continue;
     const std::string name = e.path().stem().string();
-    by_class[class_of(name)].push_back({name, e.path().string(), class_of(name)});
+    by_class[pipeline::class_of(name)].push_back({name, e.path().string(), pipeline::class_of(name)});
   }
   for (auto& [k, shapes] : by_class)
-    std::sort(shapes.begin(), shapes.end(), [](const Shape& a, const Shape& b) { return natural_less(a.name, b.name); });
+    std::sort(shapes.begin(), shapes.end(), [](const Shape& a, const Shape& b) { return pipeline::natural_less(a.name, b.name); });
   std::vector<std::string> classes;
   if (o.classes.empty()) {
     for (const auto& [k, shapes] : by_class)
