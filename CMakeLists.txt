@@ -95,7 +95,8 @@ endforeach()
 add_executable(rfcorr-remesh-dataset EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/experiments/remesh/main_remesh_dataset.cpp)
 target_link_libraries(rfcorr-remesh-dataset PRIVATE rfcorr_common)
 target_compile_options(rfcorr-remesh-dataset PRIVATE -Wall -Wextra)
-set_target_properties(rfcorr-remesh-dataset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Beside, not in, bin/: bin/ holds the stages, and the tests run every rfcorr-* found there as a stage.
+set_target_properties(rfcorr-remesh-dataset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/experiments)
 
 if(RFCORR_BUILD_TESTS)
   enable_testing()
