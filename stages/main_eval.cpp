@@ -1,5 +1,6 @@
 // rfcorr-eval: the per-vertex geodesic error of a map against the ground truth (paper Eq. 19), its
-// cumulative curve and summary figures; or many evaluations combined into one curve per method and plotted.
+// cumulative curve and summary figures. rfcorr-eval combine: many evaluations pooled into one curve per
+// method, its table and plot.
 #include <filesystem>
 
 #include "eval/evaluate.hpp"
@@ -22,25 +23,57 @@ void report(const std::string& what, const eval::Summary& s) {
             (s.unreachable ? ", unreachable " + std::to_string(s.unreachable) : ""));
 }
 
+int combine(int argc, char** argv) {
+  stage::Cli cli(stage::stage_info("eval"), "combine",
+                 "Pools evaluations (rfcorr-eval's artifacts) per label into one cumulative curve each, plain and\n"
+                 "symmetry-aware, with its mean, fractions within 0.05 and 0.1, area under the curve and flip counts\n"
+                 "('eval-combined' artifact; CSV of the curves with --csv, summary table with --table, PNG with --plot).");
+  std::vector<std::string> eval_paths;
+  std::string out_path, csv_path, table_path, plot_path, title;
+  eval::EvalOptions options;
+  cli.add_positional_paths("EVAL.h5", &eval_paths, "the evaluations to pool (rfcorr-eval --out)");
+  cli.add_path("--out", &out_path, "output artifact (.h5)");
+  cli.add_path("--csv", &csv_path, "the curves as CSV (one column per curve and error kind)", false);
+  cli.add_path("--table", &table_path, "summary table (CSV: one row per curve and error kind)", false);
+  cli.add_path("--plot", &plot_path, "the curves as a PNG (gnuplot)", false);
+  cli.add_value("--title", &title, "plot title");
+  cli.add_section("eval", &options);
+  return stage::run(cli, argc, argv, [&] {
+    std::vector<eval::StoredEval> evals;
+    for (const auto& p : eval_paths) evals.push_back(eval::read_eval(p));
+    auto curves = eval::combine(evals, options.curve_max, options.curve_points);
+    for (const auto& c : curves) {
+      report(c.label + " (" + std::to_string(c.evaluations) + " evaluations, " + std::to_string(c.summary.count) +
+                 " vertices), plain",
+             c.summary);
+      if (c.has_sym) report(c.label + ", symmetry-aware", c.summary_sym);
+    }
+    eval::write_combined(out_path, cli.provenance("eval-combined", eval_paths), curves);
+    if (!csv_path.empty()) eval::write_combined_csv(csv_path, curves);
+    if (!table_path.empty()) eval::write_combined_table(table_path, curves);
+    if (!plot_path.empty()) eval::plot_curves(plot_path, curves, title.empty() ? "cumulative geodesic error" : title);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
+  if (argc > 1 && std::string(argv[1]) == "combine") return combine(argc - 1, argv + 1);
   stage::Cli cli(
       stage::stage_info("eval"),
       "Evaluates a map M -> N against the ground truth: per-vertex error d_N(f(m), g(m)) / sqrt(Area(N)),\n"
       "plain and symmetry-aware, its cumulative curve on [0, curve_max], mean, fractions within 0.05 and 0.1,\n"
-      "area under the curve ('eval' artifact, and CSV with --csv PREFIX).\n"
-      "With --combine, pools evaluations per label into one curve each (CSV with --csv FILE, PNG with --plot).");
-  std::string target_path, truth_path, sym_path, csv_path, plot_path, title, table_path;
-  std::vector<std::string> map_paths, map_datasets, labels, out_paths, combine_paths, point_paths;
+      "area under the curve ('eval' artifact, and CSV with --csv PREFIX).");
+  std::string target_path, truth_path, sym_path, csv_path;
+  std::vector<std::string> map_paths, map_datasets, labels, out_paths, point_paths;
   std::string sym_points_path, truth_pairs_path;
   eval::EvalOptions options;
   cli.add_paths("--map", &map_paths,
                 "the map M -> N: .h5 with dataset 'map' or text, one index per line; several maps of one test are "
                 "evaluated together (same vertices, shared geodesic solves), one --out each",
-                false);
-  cli.add_path("--target", &target_path, "the mesh N (mesh file or spectrum artifact)", false);
+                true);
+  cli.add_path("--target", &target_path, "the mesh N (mesh file or spectrum artifact)");
   cli.add_path("--truth", &truth_path, "ground truth M -> N (text: 'm n' per line or one index per line; .h5 'map'); default identity", false);
   cli.add_path("--sym", &sym_path, "symmetry map of N (symmetry artifact or text, e.g. kid00_sym.txt, sym.txt)", false);
   cli.add_paths("--points", &point_paths,
@@ -54,41 +87,15 @@ int main(int argc, char** argv) {
                "ground truth as point pairs 'm n' per line, m may repeat (every line is an evaluation point; "
                "eval.truth_base); --sym gives the mirrors",
                false);
-  cli.add_paths("--combine", &combine_paths, "eval artifacts to pool into one curve per label", false);
   cli.add_paths("--out", &out_paths, "output artifact (.h5), one per --map");
-  cli.add_path("--csv", &csv_path, "CSV output: a prefix (single evaluation) or a file (combined curves)", false);
-  cli.add_path("--plot", &plot_path, "combined curves as a PNG (gnuplot)", false);
-  cli.add_path("--table", &table_path, "combined curves' summary table (CSV: one row per curve and error kind)", false);
+  cli.add_path("--csv", &csv_path, "CSV output prefix: the evaluation's curve and per-vertex errors", false);
   cli.add_values("--map-dataset", &map_datasets,
                  "dataset of an HDF5 --map holding the map (default map): one for all maps, or one per map", false);
   cli.add_values("--label", &labels,
                  "name of each map's method in the curves, one per --map (default: eval.label, or the map's name)",
                  false);
-  cli.add_value("--title", &title, "plot title");
   cli.add_section("eval", &options);
   return stage::run(cli, argc, argv, [&] {
-    if (!combine_paths.empty()) {
-      if (!map_paths.empty() || !target_path.empty())
-        throw UsageError("--combine pools existing evaluations; it takes no --map or --target");
-      if (out_paths.size() != 1) throw UsageError("--combine writes one --out artifact");
-      std::vector<eval::StoredEval> evals;
-      for (const auto& p : combine_paths) evals.push_back(eval::read_eval(p));
-      auto curves = eval::combine(evals, options.curve_max, options.curve_points);
-      for (const auto& c : curves) {
-        report(c.label + " (" + std::to_string(c.evaluations) + " evaluations, " + std::to_string(c.summary.count) +
-                   " vertices), plain",
-               c.summary);
-        if (c.has_sym) report(c.label + ", symmetry-aware", c.summary_sym);
-      }
-      eval::write_combined(out_paths[0], cli.provenance("eval-combined", combine_paths), curves);
-      if (!csv_path.empty()) eval::write_combined_csv(csv_path, curves);
-      if (!table_path.empty()) eval::write_combined_table(table_path, curves);
-      if (!plot_path.empty()) eval::plot_curves(plot_path, curves, title.empty() ? "cumulative geodesic error" : title);
-      return;
-    }
-    if (map_paths.empty() || target_path.empty())
-      throw UsageError("give --map and --target (or --combine FILES...); see rfcorr-eval --help");
-    if (!plot_path.empty()) throw UsageError("--plot belongs to --combine (one evaluation: use its curve CSV)");
     const size_t K = map_paths.size();
     if (out_paths.size() != K)
       throw UsageError("give one --out per --map (" + std::to_string(K) + " maps, " + std::to_string(out_paths.size()) + " outputs)");

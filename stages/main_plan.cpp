@@ -1,5 +1,6 @@
 // rfcorr-plan: expands an experiment described as data (pipelines/*.json) into a Makefile that runs the
-// stages file to file (Makefile.experiments calls it, then make), or writes an experiment's summary.
+// stages file to file (Makefile.experiments calls it, then make). rfcorr-plan summary: an experiment's
+// summary from its curves.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -36,23 +37,45 @@ bool has_meshes(const fs::path& dir) {
   }
   return false;
 }
+int summary(int argc, char** argv) {
+  std::string pipeline_file, curves, eval_config, out;
+  bool viewer_pages = false;
+  stage::Cli cli(stage::stage_info("plan"), "summary",
+                 "Writes an experiment's summary (Markdown): its description, how its errors were measured, one table "
+                 "row per method and error kind from the curves table (rfcorr-eval combine --table), the paper's "
+                 "figures beside them and the curves' plot.");
+  cli.add_path("--pipeline", &pipeline_file, "the experiment description (JSON)");
+  cli.add_path("--curves", &curves, "the curves table written by rfcorr-eval combine --table");
+  cli.add_path("--eval-config", &eval_config,
+               "the resolved eval section the evaluations ran with (work/config/eval.json; stated in the summary)", false);
+  cli.add_flag("--viewer-pages", &viewer_pages,
+               "the exports include their viewer pages (export/TEST.METHOD.html), which the summary links; the plan "
+               "passes it when this build writes them");
+  cli.add_path("--out", &out, "the summary file (.md)");
+  return stage::run(cli, argc, argv, [&] {
+    const nlohmann::json pipeline = read_json(pipeline_file);
+    // The evaluations' settings as they ran: the resolved section the plan wrote (work/config/eval.json).
+    const nlohmann::json eval =
+        eval_config.empty() ? nlohmann::json::object() : read_json(eval_config).value("eval", nlohmann::json::object());
+    pipeline::write_summary(pipeline, pipeline_file, curves, out, eval, viewer_pages);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
+  if (argc > 1 && std::string(argv[1]) == "summary") return summary(argc - 1, argv + 1);
   std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file = "configs/default.json", bin_dir = "build/bin";
-  std::string curves;
-  std::string eval_config, format = "make", stage_threads = "1";
-  bool summary = false, viewer_pages = false;
+  std::string format = "make", stage_threads = "1";
   stage::Cli cli(stage::stage_info("plan"),
                  "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
                  "stages file to file, and writes one config file per section so that make redoes only what a "
                  "changed section affects. Where DATA holds the compressed datasets (with their `unpack` script) "
-                 "rather than meshes, they are unpacked beside the results first. With --summary it instead writes "
-                 "the experiment's summary (Markdown) from its curves.");
+                 "rather than meshes, they are unpacked beside the results first.");
   cli.add_path("--pipeline", &pipeline_file, "the experiment description (JSON)");
-  cli.add_path("--data", &data_dir, "the data folder (e.g. data/demo or ../shared/data)", false);
-  cli.add_path("--out", &out_dir, "the experiment's results folder (plan mode) or the summary file (--summary)");
+  cli.add_path("--data", &data_dir, "the data folder (e.g. data/demo or ../shared/data)");
+  cli.add_path("--out", &out_dir, "the experiment's results folder");
   cli.add_path("--makefile", &makefile_path,
                "where to write the Makefile or Snakefile (plan mode; default OUT/plan.mk or OUT/Snakefile)", false);
   cli.add_value("--format", &format,
@@ -61,13 +84,6 @@ int main(int argc, char** argv) {
   cli.add_value("--stage-threads", &stage_threads, "snakemake format: OpenMP threads per stage call (default 1)");
   cli.add_path("--defaults", &defaults_file, "the default configuration (default configs/default.json)", false);
   cli.add_path("--bin", &bin_dir, "folder of the rfcorr-* executables (default build/bin)", false);
-  cli.add_path("--curves", &curves, "summary mode: the curves CSV written by rfcorr-eval --combine", false);
-  cli.add_path("--eval-config", &eval_config,
-               "summary mode: the resolved eval section the evaluations ran with (stated in the summary)", false);
-  cli.add_flag("--summary", &summary, "write the summary (to --out) from --curves instead of a plan");
-  cli.add_flag("--viewer-pages", &viewer_pages,
-               "summary mode: the exports include their viewer pages (export/TEST.METHOD.html), which the summary "
-               "links; the plan passes it when this build writes them");
   // rfcorr-plan prints the defaults because it is the program that reads them (--defaults): the one place
   // where every stage's sections come together.
   cli.add_action("--print-default-config",
@@ -75,15 +91,6 @@ int main(int argc, char** argv) {
                  [] { std::cout << api::default_config_text(); });
   return stage::run(cli, argc, argv, [&] {
     nlohmann::json pipeline = read_json(pipeline_file);
-    if (summary) {
-      if (curves.empty()) throw UsageError("--summary needs --curves (the table rfcorr-eval --combine writes)");
-      // The evaluations' settings as they ran: the resolved section the plan wrote (work/config/eval.json).
-      const nlohmann::json eval =
-          eval_config.empty() ? nlohmann::json::object() : read_json(eval_config).value("eval", nlohmann::json::object());
-      pipeline::write_summary(pipeline, pipeline_file, curves, out_dir, eval, viewer_pages);
-      return;
-    }
-    if (data_dir.empty()) throw UsageError("missing --data (the data folder)");
     std::string dataset = pipeline.value("dataset", "");
     fs::path data = data_dir;
     if (!dataset.empty() && !has_meshes(data / dataset) && fs::exists(data / "unpack")) {

@@ -464,11 +464,11 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
   const std::string eval_config = w.config_file("eval", nullptr);
   files.push_back(eval_config);
   w.raw_rule({out + "/table.csv"}, files,
-             {"$(BIN)/rfcorr-eval --quiet --config " + eval_config + " --combine $(filter %.eval.h5,$^) --out " + out +
+             {"$(BIN)/rfcorr-eval combine --quiet --config " + eval_config + " $(filter %.eval.h5,$^) --out " + out +
               "/curves.h5 --csv " + out + "/curves.csv --table $@.tmp --plot " + out + "/curves.png --title " +
               plan.name + " && mv $@.tmp $@"});
   w.raw_rule({out + "/summary.md"}, {out + "/table.csv", o.pipeline, eval_config},
-             {"$(BIN)/rfcorr-plan --quiet --summary --pipeline " + o.pipeline + " --curves " + out +
+             {"$(BIN)/rfcorr-plan summary --quiet --pipeline " + o.pipeline + " --curves " + out +
               "/table.csv --eval-config " + eval_config + (o.viewer_pages && !plan.exports.empty() ? " --viewer-pages" : "") +
               " --out $@"});
   result.rules = w.take_rules();

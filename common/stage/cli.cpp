@@ -23,9 +23,26 @@ Cli::Cli(std::string program, std::string summary) : program_(std::move(program)
 Cli::Cli(const StageInfo& stage, std::string summary)
     : program_(stage.executable()), summary_(std::move(summary)), stage_(&stage) {}
 
+Cli::Cli(const StageInfo& stage, const std::string& command, std::string summary)
+    : program_(stage.executable() + " " + command), summary_(std::move(summary)), stage_(&stage),
+      command_(stage.find_command(command)) {
+  if (!command_)
+    throw std::logic_error(stage.executable() + " has no command '" + command +
+                           "' in the stage registry (common/stage/registry.cpp)");
+}
+
+const std::vector<std::string>& Cli::registered_sections() const {
+  return command_ ? command_->sections : stage_->sections;
+}
+
+const std::vector<std::string>& Cli::registered_outputs() const {
+  return command_ ? command_->outputs : stage_->outputs;
+}
+
 void Cli::check_registered_section(const std::string& name) const {
   if (!stage_) return;
-  if (std::find(stage_->sections.begin(), stage_->sections.end(), name) == stage_->sections.end())
+  const auto& sections = registered_sections();
+  if (std::find(sections.begin(), sections.end(), name) == sections.end())
     throw std::logic_error(program_ + " binds config section '" + name +
                            "', which the stage registry does not list for it (common/stage/registry.cpp)");
 }
@@ -50,6 +67,14 @@ void Cli::add_paths(const std::string& flag, std::vector<std::string>* values, c
   if (flag.rfind("--out", 0) == 0) files_.back().output = 1;
 }
 
+void Cli::add_positional_paths(const std::string& name, std::vector<std::string>* values, const std::string& help,
+                               bool required) {
+  for (const auto& f : files_)
+    if (f.positional) throw std::logic_error(program_ + ": a second list of positional files (" + name + ")");
+  files_.push_back({name, help, nullptr, values, required, false, true});
+  files_.back().positional = true;
+}
+
 void Cli::add_values(const std::string& flag, std::vector<std::string>* values, const std::string& help,
                      bool required) {
   files_.push_back({flag, help, nullptr, values, required, false, false});
@@ -67,7 +92,7 @@ void Cli::add_flag(const std::string& flag, bool* value, const std::string& help
 
 Cli::FileOption* Cli::find_option(const std::string& flag) {
   for (auto& f : files_)
-    if (f.flag == flag) return &f;
+    if (f.flag == flag && !f.positional) return &f;
   return nullptr;
 }
 
@@ -102,7 +127,7 @@ void Cli::apply_config_file(const std::string& path) {
 
 bool Cli::parse(int argc, char** argv) {
   if (stage_)
-    for (const auto& name : stage_->sections)
+    for (const auto& name : registered_sections())
       if (!find_section(name))
         throw std::logic_error(program_ + " does not bind config section '" + name +
                                "', which the stage registry lists for it (common/stage/registry.cpp)");
@@ -169,6 +194,14 @@ bool Cli::parse(int argc, char** argv) {
         if (f->values->size() == before)
           throw UsageError(a + " needs at least one " + (f->is_path ? "file" : "value") + " (see --help)");
       }
+    } else if (auto positional = std::find_if(files_.begin(), files_.end(), [](const FileOption& x) { return x.positional; });
+               positional != files_.end() && args[i].rfind("-", 0) != 0) {
+      positional->seen = true;
+      positional->values->push_back(args[i]);
+    } else if (stage_ && !command_ && a.rfind("--", 0) == 0 && stage_->find_command(a.substr(2))) {
+      // The jobs that were modes (--combine, --summary) are commands of their own.
+      const std::string command = stage_->executable() + " " + a.substr(2);
+      throw UsageError(a + " is the command `" + command + "` (see " + command + " --help)");
     } else {
       throw UsageError("unknown option '" + args[i] + "' (see " + program_ + " --help)");
     }
@@ -242,7 +275,7 @@ void Cli::check_paths() const {
 }
 
 io::Provenance Cli::provenance(const std::string& kind, const std::vector<std::string>& inputs) const {
-  if (stage_ && std::find(stage_->outputs.begin(), stage_->outputs.end(), kind) == stage_->outputs.end())
+  if (stage_ && std::find(registered_outputs().begin(), registered_outputs().end(), kind) == registered_outputs().end())
     throw std::logic_error(program_ + " writes a '" + kind +
                            "' artifact, which the stage registry does not list among its outputs");
   return io::Provenance{kind, program_, resolved_config(), inputs};
@@ -250,16 +283,25 @@ io::Provenance Cli::provenance(const std::string& kind, const std::vector<std::s
 
 std::string Cli::help() const {
   std::ostringstream out;
+  auto shown = [](const FileOption& f) {
+    if (f.positional) return f.flag + "...";
+    return f.flag + (f.flag_value ? "" : f.values ? (f.is_path ? " FILE..." : " VALUE...") : (f.is_path ? " FILE" : " VALUE"));
+  };
   out << "usage: " << program_;
-  for (const auto& f : files_) {
-    std::string arg = f.flag + (f.flag_value ? "" : f.values ? (f.is_path ? " FILE..." : " VALUE...") : (f.is_path ? " FILE" : " VALUE"));
-    out << " " << (f.required ? arg : "[" + arg + "]");
-  }
+  for (const auto& f : files_) out << " " << (f.required ? shown(f) : "[" + shown(f) + "]");
   out << " [options]\n\n" << summary_ << "\n\n";
+  if (stage_ && !command_ && !stage_->commands.empty()) {
+    out << "other commands (each with its own --help):\n";
+    for (const auto& c : stage_->commands) {
+      std::string lhs = "  " + stage_->executable() + " " + c.name;
+      out << lhs << std::string(lhs.size() < 28 ? 28 - lhs.size() : 1, ' ') << c.summary << "\n";
+    }
+    out << "\n";
+  }
   if (!files_.empty() || !actions_.empty()) {
     out << "arguments:\n";
     for (const auto& f : files_) {
-      std::string lhs = "  " + f.flag + (f.flag_value ? "" : f.values ? (f.is_path ? " FILE..." : " VALUE...") : (f.is_path ? " FILE" : " VALUE"));
+      std::string lhs = "  " + shown(f);
       out << lhs << std::string(lhs.size() < 28 ? 28 - lhs.size() : 1, ' ') << f.help
           << (f.required ? "" : " (optional)") << "\n";
     }

@@ -23,6 +23,14 @@ class Cli {
   /// @param[in] stage    e.g. stage_info("spectrum")
   /// @param[in] summary  one paragraph for --help
   Cli(const StageInfo& stage, std::string summary);
+  /// The command line of one of a registered stage's other jobs (StageInfo::commands), run as
+  /// `rfcorr-<stage> <command> ...`: its program name is "rfcorr-<stage> <command>", and it binds the
+  /// command's registered sections and writes its output kinds. A command the registry does not list is a
+  /// programming error (std::logic_error). The stage's main() hands it argv from the command's word on.
+  /// @param[in] stage    e.g. stage_info("eval")
+  /// @param[in] command  e.g. "combine"
+  /// @param[in] summary  one paragraph for --help
+  Cli(const StageInfo& stage, const std::string& command, std::string summary);
   /// The command line of a program outside the registry (tests): nothing is checked against it.
   /// @param[in] program  executable name, e.g. "rfcorr-toy"
   Cli(std::string program, std::string summary);
@@ -36,6 +44,10 @@ class Cli {
   /// A file-list option `--flag A B C` (or repeated `--flag A --flag B`).
   void add_paths(const std::string& flag, std::vector<std::string>* values, const std::string& help,
                  bool required = true);
+  /// The input files named without a flag (`rfcorr-eval combine A.h5 B.h5 --out C.h5`): every word that is
+  /// not an option or an option's value. At most one such list per command line; `name` is how --help shows it.
+  void add_positional_paths(const std::string& name, std::vector<std::string>* values, const std::string& help,
+                            bool required = true);
   /// A list of plain values `--flag A B C` (or repeated), outside the config.
   void add_values(const std::string& flag, std::vector<std::string>* values, const std::string& help,
                   bool required = false);
@@ -79,6 +91,7 @@ class Cli {
     std::vector<std::string>* values = nullptr;
     bool required = false, seen = false, is_path = true;
     bool* flag_value = nullptr;
+    bool positional = false;
     int output = 0;  // 0 input, 1 output by its name (--out...), 2 declared output (add_output)
   };
   FileOption* find_option(const std::string& flag);
@@ -87,7 +100,10 @@ class Cli {
   void check_registered_section(const std::string& name) const;
 
   std::string program_, summary_;
-  const StageInfo* stage_ = nullptr;  // null outside the registry
+  const StageInfo* stage_ = nullptr;      // null outside the registry
+  const CommandInfo* command_ = nullptr;  // null for the stage's main job
+  const std::vector<std::string>& registered_sections() const;
+  const std::vector<std::string>& registered_outputs() const;
   struct Action {
     std::string flag, help;
     std::function<void()> run;

@@ -24,17 +24,30 @@ const std::vector<StageInfo>& stages() {
       // geodesics section of the matching stages.
       {"eval",
        {"eval"},
-       {"fmap", "map", "text-map", "mesh", "spectrum", "truth", "correspondence", "symmetry", "vertex-list", "eval"},
-       {"eval", "eval-combined", "csv", "png"}},
+       {"fmap", "map", "text-map", "mesh", "spectrum", "truth", "correspondence", "symmetry", "vertex-list"},
+       {"eval", "csv"},
+       {{"combine", "pool evaluations into one curve per method (artifact, CSV, summary table, plot)", {"eval"},
+         {"eval"}, {"eval-combined", "csv", "png"}}}},
       {"colorize", {}, {"mesh", "spectrum", "fmap", "map", "text-map"}, {"ply", "html"}},
       {"labels", {"labels"}, {"mesh", "spectrum", "correspondence"}, {"labelling"}},
       {"match",
        {"spectrum", "wks", "train", "predict", "fps", "gtmatch", "geodesics", "fmap", "refine"},
        {"mesh", "labelling", "correspondence"},
        {"map", "text-map", "spectrum", "wks", "forest"}},
-      {"plan", {}, {"pipeline", "config", "mesh", "csv"}, {"makefile", "config", "summary"}},
+      {"plan",
+       {},
+       {"pipeline", "config", "mesh", "csv"},
+       {"makefile", "config"},
+       {{"summary", "write an experiment's summary (Markdown) from its curves table", {},
+         {"pipeline", "csv", "config"}, {"summary"}}}},
   };
   return all;
+}
+
+const CommandInfo* StageInfo::find_command(const std::string& command) const {
+  for (const auto& c : commands)
+    if (c.name == command) return &c;
+  return nullptr;
 }
 
 const StageInfo* find_stage(const std::string& name) {
@@ -52,9 +65,14 @@ const StageInfo& stage_info(const std::string& name) {
 const std::vector<std::string>& known_sections() {
   static const std::vector<std::string> sections = [] {
     std::vector<std::string> out;
-    for (const auto& s : stages())
-      for (const auto& section : s.sections)
+    auto add = [&](const std::vector<std::string>& sections) {
+      for (const auto& section : sections)
         if (std::find(out.begin(), out.end(), section) == out.end()) out.push_back(section);
+    };
+    for (const auto& s : stages()) {
+      add(s.sections);
+      for (const auto& c : s.commands) add(c.sections);
+    }
     return out;
   }();
   return sections;

@@ -14,13 +14,26 @@
 
 namespace rfcorr::stage {
 
+/// A second job of a stage's executable, run as `rfcorr-<stage> <name> ...` with a command line of its own
+/// (rfcorr-eval combine, rfcorr-plan summary): one command per job, one executable per stage.
+struct CommandInfo {
+  std::string name;                   ///< e.g. "combine"
+  std::string summary;                ///< one line for the stage's --help
+  std::vector<std::string> sections;  ///< config sections its command line binds
+  std::vector<std::string> inputs;    ///< kinds of the files it reads
+  std::vector<std::string> outputs;   ///< kinds of the files it writes
+};
+
 /// One stage of the pipeline design.
 struct StageInfo {
   std::string name;                   ///< e.g. "gtmatch"
   std::vector<std::string> sections;  ///< config sections its command line binds, in binding order
   std::vector<std::string> inputs;    ///< kinds of the files it reads
-  std::vector<std::string> outputs;   ///< kinds of the files it writes (an artifact's provenance kind among them)
+  std::vector<std::string> outputs;   ///< kinds of the files its main job writes (an artifact's provenance kind among them)
+  std::vector<CommandInfo> commands = {};  ///< its other jobs, each a command of the same executable
   std::string executable() const { return "rfcorr-" + name; }
+  /// The command `name` of this stage; null if none.
+  const CommandInfo* find_command(const std::string& command) const;
 };
 
 /// Every stage, in the order of the pipeline.

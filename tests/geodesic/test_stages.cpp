@@ -100,7 +100,7 @@ TEST_CASE("rfcorr-symmetry and rfcorr-eval on TOPKIDS kid00 and a TOSCA pair", "
   CHECK(io::read_attr_double(id.root(), "mean") == 0.0);
   bool gnuplot = std::system("gnuplot --version > /dev/null 2>&1") == 0;
   std::string plot = gnuplot ? " --plot " + q(dir / "curves.png") : "";
-  REQUIRE(run(q(test::stage("eval")) + " --combine " + q(dir / "flip.h5") + " " + q(dir / "id.h5") + " --out " +
+  REQUIRE(run(q(test::stage("eval")) + " combine " + q(dir / "flip.h5") + " " + q(dir / "id.h5") + " --out " +
               q(dir / "all.h5") + " --csv " + q(dir / "all.csv") + plot) == 0);
   io::ArtifactReader all((dir / "all.h5").string(), "eval-combined");
   CHECK(io::read_attr_int(all.root(), "num_curves") == 2);

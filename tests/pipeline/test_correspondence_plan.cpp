@@ -131,7 +131,7 @@ TEST_CASE("common points: labels, ground truth and symmetric truth come from the
   // fmap and refine keep the side against (the reference, and N of a pair: docs/orientation.md).
   std::istringstream lines(mk);
   for (std::string line; std::getline(lines, line);)
-    if (line.find("rfcorr-eval --quiet") != std::string::npos && line.find("--combine") == std::string::npos)
+    if (line.find("rfcorr-eval --quiet") != std::string::npos && line.find("rfcorr-eval combine") == std::string::npos)
       CHECK(line.find(" --sym ") == std::string::npos);
   CHECK(mk.find("rfcorr-symmetry --quiet --config " + (out / "work/config/symmetry.json").string() + " --mesh " +
                 (data.dir / "sq4.off").string()) != std::string::npos);

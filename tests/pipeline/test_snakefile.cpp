@@ -69,7 +69,7 @@ TEST_CASE("the Snakefile holds every rule of the Makefile with its inputs, comma
   CHECK(snake.find("\"OUT/work/config/geodesics.json\"") != std::string::npos);
   CHECK(snake.find("localrules: all, table_0, summary_0\n") != std::string::npos);
   CHECK(snake.find("$(") == std::string::npos);  // no make syntax left
-  CHECK(snake.find("BIN/rfcorr-eval --quiet --config OUT/work/config/eval.json --combine OUT/work/runs/wolf/wolf2.") !=
+  CHECK(snake.find("BIN/rfcorr-eval combine --quiet --config OUT/work/config/eval.json OUT/work/runs/wolf/wolf2.") !=
         std::string::npos);
   // A bigger shape asks for more memory, never less than the model's peak.
   CHECK(pipeline::estimate_resources("gtmatch", {50, 50}).mem_mb > pipeline::estimate_resources("gtmatch", {5, 5}).mem_mb);

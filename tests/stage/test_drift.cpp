@@ -78,12 +78,20 @@ TEST_CASE("drift: every stage has its main, and every main its registry entry", 
     CHECK(source.find("stage::stage_info(\"" + name + "\")") != std::string::npos);
     for (const auto& kind : matches_of(source, kinds)) {
       INFO("writes a '" << kind << "' artifact");
-      CHECK(std::find(info->outputs.begin(), info->outputs.end(), kind) != info->outputs.end());
+      bool registered = std::find(info->outputs.begin(), info->outputs.end(), kind) != info->outputs.end();
+      for (const auto& c : info->commands)
+        registered = registered || std::find(c.outputs.begin(), c.outputs.end(), kind) != c.outputs.end();
+      CHECK(registered);
+    }
+    // Each of its other jobs is a command the main dispatches to (rfcorr-eval combine).
+    for (const auto& c : info->commands) {
+      INFO("command " << c.name);
+      CHECK(source.find("stage::stage_info(\"" + name + "\"), \"" + c.name + "\"") != std::string::npos);
     }
   }
 }
 
-TEST_CASE("drift: every stage binds exactly the config sections the registry lists for it", "[drift][stage]") {
+TEST_CASE("drift: every stage and each of its commands binds exactly the config sections the registry lists for it", "[drift][stage]") {
   if (!fs::is_directory(RFCORR_BIN_DIR)) {
     std::cout << "RFCORR-SKIP: no stage has been built yet\n";
     return;
@@ -100,6 +108,16 @@ TEST_CASE("drift: every stage binds exactly the config sections the registry lis
     std::set<std::string> bound;
     for (auto it = printed.begin(); it != printed.end(); ++it) bound.insert(it.key());
     CHECK(bound == std::set<std::string>(s.sections.begin(), s.sections.end()));
+    for (const auto& c : s.commands) {
+      INFO(s.executable() << " " << c.name);
+      const fs::path command_out = dir / (s.name + "." + c.name + ".json");
+      REQUIRE(test::run(test::q(bin) + " " + c.name + " --print-config > " + test::q(command_out),
+                        dir / (s.name + "." + c.name + ".err")) == 0);
+      const auto command_printed = nlohmann::json::parse(test::slurp(command_out));
+      std::set<std::string> command_bound;
+      for (auto it = command_printed.begin(); it != command_printed.end(); ++it) command_bound.insert(it.key());
+      CHECK(command_bound == std::set<std::string>(c.sections.begin(), c.sections.end()));
+    }
   }
 }
 

@@ -208,7 +208,7 @@ all: @OUT@/summary.md @OUT@/export/wolf2.regularized.test.ply @OUT@/export/wolf2
 	$(LAUNCH) $(BIN)/rfcorr-colorize --quiet --test @OUT@/work/shapes/wolf2.spectrum.h5 --reference @OUT@/work/shapes/wolf0.spectrum.h5 --map @OUT@/work/runs/wolf/wolf2.fmap.h5 --map-dataset map --out-test @OUT@/export/wolf2.regularized.test.ply --out-reference @OUT@/export/wolf2.regularized.reference.ply --html @OUT@/export/wolf2.regularized.html --title 'demo: wolf2 -> wolf0 (regularized)'
 
 @OUT@/table.csv: @OUT@/work/runs/centaur/centaur4.forest.eval.h5 @OUT@/work/runs/centaur/centaur4.regularized.eval.h5 @OUT@/work/runs/centaur/centaur4.zoomout.eval.h5 @OUT@/work/runs/centaur/centaur4.wks.eval.h5 @OUT@/work/runs/centaur/centaur5.forest.eval.h5 @OUT@/work/runs/centaur/centaur5.regularized.eval.h5 @OUT@/work/runs/centaur/centaur5.zoomout.eval.h5 @OUT@/work/runs/centaur/centaur5.wks.eval.h5 @OUT@/work/runs/wolf/wolf2.forest.eval.h5 @OUT@/work/runs/wolf/wolf2.regularized.eval.h5 @OUT@/work/runs/wolf/wolf2.zoomout.eval.h5 @OUT@/work/runs/wolf/wolf2.wks.eval.h5 @OUT@/work/config/eval.json
-	$(BIN)/rfcorr-eval --quiet --config @OUT@/work/config/eval.json --combine $(filter %.eval.h5,$^) --out @OUT@/curves.h5 --csv @OUT@/curves.csv --table $@.tmp --plot @OUT@/curves.png --title demo && mv $@.tmp $@
+	$(BIN)/rfcorr-eval combine --quiet --config @OUT@/work/config/eval.json $(filter %.eval.h5,$^) --out @OUT@/curves.h5 --csv @OUT@/curves.csv --table $@.tmp --plot @OUT@/curves.png --title demo && mv $@.tmp $@
 
 @OUT@/summary.md: @OUT@/table.csv pipelines/demo.json @OUT@/work/config/eval.json
-	$(BIN)/rfcorr-plan --quiet --summary --pipeline pipelines/demo.json --curves @OUT@/table.csv --eval-config @OUT@/work/config/eval.json --viewer-pages --out $@
+	$(BIN)/rfcorr-plan summary --quiet --pipeline pipelines/demo.json --curves @OUT@/table.csv --eval-config @OUT@/work/config/eval.json --viewer-pages --out $@
