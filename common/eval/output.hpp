@@ -59,7 +59,7 @@ std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double 
 
 /// Writes the summary table of combined curves, one row per curve and kind of error:
 /// curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored (errors = plain |
-/// symmetric; the flip counts on both rows of a curve, empty without symmetry maps); rfcorr-plan --summary reads it.
+/// symmetric; the flip counts on both rows of a curve, empty without symmetry maps); rfcorr-plan summary reads it.
 void write_combined_table(const std::string& path, const std::vector<CombinedCurve>& curves);
 
 /// Writes an "eval-combined" artifact: per label a group /curves/<i> with attribute label and datasets x,

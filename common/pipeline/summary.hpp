@@ -6,7 +6,7 @@
 
 namespace rfcorr::pipeline {
 
-/// One row of the table `rfcorr-eval --combine --table` writes.
+/// One row of the table `rfcorr-eval combine --table` writes.
 struct CurveRow {
   std::string curve;   ///< e.g. "regularized"
   std::string errors;  ///< "plain" or "symmetric"
