@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     };
     if (orient && at != fmap::OrientationAt::kAfter) before = decide(T, "before");
     fmap::RefinedMap refined;
-    refined.map = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &refined.C, &R.mesh.F);
+    refined.map = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &refined.C, &R.mesh);
     if (orient && at != fmap::OrientationAt::kBefore) after = decide(refined.map, "after");
     log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
               std::to_string(total.seconds()) + " s");

@@ -106,7 +106,7 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   }
   log::Timer zoom;
   r.map_zoomout = fmap::zoomout(r.map_regularized, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
-                                o.refine, &r.C_zoomout, &problem.R.mesh.F);
+                                o.refine, &r.C_zoomout, &problem.R.mesh);
   r.seconds_zoomout = zoom.seconds();
   log::info("ZoomOut " + std::to_string(o.refine.k_start) + " -> " + std::to_string(o.refine.k_end) + " in " +
             seconds_text(r.seconds_zoomout));

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "fmap/surface_nearest.hpp"
+#include "mesh/geometry.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -31,6 +32,12 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
         "vertices of each shape the intermediate steps use (seeded uniform samples; 0 = all); the last step maps every vertex of M among every vertex of R")
       .at_least(0);
   s.add("seed", &seed, "seed of the vertex sample");
+  s.add("keep_input_within", &keep_input_within,
+        "where ZoomOut moved a vertex's target by at most this distance (Euclidean, in units of sqrt(Area(R)) as the "
+        "errors are), keep the input map's target, then take one more step at k_end from the merged map: ZoomOut from a "
+        "small spectral size mends whole regions (a flipped limb) but drifts where the input was already precise "
+        "(docs/regularisation.md); 0 = plain ZoomOut")
+      .at_least(0.0);
   orientation.declare(s, "");
   s.add_enum("orientation_at", &orientation_at, orientation_at_names(),
              "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it, or both");
@@ -61,7 +68,8 @@ std::vector<int> seeded_sample(int n, int count, uint64_t seed) {
 
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                          const Basis& phi_R, const ZoomOutOptions& o, Eigen::MatrixXd* C_RM,
-                         const mesh::Faces* faces_R) {
+                         const mesh::TriMesh* mesh_R) {
+  const mesh::Faces* faces_R = mesh_R ? &mesh_R->F : nullptr;
   const int K = int(std::min(phi_M.cols(), phi_R.cols()));
   if (o.k_start < 1 || o.step < 1 || o.k_end < o.k_start)
     throw UsageError("zoomout: need 1 <= k_start <= k_end and step >= 1");
@@ -70,6 +78,8 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
                      " eigenpairs");
   if (Eigen::Index(T0.size()) != phi_M.rows() || mass_M.size() != phi_M.rows())
     throw Error(ExitCode::kInternal, "zoomout: the map, basis and mass of M differ in size");
+  if (o.keep_input_within > 0 && (!mesh_R || mesh_R->V.rows() != phi_R.rows()))
+    throw UsageError("zoomout: refine.keep_input_within needs R's mesh (set it to 0 for plain ZoomOut)");
   const NearestMethod method = o.nearest;
   // Both shapes sampled for the intermediate steps (as ZoomOut's authors do): a functional map needs well-spread
   // points, not all of them. The last conversion maps every vertex of M among every vertex of R.
@@ -101,7 +111,7 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
     return fitted;
   };
   Eigen::MatrixXd C;
-  log::Progress progress("zoomout", (o.k_end - o.k_start) / o.step + 2);
+  log::Progress progress("zoomout", (o.k_end - o.k_start) / o.step + 2 + (o.keep_input_within > 0));
   for (int k = o.k_start;; k = std::min(k + o.step, o.k_end)) {
     C = pullback_on_sample(k);
     const Eigen::MatrixXd B = phi_S.leftCols(k);
@@ -112,17 +122,30 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
                                                sample_R.size() == size_t(phi_R.rows()) ? faces_R : nullptr);
     for (size_t i = 0; i < nearest.size(); ++i) T_S[i] = sample_R[size_t(nearest[i])];
   }
-  RowMatrixXf targets = (phi_R.leftCols(o.k_end) * C.transpose()).cast<float>();
-  std::vector<int> T;
-  if (o.final_nearest == FinalNearest::kSurface && faces_R) {
-    // The embedding is smooth at the scale of R's edges (the k_end-th eigenfunction's wavelength is tens of
-    // edges), so a descent from the best points of a fine subset lands on the nearest vertex or beside it.
-    SurfaceNearestOptions surface;
-    surface.coarse_points = std::max(2048, int(phi_R.rows() / 16));
-    surface.seeds = 8;
-    T = SurfaceNearest(std::move(targets), *faces_R, surface).query(phi_M.leftCols(o.k_end).cast<float>());
-  } else {
-    T = nearest_targets(phi_M.leftCols(o.k_end).cast<float>(), std::move(targets), method, faces_R);
+  // The last conversion maps every vertex of M among every vertex of R.
+  auto convert_all = [&](const Eigen::MatrixXd& C_k) {
+    RowMatrixXf targets = (phi_R.leftCols(o.k_end) * C_k.transpose()).cast<float>();
+    if (o.final_nearest == FinalNearest::kSurface && faces_R) {
+      // The embedding is smooth at the scale of R's edges (the k_end-th eigenfunction's wavelength is tens of
+      // edges), so a descent from the best points of a fine subset lands on the nearest vertex or beside it.
+      SurfaceNearestOptions surface;
+      surface.coarse_points = std::max(2048, int(phi_R.rows() / 16));
+      surface.seeds = 8;
+      return SurfaceNearest(std::move(targets), *faces_R, surface).query(phi_M.leftCols(o.k_end).cast<float>());
+    }
+    return nearest_targets(phi_M.leftCols(o.k_end).cast<float>(), std::move(targets), method, faces_R);
+  };
+  std::vector<int> T = convert_all(C);
+  if (o.keep_input_within > 0) {
+    // ZoomOut rebuilds the map from its first k_start eigenpairs up: that mends whole regions the input had
+    // wrong, and loses some of the detail of an input that was right. Where the two are close, the input's
+    // target stands; the step at k_end then makes the merged map smooth across the seams.
+    const double limit = o.keep_input_within / mesh::unit_area_scale(*mesh_R);
+    for (size_t i = 0; i < T.size(); ++i)
+      if ((mesh_R->V.row(T0[i]) - mesh_R->V.row(T[i])).norm() <= limit) T[i] = T0[i];
+    for (Eigen::Index i = 0; i < S; ++i) T_S[size_t(i)] = T[size_t(sample[size_t(i)])];
+    progress.advance();
+    T = convert_all(pullback_on_sample(o.k_end));
   }
   progress.advance();
   if (C_RM) {  // the pull-back of the final map (the loop's last C saw only R's sample)

@@ -44,6 +44,10 @@ struct ZoomOutOptions {
   NearestMethod nearest = NearestMethod::kAuto;  ///< nearest-neighbour backend: auto (exact), kdtree, brute or surface
   FinalNearest final_nearest = FinalNearest::kSurface;
   int num_samples = 8000;  ///< vertices of each shape the intermediate steps use (0 or >= |V|: all)
+  /// Where ZoomOut moved a vertex's target by at most this distance (Euclidean, in units of sqrt(Area(R)), as
+  /// the errors are), the input's target is kept; one more step at k_end then smooths the merged map.
+  /// 0: plain ZoomOut. The default 0.1 is measured in docs/regularisation.md.
+  double keep_input_within = 0.1;
   uint64_t seed = 1;       ///< seed of the sample
   OrientationOptions orientation;  ///< side decision (with --sym; fmap/orientation.hpp)
   OrientationAt orientation_at = OrientationAt::kBoth;
@@ -56,11 +60,11 @@ struct ZoomOutOptions {
 /// @param[in] mass_M  |M| lumped mass
 /// @param[in] phi_R   |R| x K basis of R
 /// @param[out] C_RM   the last pull-back functional map (k_end x k_end), if not null
-/// @param[in] faces_R  R's faces, for the surface search (options.final_nearest, options.nearest); without them
-///                     every search is exact
+/// @param[in] mesh_R  R's mesh: its faces for the surface search (options.final_nearest, options.nearest; without
+///                    the mesh every search is exact), its vertices for options.keep_input_within (which needs it)
 /// @return the refined point map
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                          const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr,
-                         const mesh::Faces* faces_R = nullptr);
+                         const mesh::TriMesh* mesh_R = nullptr);
 
 }  // namespace rfcorr::fmap

@@ -10,6 +10,7 @@
 #include "mesh/read.hpp"
 #include "spectral/spectrum.hpp"
 #include "test_support.hpp"
+#include "util/error.hpp"
 
 using namespace rfcorr;
 using namespace rfcorr::fmap;
@@ -105,9 +106,9 @@ TEST_CASE("ZoomOut keeps the ground truth between two poses of a real shape", "[
   o.k_end = 60;
   o.num_samples = 2000;  // fewer than the 4,344 vertices: the sampled path
   o.final_nearest = FinalNearest::kExact;
-  const auto exact = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
+  const auto exact = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh);
   o.final_nearest = FinalNearest::kSurface;
-  const auto surface = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh.F);
+  const auto surface = zoomout(identity, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, o, nullptr, &wolf0.mesh);
   for (const auto* refined : {&exact, &surface}) {
     int close = 0;
     for (int v = 0; v < n; ++v) close += (wolf0.mesh.V.row((*refined)[size_t(v)]) - wolf0.mesh.V.row(v)).norm() <= 0.05;
@@ -130,4 +131,57 @@ TEST_CASE("ZoomOut keeps the ground truth between two poses of a real shape", "[
   INFO("same target: " << same << ", within two edges: " << beside << " of " << n);
   CHECK(same >= 0.9 * n);
   CHECK(beside >= 0.97 * n);
+}
+
+TEST_CASE("ZoomOut keeping the input where it moved it little: all of it, none of it, and a wrong region mended",
+          "[fmap]") {
+  spectral::SpectrumOptions so;
+  so.num_eigenpairs = 40;
+  const auto wolf0 = spectral::compute_spectrum(mesh::read_mesh(test::source_file("data/demo/wolf0.off").string()), so, "wolf0");
+  const auto wolf1 = spectral::compute_spectrum(mesh::read_mesh(test::source_file("data/demo/wolf1.off").string()), so, "wolf1");
+  const int n = wolf1.num_vertices();
+  // The true map (the identity) with one region sent to a single far-away vertex of wolf0.
+  std::vector<int> input(static_cast<size_t>(n));
+  std::iota(input.begin(), input.end(), 0);
+  const Eigen::RowVector3d centre = wolf0.mesh.V.row(0);
+  int far = 0;
+  for (int v = 0; v < n; ++v)
+    if ((wolf0.mesh.V.row(v) - centre).norm() > (wolf0.mesh.V.row(far) - centre).norm()) far = v;
+  std::vector<bool> sent(static_cast<size_t>(n), false);
+  int wrong = 0;
+  for (int v = 0; v < n; ++v)
+    if ((wolf0.mesh.V.row(v) - centre).norm() < 0.08) input[size_t(v)] = far, sent[size_t(v)] = true, ++wrong;
+  REQUIRE(wrong > 20);
+  ZoomOutOptions o;
+  o.k_start = 10;
+  o.k_end = 40;
+  o.final_nearest = FinalNearest::kExact;
+  auto run = [&](const ZoomOutOptions& options) {
+    return zoomout(input, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, options, nullptr, &wolf0.mesh);
+  };
+  auto within = [&](const std::vector<int>& map, double r) {
+    int close = 0;
+    for (int v = 0; v < n; ++v) close += (wolf0.mesh.V.row(map[size_t(v)]) - wolf0.mesh.V.row(v)).norm() <= r;
+    return close;
+  };
+  // A limit beyond the shape keeps the whole input: one step at k_end from it, as ZoomOut starting at k_end.
+  ZoomOutOptions everything = o, one_step = o;
+  everything.keep_input_within = 100;
+  one_step.k_start = o.k_end;
+  CHECK(run(everything) == run(one_step));
+  // The sent region is far from where ZoomOut puts it, so with a limit of 0.1 it takes ZoomOut's targets.
+  ZoomOutOptions keep = o;
+  keep.keep_input_within = 0.1;
+  const auto plain = run(o), kept = run(keep);
+  int mended = 0;
+  for (int v = 0; v < n; ++v)
+    if (sent[size_t(v)]) mended += (wolf0.mesh.V.row(kept[size_t(v)]) - wolf0.mesh.V.row(v)).norm() <= 0.05;
+  INFO("of the " << wrong << " vertices sent away, " << mended << " within 0.05 of the truth");
+  CHECK(mended >= 0.9 * wrong);
+  INFO("within 0.02 of the truth: plain ZoomOut " << within(plain, 0.02) << ", keeping the input " << within(kept, 0.02)
+                                                  << " of " << n);
+  CHECK(within(kept, 0.05) >= 0.97 * n);
+  CHECK(within(kept, 0.02) >= within(plain, 0.02));
+  // Without R's vertices there is nothing to measure the distance with.
+  CHECK_THROWS_AS(zoomout(input, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, keep), UsageError);
 }
