@@ -77,6 +77,7 @@ TEST_CASE("ZoomOut recovers a permutation from a 30% corrupted map", "[fmap]") {
     }
   REQUIRE(corrupted > n / 4);
   ZoomOutOptions o;
+  o.keep_input_within = 0;  // plain ZoomOut: these bases have no mesh
   o.k_start = 10;
   o.k_end = k;
   o.step = 5;
@@ -133,7 +134,7 @@ TEST_CASE("ZoomOut keeps the ground truth between two poses of a real shape", "[
   CHECK(beside >= 0.97 * n);
 }
 
-TEST_CASE("ZoomOut keeping the input where it moved it little: all of it, none of it, and a wrong region mended",
+TEST_CASE("ZoomOut keeping the input where it moved it little: all of it or none of it; a wrong region is mended",
           "[fmap]") {
   spectral::SpectrumOptions so;
   so.num_eigenpairs = 40;
@@ -156,6 +157,7 @@ TEST_CASE("ZoomOut keeping the input where it moved it little: all of it, none o
   o.k_start = 10;
   o.k_end = 40;
   o.final_nearest = FinalNearest::kExact;
+  o.keep_input_within = 0;  // plain ZoomOut
   auto run = [&](const ZoomOutOptions& options) {
     return zoomout(input, wolf1.eigenvectors, wolf1.mass, wolf0.eigenvectors, options, nullptr, &wolf0.mesh);
   };
