@@ -63,11 +63,11 @@ TEST_CASE("the demo runs end to end, regularisation beats the forest's labels, a
   test::check_against_golden(out / "table.csv", test::source_file("tests/e2e/golden/demo.table.csv"));
 }
 
-TEST_CASE("tosca-quick's results are the recorded ones (RFCORR_SLOW_TESTS=1: about 20 minutes on 2 cores)",
+TEST_CASE("tosca-quick's results are the recorded ones (with RFCORR_SLOW_TESTS=1)",
           "[e2e][golden][data][slow]") {
   const char* slow = std::getenv("RFCORR_SLOW_TESTS");
   if (!slow || std::string(slow) != "1") {
-    std::cout << "RFCORR-SKIP: tosca-quick runs only with RFCORR_SLOW_TESTS=1 (about 20 minutes on 2 cores; "
+    std::cout << "RFCORR-SKIP: tosca-quick runs only with RFCORR_SLOW_TESTS=1 (7 to 20 minutes on 2 cores; "
                  "ctest --timeout 3600 -R tosca-quick)" << std::endl;
     return;
   }
