@@ -37,6 +37,7 @@ bool has_meshes(const fs::path& dir) {
   }
   return false;
 }
+
 int summary(int argc, char** argv) {
   std::string pipeline_file, curves, eval_config, out;
   bool viewer_pages = false;
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
   cli.add_path("--data", &data_dir, "the data folder (e.g. data/demo or ../shared/data)");
   cli.add_path("--out", &out_dir, "the experiment's results folder");
   cli.add_path("--makefile", &makefile_path,
-               "where to write the Makefile or Snakefile (plan mode; default OUT/plan.mk or OUT/Snakefile)", false);
+               "where to write the Makefile or Snakefile (default OUT/plan.mk or OUT/Snakefile)", false);
   cli.add_value("--format", &format,
                 "plan mode: 'make' (a Makefile, default) or 'snakemake' (a Snakefile of the same rules, with "
                 "threads and measured mem_mb/runtime per rule, for a cluster: docs/cluster.md)");

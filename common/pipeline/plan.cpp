@@ -17,7 +17,6 @@ namespace {
 const std::vector<std::string> kMethods = {"forest", "regularized", "zoomout", "wks"};
 const std::vector<std::string> kMeshExtensions = {".off", ".ply", ".obj", ".mat"};
 
-
 bool is_mesh(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
