@@ -1,0 +1,108 @@
+#include "fmap/confidence.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "fmap/orientation.hpp"
+#include "sampling/fps.hpp"
+#include "util/error.hpp"
+
+namespace rfcorr::fmap {
+
+void ConfidenceOptions::declare(config::OptionSet& s) {
+  s.add("confidence_samples", &num_samples,
+        "farthest point samples of the test shape at which the map's geodesic distances are compared")
+      .at_least(4);
+  s.add("confidence_tolerance", &tolerance,
+        "two samples agree when their distance on the test shape and their images' distance on the target "
+        "differ by at most this (sqrt(area) units) plus confidence_relative_tolerance of the distance")
+      .at_least(0);
+  s.add("confidence_relative_tolerance", &relative_tolerance, "see confidence_tolerance").at_least(0);
+  s.add("confidence_orientation_good", &orientation_good,
+        "orientation score from which a map counts as keeping the sides (the confidence is not lowered)")
+      .at_least(-1)
+      .at_most(1);
+  s.add("confidence_orientation_bad", &orientation_bad,
+        "orientation score at which a map counts as mirrored (confidence 0); linear in between")
+      .at_least(-1)
+      .at_most(1);
+  s.relation("confidence_orientation_bad < confidence_orientation_good", [this]() -> std::string {
+    if (orientation_bad < orientation_good) return "";
+    return "confidence_orientation_bad must be below confidence_orientation_good";
+  });
+  s.add("confidence_warn_below", &warn_below,
+        "a map whose confidence is lower is reported on stderr as probably wrong (0 = never)")
+      .at_least(0)
+      .at_most(1);
+  s.add("confidence_orientation_smoothing", &orientation_smoothing,
+        "eigenpairs on which the orientation score of the confidence smooths the mapped positions")
+      .at_least(1);
+}
+
+MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
+                                        const ConfidenceOptions& o) {
+  const Eigen::Index S = D_M.rows();
+  if (D_M.cols() != S || D_R.rows() != S || D_R.cols() != S)
+    throw Error(ExitCode::kInternal, "confidence_from_distances: the distance matrices differ in size");
+  MapConfidence c;
+  c.num_samples = int(S);
+  c.orientation = orientation;
+  if (S < 2) return c;
+  long agreeing_pairs = 0, pairs = 0;
+  int consistent = 0;
+  for (Eigen::Index a = 0; a < S; ++a) {
+    int agree = 0, partners = 0;
+    for (Eigen::Index b = 0; b < S; ++b) {
+      if (a == b) continue;
+      const double dm = D_M(a, b), dr = D_R(a, b);
+      ++partners;
+      // Unreachable (another component) never agrees.
+      const bool ok = std::isfinite(dm) && std::isfinite(dr) &&
+                      std::abs(dm - dr) <= o.tolerance + o.relative_tolerance * std::max(dm, dr);
+      agree += ok;
+    }
+    agreeing_pairs += agree;
+    pairs += partners;
+    consistent += 2 * agree > partners;
+  }
+  c.pair_agreement = double(agreeing_pairs) / double(pairs);
+  c.consistency = double(consistent) / double(S);
+  const double span = o.orientation_good - o.orientation_bad;
+  const double factor = span > 0 ? std::clamp((orientation - o.orientation_bad) / span, 0.0, 1.0) : 1.0;
+  c.value = c.consistency * factor;
+  return c;
+}
+
+MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const Eigen::VectorXd& mass_M,
+                             const geodesic::DistanceSolver& solver_M, const mesh::TriMesh& R,
+                             const geodesic::DistanceSolver& solver_R, const std::vector<int>& T,
+                             const std::vector<int>& samples, const ConfidenceOptions& o) {
+  if (int(T.size()) != M.num_vertices())
+    throw Error(ExitCode::kInternal, "map_confidence: the map has " + std::to_string(T.size()) + " entries for " +
+                                         std::to_string(M.num_vertices()) + " vertices");
+  std::vector<int> points = samples;
+  if (points.empty())
+    points = sampling::farthest_points_euclidean(M, std::min(o.num_samples, M.num_vertices()), 0).samples;
+  if (int(points.size()) > o.num_samples) points.resize(size_t(o.num_samples));
+  std::vector<int> images;
+  images.reserve(points.size());
+  for (int p : points) {
+    if (p < 0 || p >= M.num_vertices()) throw Error(ExitCode::kInternal, "map_confidence: sample out of range");
+    images.push_back(T[size_t(p)]);
+  }
+  const Eigen::MatrixXd D_M = geodesic::pairwise_distances(solver_M, points, true);
+  const Eigen::MatrixXd D_R = geodesic::pairwise_distances(solver_R, images, true);
+  const int smoothing = std::min<int>(o.orientation_smoothing, int(phi_M.cols()));
+  const double orientation = orientation_score(M, phi_M, mass_M, R, T, smoothing).global;
+  return confidence_from_distances(D_M, D_R, orientation, o);
+}
+
+std::string describe(const MapConfidence& c) {
+  char text[160];
+  std::snprintf(text, sizeof text, "confidence %.2f (consistent %.2f, orientation %+.2f)", c.value, c.consistency,
+                c.orientation);
+  return text;
+}
+
+}  // namespace rfcorr::fmap

@@ -1,0 +1,67 @@
+#pragma once
+// How much a point map M -> R can be trusted, without ground truth. Two things go wrong with maps, and each
+// has a test that needs neither the truth nor a symmetry map:
+//  * points sent to the wrong place: a map that is right keeps the geodesic distances among points (the
+//    shapes of one class are nearly isometric), so among well-spread samples a of M most partners b satisfy
+//    d_M(a, b) ~ d_R(T(a), T(b)); a sample sent far away agrees with few of them. The fraction of samples
+//    that agree with most others estimates the fraction of the map that is right;
+//  * a whole map or a region mirrored: distances cannot see it (a mirror keeps them), the surface's
+//    orientation can (orientation_score: +1 for a map that keeps the sides, -1 for a mirrored one).
+// The confidence is their product: the share of samples placed consistently, scaled down as the
+// orientation score falls from `orientation_good` to `orientation_bad`. docs/confidence.md has the
+// measurements that set the defaults and the warning threshold.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "config/options.hpp"
+#include "fmap/functional_map.hpp"
+#include "geodesic/solver.hpp"
+#include "mesh/mesh.hpp"
+
+namespace rfcorr::fmap {
+
+/// The keys "confidence_*" of the sections whose stages write maps (fmap, refine).
+struct ConfidenceOptions {
+  int num_samples = 64;          ///< farthest point samples of M at which the distances are compared
+  double tolerance = 0.05;       ///< |d_M - d_R| allowed, in sqrt(area) units (unit-area shapes)...
+  double relative_tolerance = 0.15;  ///< ... plus this fraction of the distance (non-isometric classes)
+  double orientation_good = 0.3;     ///< orientation score at and above which the sides count as kept
+  double orientation_bad = -0.1;     ///< score at and below which the map counts as mirrored (confidence 0)
+  double warn_below = 0.5;           ///< the stages warn on stderr when a map's confidence is lower
+  int orientation_smoothing = 30;    ///< eigenpairs the orientation score smooths the mapped positions on
+  void declare(config::OptionSet& s);
+};
+
+/// What the confidence of a map is made of.
+struct MapConfidence {
+  double value = 0;            ///< in [0, 1]: consistency x the orientation factor
+  double consistency = 0;      ///< fraction of the samples whose distances agree with most partners
+  double pair_agreement = 0;   ///< fraction of all sample pairs whose distances agree
+  double orientation = 0;      ///< global orientation score of the map, in [-1, 1]
+  int num_samples = 0;
+};
+
+/// The confidence of a point map.
+/// @param[in] M, R            the meshes (unit area, oriented as the spectrum stage leaves them)
+/// @param[in] phi_M, mass_M   M's basis and mass (the orientation score's smoothing)
+/// @param[in] solver_M, solver_R  distances on both shapes
+/// @param[in] T               the map, one vertex of R per vertex of M
+/// @param[in] samples         vertices of M to compare distances at (e.g. farthest point samples); the first
+///                            options.num_samples are used
+/// @param[in] options         tolerances and the orientation factor's range
+MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const Eigen::VectorXd& mass_M,
+                             const geodesic::DistanceSolver& solver_M, const mesh::TriMesh& R,
+                             const geodesic::DistanceSolver& solver_R, const std::vector<int>& T,
+                             const std::vector<int>& samples, const ConfidenceOptions& options);
+
+/// The same from distances already computed: D_M among the samples, D_R among their images.
+/// @param[in] D_M, D_R      S x S
+/// @param[in] orientation   the map's global orientation score
+MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
+                                        const ConfidenceOptions& options);
+
+/// One line for logs and summaries: "confidence 0.93 (consistent 0.95, orientation 0.81)".
+std::string describe(const MapConfidence& c);
+
+}  // namespace rfcorr::fmap

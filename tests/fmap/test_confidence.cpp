@@ -1,0 +1,62 @@
+#include <catch2/catch.hpp>
+
+#include <numeric>
+#include <random>
+
+#include "fmap/confidence.hpp"
+#include "geodesic/solver.hpp"
+#include "mesh/read.hpp"
+#include "spectral/spectrum.hpp"
+#include "symmetry/symmetry.hpp"
+#include "test_support.hpp"
+
+using namespace rfcorr;
+
+TEST_CASE("confidence: high for the true map, low for its mirror image and for a shuffled map", "[fmap]") {
+  // wolf0 against its own copy: the identity is right, the symmetry map is the mirrored map (intrinsically as
+  // good, so only the orientation can tell), and a seeded shuffle of 40% of the vertices is half wrong.
+  spectral::SpectrumOptions so;
+  so.num_eigenpairs = 40;
+  const auto wolf = spectral::compute_spectrum(mesh::read_mesh(test::source_file("data/demo/wolf0.off").string()), so, "wolf0");
+  const int n = wolf.num_vertices();
+  const auto solver = geodesic::make_solver(wolf.mesh, geodesic::Method::kHeat);
+  fmap::ConfidenceOptions options;
+  auto confidence = [&](const std::vector<int>& T) {
+    return fmap::map_confidence(wolf.mesh, wolf.eigenvectors, wolf.mass, *solver, wolf.mesh, *solver, T, {}, options);
+  };
+  std::vector<int> identity(static_cast<size_t>(n));
+  std::iota(identity.begin(), identity.end(), 0);
+  const auto mirrored = symmetry::compute_symmetry(wolf.mesh).map;
+  std::vector<int> shuffled = identity;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::uniform_int_distribution<int> any(0, n - 1);
+  for (int& t : shuffled)
+    if (u(rng) < 0.4) t = any(rng);
+
+  const auto right = confidence(identity), mirror = confidence(mirrored), shuffle = confidence(shuffled);
+  INFO(fmap::describe(right) << " | " << fmap::describe(mirror) << " | " << fmap::describe(shuffle));
+  CHECK(right.value > 0.95);
+  CHECK(right.orientation > 0.9);
+  CHECK(mirror.consistency > 0.9);  // a mirror keeps the distances
+  CHECK(mirror.orientation < -0.5);
+  CHECK(mirror.value < 0.1);
+  CHECK(shuffle.value < 0.75);       // about 60% of the samples keep their place
+  CHECK(shuffle.value > 0.35);
+  CHECK(shuffle.pair_agreement < right.pair_agreement - 0.3);
+}
+
+TEST_CASE("confidence from distances: a sample sent far away disagrees with its partners", "[fmap]") {
+  // Four points on a line at 0, 1, 2, 3 (units of sqrt(area)); the map moves the last one to 10.
+  Eigen::MatrixXd D_M(4, 4), D_R(4, 4);
+  const double x[4] = {0, 1, 2, 3}, y[4] = {0, 1, 2, 10};
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) D_M(a, b) = std::abs(x[a] - x[b]), D_R(a, b) = std::abs(y[a] - y[b]);
+  fmap::ConfidenceOptions o;
+  const auto c = fmap::confidence_from_distances(D_M, D_R, 1.0, o);
+  CHECK(c.consistency == Approx(0.75));   // the moved point agrees with none, the others with 2 of 3
+  CHECK(c.pair_agreement == Approx(6.0 / 12.0));
+  CHECK(c.value == Approx(0.75));
+  CHECK(fmap::confidence_from_distances(D_M, D_R, -1.0, o).value == 0);
+  CHECK(fmap::confidence_from_distances(D_M, D_R, 0.1, o).value == Approx(0.75 * 0.5));
+}
