@@ -5,13 +5,13 @@
 
 namespace rfcorr::fmap {
 
-Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi_R, const Eigen::VectorXd& mass_R,
-                                   const Basis& phi_M) {
-  if (X.rows() != phi_R.rows() || X.cols() != phi_M.rows() || mass_R.size() != phi_R.rows())
+Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi_R, const Basis& phi_M,
+                                   const Eigen::VectorXd& mass_M) {
+  if (X.rows() != phi_R.rows() || X.cols() != phi_M.rows() || mass_M.size() != phi_M.rows())
     throw Error(ExitCode::kInternal, "fmap_from_soft_map: sizes do not fit");
   // The brackets matter: (|R| x |M| sparse) * (|M| x k) first, never a dense |R| x |M|.
-  Eigen::MatrixXd X_phi = X * phi_M;
-  return phi_R.transpose() * (mass_R.asDiagonal() * X_phi);
+  Eigen::MatrixXd X_phi = X * (mass_M.asDiagonal() * phi_M);
+  return phi_R.transpose() * X_phi;
 }
 
 std::vector<int> nearest_on_surface(const RowMatrixXf& queries, RowMatrixXf targets, NearestMethod method,

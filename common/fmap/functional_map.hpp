@@ -5,8 +5,9 @@
 // Direction conventions, written once (docs/regularisation.md repeats them):
 //  * A correspondence M -> R is a left-stochastic matrix X (|R| x |M|, column m = distribution over R for the
 //    vertex m), as the forest predicts it (paper Eq. 2, 7).
-//  * C_MR (k_R x k_M) maps coefficients of functions on M to coefficients on R: C_MR = Phi_R^+ X Phi_M
-//    (paper Eq. 6/8, with Phi_R^+ in place of Phi_R^T because the bases are orthonormal w.r.t. the mass).
+//  * C_MR (k_R x k_M) maps coefficients of functions on M to coefficients on R: C_MR = Phi_R^T X A_M Phi_M
+//    (paper Eq. 6/8 with the integral over M weighted by M's area: the transpose of the pull-back below, so
+//    that refining either mesh does not change C; the paper's sum over M's vertices grows with their number).
 //  * A point map T: M -> R also induces the pull-back C_RM = Phi_M^+ Pi Phi_R (k_M x k_R), Pi_{m,T(m)} = 1,
 //    which maps functions on R to functions on M; ZoomOut iterates in this form because Pi has exactly one
 //    entry per row whatever T is. For a near-isometry C_RM ~ C_MR^T.
@@ -23,14 +24,17 @@ namespace rfcorr::fmap {
 using Basis = Eigen::MatrixXd;  ///< n x k eigenvectors, A-orthonormal
 using SparseColumnMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor>;
 
-/// C_MR = Phi_R^T A_R X Phi_M: the functional map induced by a soft correspondence (paper Eq. 8).
+/// C_MR = Phi_R^T X A_M Phi_M: the functional map induced by a soft correspondence (paper Eq. 8, as an
+/// integral over M). Entry (i, j) is the integral over M of phi_M,j(m) times the expectation of phi_R,i under
+/// the distribution X(:, m), so it does not depend on how densely either shape is meshed; for a permutation
+/// between meshes of equal vertex areas it equals the paper's Phi_R^T A_R X Phi_M.
 /// @param[in] X       |R| x |M| left-stochastic correspondence
 /// @param[in] phi_R   |R| x k_R basis of R
-/// @param[in] mass_R  |R| lumped mass of R
 /// @param[in] phi_M   |M| x k_M basis of M
+/// @param[in] mass_M  |M| lumped mass of M
 /// @return k_R x k_M
-Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi_R, const Eigen::VectorXd& mass_R,
-                                   const Basis& phi_M);
+Eigen::MatrixXd fmap_from_soft_map(const SparseColumnMatrix& X, const Basis& phi_R, const Basis& phi_M,
+                                   const Eigen::VectorXd& mass_M);
 
 /// Nearest target row of every query row, where the targets embed the vertices of a mesh: kSurface (and
 /// kAuto above NearestNeighbors::kKdTreeMaxDimension dimensions, when `faces` is given) uses the mesh

@@ -8,20 +8,22 @@
 namespace rfcorr::fmap {
 
 Eigen::MatrixXd reference_free_fmap(const SparseRowMatrix& X_M, const SparseRowMatrix& X_N, const Basis& phi_M,
-                                    const Basis& phi_N, const Eigen::VectorXd& mass_N) {
+                                    const Eigen::VectorXd& mass_M, const Basis& phi_N,
+                                    const Eigen::VectorXd& mass_N) {
   if (X_M.rows() != X_N.rows()) throw InputError("reference-free map: the predictions have different label sets (" + std::to_string(X_M.rows()) + " and " + std::to_string(X_N.rows()) + " labels)");
-  if (X_M.cols() != phi_M.rows() || X_N.cols() != phi_N.rows() || mass_N.size() != phi_N.rows())
+  if (X_M.cols() != phi_M.rows() || mass_M.size() != phi_M.rows() || X_N.cols() != phi_N.rows() ||
+      mass_N.size() != phi_N.rows())
     throw Error(ExitCode::kInternal, "reference_free_fmap: sizes do not fit");
-  // Row-normalise X_N: P(n | label) = P(label | n) / sum_n' P(label | n') (uniform prior over N's vertices).
-  SparseRowMatrix Xn = X_N;
-  for (Eigen::Index l = 0; l < Xn.outerSize(); ++l) {
+  // Bayes with a uniform prior over N's surface: P(n | label) = P(label | n) A_N(n) / sum_n' P(label | n') A_N(n').
+  SparseRowMatrix Pn = X_N * mass_N.asDiagonal();
+  for (Eigen::Index l = 0; l < Pn.outerSize(); ++l) {
     double sum = 0;
-    for (SparseRowMatrix::InnerIterator it(Xn, l); it; ++it) sum += it.value();
+    for (SparseRowMatrix::InnerIterator it(Pn, l); it; ++it) sum += it.value();
     if (sum > 0)
-      for (SparseRowMatrix::InnerIterator it(Xn, l); it; ++it) it.valueRef() /= sum;
+      for (SparseRowMatrix::InnerIterator it(Pn, l); it; ++it) it.valueRef() /= sum;
   }
-  Eigen::MatrixXd left = Xn * (mass_N.asDiagonal() * phi_N);  // |L| x k_N
-  Eigen::MatrixXd right = X_M * phi_M;                        // |L| x k_M
+  Eigen::MatrixXd left = Pn * phi_N;                          // |L| x k_N
+  Eigen::MatrixXd right = X_M * (mass_M.asDiagonal() * phi_M);  // |L| x k_M
   return left.transpose() * right;
 }
 

@@ -53,9 +53,9 @@ fmap::SparseRowMatrix as_double(const PredictionMatrix& X) { return X.cast<doubl
 Eigen::MatrixXd predicted_fmap(const MatchingProblem& p) {
   if (p.reference_free())
     return fmap::reference_free_fmap(as_double(p.prediction_M.X), as_double(p.prediction_R->X), p.M.eigenvectors,
-                                     p.R.eigenvectors, p.R.mass);
+                                     p.M.mass, p.R.eigenvectors, p.R.mass);
   SoftMap X_MR = soft_map_to_reference(p.prediction_M.X, p.label_of_R, p.R.num_vertices());
-  return fmap::fmap_from_soft_map(X_MR, p.R.eigenvectors, p.R.mass, p.M.eigenvectors);
+  return fmap::fmap_from_soft_map(X_MR, p.R.eigenvectors, p.M.eigenvectors, p.M.mass);
 }
 
 std::vector<Candidate> predicted_candidates(const MatchingProblem& p, const Eigen::MatrixXd& C_MR,

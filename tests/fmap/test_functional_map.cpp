@@ -63,7 +63,7 @@ TEST_CASE("a shape against a permuted copy of itself: C is a signed identity and
   for (int m = 0; m < n; ++m) entries.emplace_back(perm[m], m, 1.0);
   X.setFromTriplets(entries.begin(), entries.end());
 
-  Eigen::MatrixXd C = fmap_from_soft_map(X, phi_R, mass, phi_M);
+  Eigen::MatrixXd C = fmap_from_soft_map(X, phi_R, phi_M, mass);
   CHECK(C.isApprox(Eigen::MatrixXd(signs.asDiagonal()), 1e-9));
   CHECK(p2p_from_fmap(C, phi_M, phi_R, NearestMethod::kBruteForce) == perm);
   CHECK(p2p_from_fmap(C, phi_M, phi_R, NearestMethod::kPrefixKdTree) == perm);

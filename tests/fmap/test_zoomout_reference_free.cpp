@@ -49,7 +49,7 @@ TEST_CASE("reference-free: two relabelled copies are matched through the labels"
     phi_N.row(v) = -phi_L.row(label_N[size_t(v)]);  // and with flipped signs on N
   }
   Eigen::VectorXd mass = Eigen::VectorXd::Constant(n, 1.0 / n);
-  Eigen::MatrixXd C = reference_free_fmap(label_matrix(label_M, n), label_matrix(label_N, n), phi_M, phi_N, mass);
+  Eigen::MatrixXd C = reference_free_fmap(label_matrix(label_M, n), label_matrix(label_N, n), phi_M, mass, phi_N, mass);
   CHECK(C.isApprox(-Eigen::MatrixXd::Identity(n, n), 1e-9));
   std::vector<int> samples = {0, 7, 42, 149};
   Eigen::MatrixXi cand = reference_free_candidates(C, phi_M, phi_N, samples, 3);
