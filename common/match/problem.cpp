@@ -79,7 +79,33 @@ std::vector<Candidate> predicted_candidates(const MatchingProblem& p, const Eige
   return out;
 }
 
+namespace {
+// The vertices of `map` without a target (-1) get the point the predicted functional map gives them.
+void fill_unmapped(const MatchingProblem& p, std::vector<int>& map) {
+  std::vector<int> missing;
+  for (size_t m = 0; m < map.size(); ++m)
+    if (map[m] < 0) missing.push_back(int(m));
+  if (missing.empty()) return;
+  const Eigen::MatrixXd C = predicted_fmap(p);
+  const Eigen::Index kR = C.rows(), kM = C.cols();
+  const Eigen::MatrixXd targets = p.R.eigenvectors.leftCols(kR) * C;  // |R| x k_M
+#pragma omp parallel for schedule(dynamic, 16)
+  for (size_t i = 0; i < missing.size(); ++i) {
+    const Eigen::RowVectorXd query = p.M.eigenvectors.row(missing[i]).head(kM);
+    Eigen::Index best = 0;
+    (targets.rowwise() - query).rowwise().squaredNorm().minCoeff(&best);
+    map[size_t(missing[i])] = int(best);
+  }
+}
+}  // namespace
+
 std::vector<int> forest_point_map(const MatchingProblem& p) {
+  std::vector<int> map = forest_label_map(p);
+  fill_unmapped(p, map);
+  return map;
+}
+
+std::vector<int> forest_label_map(const MatchingProblem& p) {
   if (!p.reference_free()) return map_from_labels(p.prediction_M.label, p.label_of_R, p.R.num_vertices());
   // argmax_n sum_l X_M(l, m) Xn_N(l, n), accumulated per m over the labels of its column.
   const PredictionMatrix& XM = p.prediction_M.X;

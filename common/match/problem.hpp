@@ -49,7 +49,12 @@ std::vector<Candidate> predicted_candidates(const MatchingProblem& problem, cons
                                             double min_probability);
 
 /// The forest's own point map M -> R: each vertex to the vertex of R of its most likely label (with a
-/// reference), or to the vertex n maximising (Xn_N^T X_M)_{nm} (without).
+/// reference), or to the vertex n maximising (Xn_N^T X_M)_{nm} (without). A vertex whose labels name no
+/// vertex of R (a label the reference's labelling leaves out, or none predicted on N) takes the point the
+/// predicted functional map sends it to, so every entry is a vertex of R.
 std::vector<int> forest_point_map(const MatchingProblem& problem);
+
+/// forest_point_map without the functional map's fill: -1 where the labels name no vertex of R.
+std::vector<int> forest_label_map(const MatchingProblem& problem);
 
 }  // namespace rfcorr::match
