@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "fmap/orientation.hpp"
 #include "sampling/fps.hpp"
@@ -49,14 +50,16 @@ MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen:
   c.num_samples = int(S);
   c.orientation = orientation;
   if (S < 2) return c;
-  long agreeing_pairs = 0, pairs = 0;
+  long agreeing_pairs = 0, pairs = 0, finite_pairs = 0;
   int consistent = 0;
+  double distortion = 0;
   for (Eigen::Index a = 0; a < S; ++a) {
     int agree = 0, partners = 0;
     for (Eigen::Index b = 0; b < S; ++b) {
       if (a == b) continue;
       const double dm = D_M(a, b), dr = D_R(a, b);
       ++partners;
+      if (std::isfinite(dm) && std::isfinite(dr)) distortion += std::abs(dm - dr), ++finite_pairs;
       // Unreachable (another component) never agrees.
       const bool ok = std::isfinite(dm) && std::isfinite(dr) &&
                       std::abs(dm - dr) <= o.tolerance + o.relative_tolerance * std::max(dm, dr);
@@ -67,6 +70,7 @@ MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen:
     consistent += 2 * agree > partners;
   }
   c.pair_agreement = double(agreeing_pairs) / double(pairs);
+  c.distortion = finite_pairs > 0 ? distortion / double(finite_pairs) : std::numeric_limits<double>::infinity();
   c.consistency = double(consistent) / double(S);
   const double span = o.orientation_good - o.orientation_bad;
   const double factor = span > 0 ? std::clamp((orientation - o.orientation_bad) / span, 0.0, 1.0) : 1.0;

@@ -38,6 +38,8 @@ struct MapConfidence {
   double value = 0;            ///< in [0, 1]: consistency x the orientation factor
   double consistency = 0;      ///< fraction of the samples whose distances agree with most partners
   double pair_agreement = 0;   ///< fraction of all sample pairs whose distances agree
+  double distortion = 0;       ///< mean |d_M - d_R| over the sample pairs (sqrt(area) units; finer than the
+                               ///< fractions for telling two good maps of one pair apart)
   double orientation = 0;      ///< global orientation score of the map, in [-1, 1]
   int num_samples = 0;
 };
