@@ -33,9 +33,9 @@ int combine(int argc, char** argv) {
   eval::EvalOptions options;
   cli.add_positional_paths("EVAL.h5", &eval_paths, "the evaluations to pool (rfcorr-eval --out)");
   cli.add_path("--out", &out_path, "output artifact (.h5)");
-  cli.add_path("--csv", &csv_path, "the curves as CSV (one column per curve and error kind)", false);
-  cli.add_path("--table", &table_path, "summary table (CSV: one row per curve and error kind)", false);
-  cli.add_path("--plot", &plot_path, "the curves as a PNG (gnuplot)", false);
+  cli.add_output("--csv", &csv_path, "the curves as CSV (one column per curve and error kind)", false);
+  cli.add_output("--table", &table_path, "summary table (CSV: one row per curve and error kind)", false);
+  cli.add_output("--plot", &plot_path, "the curves as a PNG (gnuplot)", false);
   cli.add_value("--title", &title, "plot title");
   cli.add_section("eval", &options);
   return stage::run(cli, argc, argv, [&] {
@@ -103,6 +103,9 @@ int main(int argc, char** argv) {
       throw UsageError("--map-dataset: give one dataset for all maps or one per map (" + std::to_string(K) + ")");
     if (!labels.empty() && labels.size() != K) throw UsageError("--label: give one label per map (" + std::to_string(K) + ")");
     if (K > 1 && !csv_path.empty()) throw UsageError("--csv takes one map; evaluate the maps one by one for their CSV");
+    // The CSV names derive from the prefix: each is checked like a declared output before anything runs.
+    if (!csv_path.empty())
+      for (const auto& path : eval::eval_csv_paths(csv_path)) cli.check_output(path, "--csv");
     mesh::TriMesh target = geodesic::load_mesh(target_path);
     const int n = target.num_vertices();
     std::vector<eval::VertexMap> maps;

@@ -3,6 +3,7 @@
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "sampling/fps.hpp"
+#include "sampling/index_list.hpp"
 #include "stage/cli.hpp"
 #include "util/log.hpp"
 
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
     io::write_vector(writer.root(), "samples", samples);
     io::write_vector(writer.root(), "radius", radius);
     io::write_attr(writer.root(), "metric", metric);
-    io::write_attr(writer.root(), "num_vertices", int64_t(mesh.num_vertices()));
+    sampling::write_sampled_mesh(writer.root(), mesh);  // checked where the samples are read
     writer.commit();
   });
 }

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   return stage::run(cli, argc, argv, [&] {
     const geodesic::Method method = options.method;
     mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
-    std::vector<int> sources = sampling::read_samples(sources_path, mesh.num_vertices());
+    std::vector<int> sources = sampling::read_samples(sources_path, mesh, mesh_path);
     if (sources.empty()) throw InputError(sources_path, "", "no source vertices");
     // Held as double while computed, written as float32.
     io::check_output_size(8.0 * double(sources.size()) * double(mesh.num_vertices()),

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   return stage::run(cli, argc, argv, [&] {
     log::Timer total;
     auto problem = match::load_problem(test, reference, prediction, reference_prediction);
-    auto samples = sampling::read_samples(samples_file, problem.M.num_vertices());
+    auto samples = sampling::read_samples(samples_file, problem.M.mesh, test);
     Eigen::MatrixXd C;
     if (problem.reference_free()) C = match::predicted_fmap(problem);
     auto candidates = match::predicted_candidates(problem, C, samples, options.max_candidates_per_sample,

@@ -1,11 +1,10 @@
 // rfcorr-labels: the forest's labels of a training shape that does not share the reference's mesh, from
 // correspondence files (docs/correspondence.md): for each vertex of the shape, a vertex of the reference.
 // Writes a text labelling for rfcorr-train --labels (one label per line, 0-based, -1 = unlabelled).
-#include <filesystem>
-#include <fstream>
 
 #include "correspondence/correspondence.hpp"
 #include "geodesic/mesh_input.hpp"
+#include "io/output.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -14,17 +13,12 @@ using namespace rfcorr;
 
 namespace {
 
+// Through io::TextOutput: a temporary of this process, a checked close, the rename at the end of the call.
 void write_labels(const std::string& path, const std::vector<int>& labels) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << "# rfcorr-labels: label (0-based vertex of the reference) of each vertex, -1 = unlabelled\n";
-    for (int l : labels) out << l << "\n";
-    if (!out) throw IoError(tmp + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw IoError(path + ": cannot move into place: " + ec.message());
+  io::TextOutput out(path);
+  out << "# rfcorr-labels: label (0-based vertex of the reference) of each vertex, -1 = unlabelled\n";
+  for (int l : labels) out << l << "\n";
+  out.commit();
 }
 
 }  // namespace

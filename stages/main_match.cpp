@@ -12,6 +12,7 @@
 #include "api/work_cache.hpp"
 #include "forest/forest.hpp"
 #include "io/artifact.hpp"
+#include "io/output.hpp"
 #include "match/prediction_file.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
@@ -22,24 +23,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// One index per line, written under a temporary name and renamed when complete.
+// One index per line, through io::TextOutput (renamed with the call's other outputs).
 void write_text_map(const std::string& path, const std::vector<int>& map) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    for (int v : map) out << v << '\n';
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw IoError(path + ": cannot write the point map");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot rename " + tmp + " into place: " + ec.message());
-  }
+  io::TextOutput out(path);
+  for (int v : map) out << v << '\n';
+  out.commit();
 }
 
 Eigen::Map<const Eigen::VectorXi> as_vector(const std::vector<int>& v) {

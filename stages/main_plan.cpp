@@ -6,11 +6,13 @@
 #include <iostream>
 
 #include "api/sections.hpp"
+#include "config/json_file.hpp"
 #include "eval/colorize_html.hpp"
 #include "pipeline/makefile.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/snakefile.hpp"
 #include "pipeline/summary.hpp"
+#include "pipeline/validate.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -19,14 +21,19 @@ using namespace rfcorr;
 namespace fs = std::filesystem;
 
 namespace {
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw UsageError(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
+// Every JSON file rfcorr-plan reads goes through the bounded reader (config/json_file.hpp): a folder, a file
+// that is not JSON, a number beyond a double or nesting 100,000 deep are usage errors naming the file.
+nlohmann::json read_json(const std::string& path, const std::string& what) { return config::read_json_file(path, what); }
+
+/// The folder options are checked before anything is read: a folder that is missing or a file would be found
+/// by make, at the first rule (--bin), or fail inside a folder creation (--out).
+void check_folders(const std::string& bin_dir, const std::string& out_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(bin_dir, ec))
+    throw UsageError("--bin " + bin_dir + ": " + (fs::exists(bin_dir, ec) ? "not a folder" : "no such folder") +
+                     " (the folder of the rfcorr-* executables, e.g. build/bin)");
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
+    throw UsageError("--out " + out_dir + ": is a file; --out is the experiment's results folder");
 }
 
 bool has_meshes(const fs::path& dir) {
@@ -54,10 +61,13 @@ int summary(int argc, char** argv) {
                "passes it when this build writes them");
   cli.add_path("--out", &out, "the summary file (.md)");
   return stage::run(cli, argc, argv, [&] {
-    const nlohmann::json pipeline = read_json(pipeline_file);
+    const nlohmann::json pipeline = read_json(pipeline_file, "the pipeline");
+    pipeline::check_pipeline_schema(pipeline, pipeline_file);
     // The evaluations' settings as they ran: the resolved section the plan wrote (work/config/eval.json).
-    const nlohmann::json eval =
-        eval_config.empty() ? nlohmann::json::object() : read_json(eval_config).value("eval", nlohmann::json::object());
+    const nlohmann::json eval_file =
+        eval_config.empty() ? nlohmann::json::object() : read_json(eval_config, "the eval config");
+    if (!eval_file.is_object()) throw UsageError(eval_config + ": a config file is a JSON object of sections");
+    const nlohmann::json eval = eval_file.value("eval", nlohmann::json::object());
     pipeline::write_summary(pipeline, pipeline_file, curves, out, eval, viewer_pages);
   });
 }
@@ -77,7 +87,7 @@ int main(int argc, char** argv) {
   cli.add_path("--pipeline", &pipeline_file, "the experiment description (JSON)");
   cli.add_path("--data", &data_dir, "the data folder (e.g. data/demo or ../shared/data)");
   cli.add_path("--out", &out_dir, "the experiment's results folder");
-  cli.add_path("--makefile", &makefile_path,
+  cli.add_output("--makefile", &makefile_path,
                "where to write the Makefile or Snakefile (default OUT/plan.mk or OUT/Snakefile)", false);
   cli.add_value("--format", &format,
                 "plan mode: 'make' (a Makefile, default) or 'snakemake' (a Snakefile of the same rules, with "
@@ -91,7 +101,9 @@ int main(int argc, char** argv) {
                  "print the defaults of every config section from the code's declarations (configs/default.json) and exit",
                  [] { std::cout << api::default_config_text(); });
   return stage::run(cli, argc, argv, [&] {
-    nlohmann::json pipeline = read_json(pipeline_file);
+    check_folders(bin_dir, out_dir);
+    nlohmann::json pipeline = read_json(pipeline_file, "the pipeline");
+    pipeline::check_pipeline_schema(pipeline, pipeline_file);
     std::string dataset = pipeline.value("dataset", "");
     fs::path data = data_dir;
     if (!dataset.empty() && !has_meshes(data / dataset) && fs::exists(data / "unpack")) {
@@ -114,7 +126,9 @@ int main(int argc, char** argv) {
       if (snake.threads < 1 || std::to_string(snake.threads) != stage_threads)
         throw UsageError("--stage-threads '" + stage_threads + "': expected a positive integer");
     }
-    auto plan = pipeline::make_plan(pipeline, data.string(), read_json(defaults_file), pipeline_file);
+    const nlohmann::json defaults = read_json(defaults_file, "the defaults");
+    if (!defaults.is_object()) throw UsageError(defaults_file + ": the defaults are a JSON object of sections");
+    auto plan = pipeline::make_plan(pipeline, data.string(), defaults, pipeline_file);
     pipeline::MakefileOptions options{bin_dir, out_dir, pipeline_file};
     // rfcorr-colorize inlines three.js into each page: without it in this build, the exports are PLY pairs only.
     options.viewer_pages = !eval::default_three_js_path().empty() && fs::exists(eval::default_three_js_path());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "config/json_file.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::config {
@@ -195,9 +196,12 @@ void OptionSet::apply_text(const std::string& key, const std::string& text, cons
     value = text;
   } else {
     try {
-      value = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception&) {
-      throw UsageError(origin + ": " + section_ + "." + key + ": cannot read '" + text + "' as a " + e->type);
+      value = parse_json(text, origin);
+    } catch (const UsageError& why) {
+      const std::string shown = text.size() > 60 ? text.substr(0, 60) + "..." : text;
+      const bool deep = std::string(why.what()).find("nested deeper") != std::string::npos;
+      throw UsageError(origin + ": " + section_ + "." + key + ": cannot read '" + shown + "' as a " + e->type +
+                       (deep ? " (nested deeper than " + std::to_string(kMaxJsonDepth) + " levels)" : ""));
     }
   }
   set_checked(*e, value, origin);

@@ -11,6 +11,7 @@
 #include "mesh/geometry.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::eval {
 
@@ -80,11 +81,10 @@ void exact_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& 
     for (int w = 0; w < 2; ++w)
       if (at[k].side[w].source >= 0) jobs.emplace_back(k, w);
   log::Progress progress("exact distances", long(jobs.size()));
-  std::exception_ptr failure;
-  std::mutex guard;
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
   for (size_t j = 0; j < jobs.size(); ++j) {
-    try {
+    errors.run([&] {
       Side& s = at[jobs[j].first].side[jobs[j].second];
       const Side& plain = at[jobs[j].first].side[0];
       std::vector<int> targets;
@@ -127,13 +127,10 @@ void exact_distances(const mesh::TriMesh& target, const std::vector<VertexMap>& 
           }
         }
       }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(guard);
-      if (!failure) failure = std::current_exception();
-    }
+    });
     progress.advance();
   }
-  if (failure) std::rethrow_exception(failure);
+  errors.rethrow();
 }
 
 }  // namespace

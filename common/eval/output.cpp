@@ -1,18 +1,14 @@
 #include "eval/output.hpp"
 
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <cmath>
 #include <iomanip>
 #include <map>
 #include <sstream>
-#include <unistd.h>
-#include <sys/wait.h>
 
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
 #include "util/error.hpp"
+#include "util/process.hpp"
 
 namespace rfcorr::eval {
 
@@ -111,8 +107,9 @@ void write_eval(const std::string& path, const io::Provenance& provenance, const
 
 void write_eval_csv(const std::string& prefix, const EvalResult& r) {
   const bool sym = !r.error_sym.empty();
+  const std::vector<std::string> paths = eval_csv_paths(prefix);
   {
-    std::string path = prefix + ".errors.csv";
+    const std::string& path = paths[0];
     auto out = open_csv(path);
     out << "vertex,mapped,truth,error,error_sym,source,source_sym\n";
     for (size_t k = 0; k < r.vertices.size(); ++k) {
@@ -125,7 +122,7 @@ void write_eval_csv(const std::string& prefix, const EvalResult& r) {
     close_csv(out, path);
   }
   {
-    std::string path = prefix + ".curve.csv";
+    const std::string& path = paths[1];
     auto out = open_csv(path);
     out << "x,plain,symmetric\n";
     for (size_t i = 0; i < r.curve.x.size(); ++i) {
@@ -136,7 +133,7 @@ void write_eval_csv(const std::string& prefix, const EvalResult& r) {
     close_csv(out, path);
   }
   {
-    std::string path = prefix + ".summary.csv";
+    const std::string& path = paths[2];
     auto out = open_csv(path);
     out << "figure,plain,symmetric\n";
     auto row = [&](const char* name, double a, double b) {
@@ -154,15 +151,34 @@ void write_eval_csv(const std::string& prefix, const EvalResult& r) {
   }
 }
 
+namespace {
+
+/// An error is a distance: >= 0, or +infinity for a vertex whose image the geodesics cannot reach. NaN or a
+/// negative value would pass into the pooled mean and curves unseen.
+void check_errors(const std::string& path, const std::string& dataset, const Eigen::VectorXd& error) {
+  for (Eigen::Index k = 0; k < error.size(); ++k)
+    if (std::isnan(error[k]) || error[k] < 0)
+      throw InputError(path, "/" + dataset + "[" + std::to_string(k) + "]",
+                       "error " + std::to_string(error[k]) + ": an error is a distance, >= 0 (or +inf when unreachable)");
+}
+
+}  // namespace
+
+std::vector<std::string> eval_csv_paths(const std::string& prefix) {
+  return {prefix + ".errors.csv", prefix + ".curve.csv", prefix + ".summary.csv"};
+}
+
 StoredEval read_eval(const std::string& path) {
   io::ArtifactReader reader(path, "eval");
   StoredEval e;
   e.path = path;
   e.label = io::read_attr_string(reader.root(), "label");
   Eigen::VectorXd err = io::read_vector<double>(reader.root(), "error");
+  check_errors(path, "error", err);
   e.error.assign(err.data(), err.data() + err.size());
   if (reader.root().has("error_sym")) {
     Eigen::VectorXd s = io::read_vector<double>(reader.root(), "error_sym", err.size());
+    check_errors(path, "error_sym", s);
     e.error_sym.assign(s.data(), s.data() + s.size());
   }
   return e;
@@ -265,63 +281,59 @@ void write_combined_table(const std::string& path, const std::vector<CombinedCur
   close_csv(out, path);
 }
 
+namespace {
+
+/// Whether `bytes` is a whole PNG: the signature, then chunks up to IEND. gnuplot exits 0 also when it could not
+/// finish the image.
+bool complete_png(const std::string& bytes) {
+  static const std::string signature = "\x89PNG\r\n\x1a\n";
+  static const std::string end("IEND\xae\x42\x60\x82", 8);
+  return bytes.size() > signature.size() + end.size() && bytes.compare(0, signature.size(), signature) == 0 &&
+         bytes.compare(bytes.size() - end.size(), end.size(), end) == 0;
+}
+
+}  // namespace
+
 void plot_curves(const std::string& png, const std::vector<CombinedCurve>& curves, const std::string& title) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("rfcorr-plot-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path data = dir / "curves.dat", script = dir / "plot.gp";
-  io::OutputFile out(png);  // gnuplot writes the temporary; renamed with the call's other outputs
-  {
-    std::ofstream d(data);
-    d << std::setprecision(9);
-    for (size_t i = 0; i < (curves.empty() ? 0 : curves.front().curve.x.size()); ++i) {
-      d << curves.front().curve.x[i];
-      for (const auto& c : curves) d << " " << 100 * c.curve.fraction[i] << " " << (c.has_sym ? 100 * c.curve_sym.fraction[i] : -1);
-      d << "\n";
-    }
-    if (!d) throw IoError(data.string() + ": cannot write the plot data");
-  }
   auto quote = [](std::string s) {
     std::string q;
     for (char c : s) q += (c == '\'' ? std::string("''") : std::string(1, c));
     return "'" + q + "'";
   };
-  {
-    std::ofstream s(script);
-    s << "set terminal pngcairo size 900,650 font ',11'\n"
-      << "set output " << quote(out.temp()) << "\n"
-      << "set title " << quote(title) << " noenhanced\n"
-      << "set xlabel 'geodesic error (normalised by sqrt(area))'\n"
-      << "set ylabel '% correspondences'\n"
-      << "set xrange [0:" << (curves.empty() ? 0.25 : curves.front().curve.x.back()) << "]\n"
-      << "set yrange [0:100]\nset grid\nset key bottom right noenhanced\n"
-      << "plot ";
-    for (size_t i = 0; i < curves.size(); ++i) {
-      const auto& c = curves[i];
-      const int plain_col = int(2 + 2 * i), sym_col = plain_col + 1;
-      if (c.has_sym)
-        s << quote(data.string()) << " using 1:" << sym_col << " with lines lw 2 lc " << i + 1 << " title "
-          << quote(c.label + " (symmetric)") << ", ";
-      s << quote(data.string()) << " using 1:" << plain_col << " with lines lw 1 dt 2 lc " << i + 1 << " title "
-        << quote(c.label + (c.has_sym ? " (plain)" : "")) << ", ";
-    }
-    s << "'-' with points pt 7 ps 1.6 lc rgb 'black' title 'paper: 90% within 0.05'\n0.05 90\ne\n";
-    if (!s) throw IoError(script.string() + ": cannot write the plot script");
+  // The whole plot, data included, goes to gnuplot's standard input and the PNG comes back on its standard
+  // output: the file is written here, through io::write_file (temporary, checked close, rename with the
+  // call's other outputs), so that a full disk is an error and never a truncated plot in place of the last.
+  std::ostringstream s;
+  s << std::setprecision(9);
+  s << "set terminal pngcairo size 900,650 font ',11'\n"
+    << "set title " << quote(title) << " noenhanced\n"
+    << "set xlabel 'geodesic error (normalised by sqrt(area))'\n"
+    << "set ylabel '% correspondences'\n"
+    << "set xrange [0:" << (curves.empty() ? 0.25 : curves.front().curve.x.back()) << "]\n"
+    << "set yrange [0:100]\nset grid\nset key bottom right noenhanced\n";
+  s << "$curves << EOD\n";
+  for (size_t i = 0; i < (curves.empty() ? 0 : curves.front().curve.x.size()); ++i) {
+    s << curves.front().curve.x[i];
+    for (const auto& c : curves) s << " " << 100 * c.curve.fraction[i] << " " << (c.has_sym ? 100 * c.curve_sym.fraction[i] : -1);
+    s << "\n";
   }
-  std::string command = "gnuplot " + quote(script.string()) + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw IoError("cannot run gnuplot");
-  std::string messages;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe)) messages += buffer;
-  int status = ::pclose(pipe);
-  fs::remove_all(dir);
-  const bool installed = status != -1 && !(WIFEXITED(status) && WEXITSTATUS(status) == 127);
-  std::error_code ec;
-  if (status != 0 || !fs::is_regular_file(out.temp(), ec) || fs::file_size(out.temp(), ec) == 0)
-    throw IoError(png + (installed ? ": gnuplot could not write the plot" : ": gnuplot not found (Debian: gnuplot-nox)") +
-                  (messages.empty() ? std::string() : ": " + messages));
-  out.complete();
+  s << "EOD\n$paper << EOD\n0.05 90\nEOD\nplot ";
+  for (size_t i = 0; i < curves.size(); ++i) {
+    const auto& c = curves[i];
+    const int plain_col = int(2 + 2 * i), sym_col = plain_col + 1;
+    if (c.has_sym)
+      s << "$curves using 1:" << sym_col << " with lines lw 2 lc " << i + 1 << " title " << quote(c.label + " (symmetric)")
+        << ", ";
+    s << "$curves using 1:" << plain_col << " with lines lw 1 dt 2 lc " << i + 1 << " title "
+      << quote(c.label + (c.has_sym ? " (plain)" : "")) << ", ";
+  }
+  s << "$paper with points pt 7 ps 1.6 lc rgb 'black' title 'paper: 90% within 0.05'\n";
+  const util::ProgramResult gnuplot = util::run_program({"gnuplot"}, s.str());
+  if (!gnuplot.started) throw IoError(png + ": gnuplot not found (Debian: gnuplot-nox)");
+  if (gnuplot.exit_status != 0 || !complete_png(gnuplot.out))
+    throw IoError(png + ": gnuplot could not draw the plot (exit status " + std::to_string(gnuplot.exit_status) + ")" +
+                  (gnuplot.err.empty() ? std::string() : ": " + gnuplot.err));
+  io::write_file(png, gnuplot.out);
 }
 
 }  // namespace rfcorr::eval

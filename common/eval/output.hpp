@@ -29,13 +29,16 @@ void write_eval(const std::string& path, const io::Provenance& provenance, const
 /// PREFIX.summary.csv (figure, plain, symmetric).
 void write_eval_csv(const std::string& prefix, const EvalResult& result);
 
+/// The files write_eval_csv writes for `prefix`, in that order.
+std::vector<std::string> eval_csv_paths(const std::string& prefix);
+
 /// The per-vertex errors of an "eval" artifact, with its label.
 struct StoredEval {
   std::string path, label;
   std::vector<double> error, error_sym;  ///< error_sym empty when the evaluation had no symmetry map
 };
 
-/// Reads what combining needs from an "eval" artifact.
+/// Reads what combining needs from an "eval" artifact. InputError for an error that is NaN or negative.
 StoredEval read_eval(const std::string& path);
 
 /// One curve per label: the errors of all evaluations with that label pooled.

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::fmap {
 
@@ -31,20 +32,23 @@ Eigen::MatrixXi reference_free_candidates(const Eigen::MatrixXd& C_MN, const Bas
   count = std::min<int>(count, int(phi_N.rows()));
   Eigen::MatrixXi result(Eigen::Index(samples.size()), count);
   if (scores) scores->resize(Eigen::Index(samples.size()), count);
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (Eigen::Index s = 0; s < Eigen::Index(samples.size()); ++s) {
-    const int m = samples[size_t(s)];
-    Eigen::VectorXd column = phi_N.leftCols(kN) * (C_MN * phi_M.row(m).head(kM).transpose());
-    std::vector<int> order(static_cast<size_t>(column.size()));
-    std::iota(order.begin(), order.end(), 0);
-    std::partial_sort(order.begin(), order.begin() + count, order.end(), [&](int a, int b) {
-      return column[a] != column[b] ? column[a] > column[b] : a < b;
+  for (Eigen::Index s = 0; s < Eigen::Index(samples.size()); ++s)
+    errors.run([&] {
+      const int m = samples[size_t(s)];
+      Eigen::VectorXd column = phi_N.leftCols(kN) * (C_MN * phi_M.row(m).head(kM).transpose());
+      std::vector<int> order(static_cast<size_t>(column.size()));
+      std::iota(order.begin(), order.end(), 0);
+      std::partial_sort(order.begin(), order.begin() + count, order.end(), [&](int a, int b) {
+        return column[a] != column[b] ? column[a] > column[b] : a < b;
+      });
+      for (int j = 0; j < count; ++j) {
+        result(s, j) = order[size_t(j)];
+        if (scores) (*scores)(s, j) = column[order[size_t(j)]];
+      }
     });
-    for (int j = 0; j < count; ++j) {
-      result(s, j) = order[size_t(j)];
-      if (scores) (*scores)(s, j) = column[order[size_t(j)]];
-    }
-  }
+  errors.rethrow();
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include "fmap/least_squares.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::fmap {
 
@@ -57,12 +58,15 @@ Eigen::MatrixXd project(const Basis& phi, const Eigen::VectorXd& mass, const Eig
 std::vector<Eigen::MatrixXd> landmark_operators(const mesh::TriMesh& mesh, const Eigen::VectorXd& mass,
                                                 const Basis& phi, const Eigen::MatrixXd& F, int k) {
   std::vector<Eigen::MatrixXd> ops(size_t(F.cols()));
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (Eigen::Index j = 0; j < F.cols(); ++j) {
-    Eigen::MatrixXd O = reduced_orientation_operator(mesh, mass, phi, k, F.col(j));
-    const double n = O.norm();
-    ops[size_t(j)] = n > 0 ? Eigen::MatrixXd(O / n) : O;
-  }
+  for (Eigen::Index j = 0; j < F.cols(); ++j)
+    errors.run([&] {
+      Eigen::MatrixXd O = reduced_orientation_operator(mesh, mass, phi, k, F.col(j));
+      const double n = O.norm();
+      ops[size_t(j)] = n > 0 ? Eigen::MatrixXd(O / n) : O;
+    });
+  errors.rethrow();
   return ops;
 }
 }  // namespace

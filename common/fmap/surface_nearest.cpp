@@ -5,6 +5,7 @@
 #include <random>
 
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::fmap {
 
@@ -49,31 +50,34 @@ std::vector<int> SurfaceNearest::query(const RowMatrixXf& queries, const std::ve
   Eigen::MatrixXf seed_d;
   NearestNeighbors(coarse_targets_, NearestMethod::kBruteForce).query_knn(queries, options_.seeds, seeds, seed_d);
   std::vector<int> result(static_cast<size_t>(queries.rows()));
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 256)
-  for (Eigen::Index i = 0; i < queries.rows(); ++i) {
-    auto dist = [&](int t) { return (targets_.row(t) - queries.row(i)).squaredNorm(); };
-    int best = -1;
-    float best_d = 0;
-    const Eigen::Index starts = seeds.cols() + (initial ? 1 : 0);
-    for (Eigen::Index s = 0; s < starts; ++s) {
-      int v = s < seeds.cols() ? coarse_[size_t(seeds(i, s))] : (*initial)[size_t(i)];
-      if (v < 0 || v >= targets_.rows()) continue;
-      float d = dist(v);
-      for (bool moved = true; moved;) {  // steepest descent along the mesh's edges
-        moved = false;
-        int next = v;
-        float next_d = d;
-        for (int e = offsets_[size_t(v)]; e < offsets_[size_t(v) + 1]; ++e) {
-          int u = neighbours_[size_t(e)];
-          float du = dist(u);
-          if (du < next_d || (du == next_d && u < next)) next = u, next_d = du;
+  for (Eigen::Index i = 0; i < queries.rows(); ++i)
+    errors.run([&] {
+      auto dist = [&](int t) { return (targets_.row(t) - queries.row(i)).squaredNorm(); };
+      int best = -1;
+      float best_d = 0;
+      const Eigen::Index starts = seeds.cols() + (initial ? 1 : 0);
+      for (Eigen::Index s = 0; s < starts; ++s) {
+        int v = s < seeds.cols() ? coarse_[size_t(seeds(i, s))] : (*initial)[size_t(i)];
+        if (v < 0 || v >= targets_.rows()) continue;
+        float d = dist(v);
+        for (bool moved = true; moved;) {  // steepest descent along the mesh's edges
+          moved = false;
+          int next = v;
+          float next_d = d;
+          for (int e = offsets_[size_t(v)]; e < offsets_[size_t(v) + 1]; ++e) {
+            int u = neighbours_[size_t(e)];
+            float du = dist(u);
+            if (du < next_d || (du == next_d && u < next)) next = u, next_d = du;
+          }
+          if (next != v) v = next, d = next_d, moved = true;
         }
-        if (next != v) v = next, d = next_d, moved = true;
+        if (best < 0 || d < best_d || (d == best_d && v < best)) best = v, best_d = d;
       }
-      if (best < 0 || d < best_d || (d == best_d && v < best)) best = v, best_d = d;
-    }
-    result[size_t(i)] = best;
-  }
+      result[size_t(i)] = best;
+    });
+  errors.rethrow();
   return result;
 }
 

@@ -10,6 +10,7 @@
 #include "io/output.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::forest {
 namespace {
@@ -127,8 +128,10 @@ void check_table(const wks::WksTable& table, const FeatureGrid& grid, const std:
   std::int64_t bad = 0;
   const float* v = table.values.data();
   const std::int64_t size = std::int64_t(table.values.size());
+  util::ParallelErrors errors;
 #pragma omp parallel for reduction(+ : bad)
-  for (std::int64_t i = 0; i < size; ++i) bad += !std::isfinite(v[i]);
+  for (std::int64_t i = 0; i < size; ++i) errors.run([&] { bad += !std::isfinite(v[i]); });
+  errors.rethrow();
   if (bad > 0) {
     std::int64_t first = 0;
     while (std::isfinite(v[first])) ++first;
@@ -155,35 +158,39 @@ Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> lea
   const int T = num_trees > 0 ? std::min(num_trees, int(forest.trees.size())) : int(forest.trees.size());
   Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(n, T);
   const int num_blocks = (n + kBlock - 1) / kBlock;
+  util::ParallelErrors errors;
 #pragma omp parallel
   {
-    std::vector<float> block(std::size_t(kBlock) * std::size_t(F));
+    std::vector<float> block;
+    errors.run([&] { block.resize(std::size_t(kBlock) * std::size_t(F)); });
 #pragma omp for schedule(dynamic, 4)
-    for (int b = 0; b < num_blocks; ++b) {
-      const int v0 = b * kBlock, nb = std::min(kBlock, n - v0);
-      // Transposing a block makes each vertex's descent read one contiguous feature vector.
-      for (int f = 0; f < F; ++f) {
-        const float* row = values.data() + std::int64_t(f) * n + v0;
-        for (int j = 0; j < nb; ++j) block[std::size_t(j) * F + f] = row[j];
-      }
-      // The block's vertices descend a tree in lockstep, one level per pass: a descent is a chain of
-      // dependent cache misses, and interleaving independent chains lets the loads overlap.
-      for (int t = 0; t < T; ++t) {
-        const Node* nodes = forest.trees[std::size_t(t)].nodes.data();
-        std::int32_t at[kBlock] = {0};
-        for (bool moving = true; moving;) {
-          moving = false;
-          for (int j = 0; j < nb; ++j) {
-            const Node node = nodes[at[j]];
-            if (node.is_leaf()) continue;
-            at[j] = node.child + (block[std::size_t(j) * F + std::size_t(node.feature)] > node.threshold ? 0 : 1);
-            moving = true;
-          }
+    for (int b = 0; b < num_blocks; ++b)
+      errors.run([&] {
+        const int v0 = b * kBlock, nb = std::min(kBlock, n - v0);
+        // Transposing a block makes each vertex's descent read one contiguous feature vector.
+        for (int f = 0; f < F; ++f) {
+          const float* row = values.data() + std::int64_t(f) * n + v0;
+          for (int j = 0; j < nb; ++j) block[std::size_t(j) * F + f] = row[j];
         }
-        for (int j = 0; j < nb; ++j) out(v0 + j, t) = nodes[at[j]].child;
-      }
-    }
+        // The block's vertices descend a tree in lockstep, one level per pass: a descent is a chain of
+        // dependent cache misses, and interleaving independent chains lets the loads overlap.
+        for (int t = 0; t < T; ++t) {
+          const Node* nodes = forest.trees[std::size_t(t)].nodes.data();
+          std::int32_t at[kBlock] = {0};
+          for (bool moving = true; moving;) {
+            moving = false;
+            for (int j = 0; j < nb; ++j) {
+              const Node node = nodes[at[j]];
+              if (node.is_leaf()) continue;
+              at[j] = node.child + (block[std::size_t(j) * F + std::size_t(node.feature)] > node.threshold ? 0 : 1);
+              moving = true;
+            }
+          }
+          for (int j = 0; j < nb; ++j) out(v0 + j, t) = nodes[at[j]].child;
+        }
+      });
   }
+  errors.rethrow();
   return out;
 }
 
@@ -207,6 +214,11 @@ Prediction predict(const Forest& forest, const wks::WksTable& table, const Predi
                    const std::string& table_name) {
   validate(options);
   check_table(table, forest.grid, table_name);
+  // More trees than the forest holds would silently be all of them: the prediction the user asked for is not
+  // the one that would be made.
+  if (options.num_trees > int(forest.trees.size()))
+    throw UsageError("predict.num_trees = " + std::to_string(options.num_trees) + ", but the forest has " +
+                     std::to_string(forest.trees.size()) + " trees (0 uses them all)");
   const int n = table.num_vertices();
   const int T = options.num_trees > 0 ? std::min(options.num_trees, int(forest.trees.size())) : int(forest.trees.size());
   const auto leaf = leaves(forest, table.values, T);
@@ -232,62 +244,66 @@ Prediction predict(const Forest& forest, const wks::WksTable& table, const Predi
   Prediction p;
   p.label.resize(n);
   p.probability.resize(n);
+  util::ParallelErrors errors;
 #pragma omp parallel
   {
-    std::vector<double> acc(std::size_t(forest.num_labels), 0.0);
+    std::vector<double> acc;
     std::vector<std::int32_t> touched;
     std::vector<std::pair<double, std::int32_t>> ranked;
+    errors.run([&] { acc.assign(std::size_t(forest.num_labels), 0.0); });
 #pragma omp for schedule(dynamic, 4)
-    for (int b = 0; b < num_blocks; ++b) {
-      const int v0 = b * kBlock, nb = std::min(kBlock, n - v0);
-      for (int v = v0; v < v0 + nb; ++v) {
-        touched.clear();
-        for (int t = 0; t < T; ++t) {
-          const Tree& tree = forest.trees[std::size_t(t)];
-          const std::int32_t l = leaf(v, t);
-          for (std::int64_t e = tree.leaf_begin[l]; e < tree.leaf_begin[l + 1]; ++e) {
-            const std::int32_t c = tree.leaf_labels[e];
-            if (acc[c] == 0.0) touched.push_back(c);
-            acc[c] += tree.leaf_probabilities[e];
+    for (int b = 0; b < num_blocks; ++b)
+      errors.run([&] {
+        const int v0 = b * kBlock, nb = std::min(kBlock, n - v0);
+        for (int v = v0; v < v0 + nb; ++v) {
+          touched.clear();
+          for (int t = 0; t < T; ++t) {
+            const Tree& tree = forest.trees[std::size_t(t)];
+            const std::int32_t l = leaf(v, t);
+            for (std::int64_t e = tree.leaf_begin[l]; e < tree.leaf_begin[l + 1]; ++e) {
+              const std::int32_t c = tree.leaf_labels[e];
+              if (acc[c] == 0.0) touched.push_back(c);
+              acc[c] += tree.leaf_probabilities[e];
+            }
           }
-        }
-        ranked.clear();
-        for (std::int32_t c : touched) {
-          ranked.push_back({acc[c], c});
-          acc[c] = 0.0;
-        }
-        // Most likely first, ties by label: the MAP label is ranked[0] and pruning keeps a prefix.
-        std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
-          return a.first != b.first ? a.first > b.first : a.second < b.second;
-        });
-        // Pruning compares the probabilities the unpruned column would hold.
-        double total = 0;
-        for (const auto& r : ranked) total += r.first;
-        std::size_t keep = ranked.size();
-        if (options.max_support > 0) keep = std::min(keep, std::size_t(options.max_support));
-        if (options.min_probability > 0) {
-          std::size_t k = 1;
-          while (k < keep && float(ranked[k].first / total) >= float(options.min_probability)) ++k;
-          keep = k;
-        }
-        if (keep < ranked.size()) {
-          ranked.resize(keep);
-          total = 0;
+          ranked.clear();
+          for (std::int32_t c : touched) {
+            ranked.push_back({acc[c], c});
+            acc[c] = 0.0;
+          }
+          // Most likely first, ties by label: the MAP label is ranked[0] and pruning keeps a prefix.
+          std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+            return a.first != b.first ? a.first > b.first : a.second < b.second;
+          });
+          // Pruning compares the probabilities the unpruned column would hold.
+          double total = 0;
           for (const auto& r : ranked) total += r.first;
+          std::size_t keep = ranked.size();
+          if (options.max_support > 0) keep = std::min(keep, std::size_t(options.max_support));
+          if (options.min_probability > 0) {
+            std::size_t k = 1;
+            while (k < keep && float(ranked[k].first / total) >= float(options.min_probability)) ++k;
+            keep = k;
+          }
+          if (keep < ranked.size()) {
+            ranked.resize(keep);
+            total = 0;
+            for (const auto& r : ranked) total += r.first;
+          }
+          std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+          p.label(v) = -1;
+          p.probability(v) = -1;
+          for (const auto& r : ranked) {
+            const float prob = float(r.first / total);
+            block_labels[b].push_back(r.second);
+            block_values[b].push_back(prob);
+            if (prob > p.probability(v)) p.probability(v) = prob, p.label(v) = r.second;
+          }
+          column_size[std::size_t(v) + 1] = std::int64_t(ranked.size());
         }
-        std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-        p.label(v) = -1;
-        p.probability(v) = -1;
-        for (const auto& r : ranked) {
-          const float prob = float(r.first / total);
-          block_labels[b].push_back(r.second);
-          block_values[b].push_back(prob);
-          if (prob > p.probability(v)) p.probability(v) = prob, p.label(v) = r.second;
-        }
-        column_size[std::size_t(v) + 1] = std::int64_t(ranked.size());
-      }
-    }
+      });
   }
+  errors.rethrow();
   for (int v = 0; v < n; ++v) column_size[std::size_t(v) + 1] += column_size[std::size_t(v)];
   Eigen::SparseMatrix<float, Eigen::ColMajor, int> by_column(forest.num_labels, n);
   by_column.resizeNonZeros(Eigen::Index(column_size[std::size_t(n)]));

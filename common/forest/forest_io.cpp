@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "config/json_file.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::forest {
@@ -133,9 +134,9 @@ Forest read_forest(const io::Group& root) {
   // A damaged attribute must be bad input (exit 2), not an escaped JSON exception (found by fuzz/artifacts).
   auto json_attr = [&](const char* name) {
     try {
-      return nlohmann::json::parse(io::read_attr_string(root, name));
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(file, std::string("attribute ") + name, std::string("not valid JSON: ") + e.what());
+      return config::parse_json(io::read_attr_string(root, name), "its JSON");
+    } catch (const UsageError& e) {
+      throw InputError(file, std::string("attribute ") + name, e.what());
     }
   };
   forest.options = options_from_json(json_attr("options"), file);

@@ -16,6 +16,7 @@
 #include "io/output.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::forest {
 namespace {
@@ -181,9 +182,11 @@ NodeResult process_node(const TrainingSet& set, std::vector<Sample>& samples, st
                                        options, own.node_counts.data(), sum_nlogn, xlogx_counts, ws);
     };
     if (parallel_inside) {
+      util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
       for (std::int64_t k = 0; k < std::int64_t(features.size()); ++k)
-        evaluate(std::size_t(k), workspaces[omp_get_thread_num()]);
+        errors.run([&] { evaluate(std::size_t(k), workspaces[omp_get_thread_num()]); });
+      errors.rethrow();
     } else {
       for (std::size_t k = 0; k < features.size(); ++k) evaluate(k, own);
     }
@@ -246,11 +249,14 @@ Tree grow_tree(const TrainingSet& set, const TrainOptions& options, int tree_ind
       else
         small.push_back(std::int64_t(i));
     }
+    util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
-    for (std::int64_t j = 0; j < std::int64_t(small.size()); ++j) {
-      const std::size_t i = std::size_t(small[j]);
-      results[i] = process_node(set, samples, spare, level[i], options, tree_seed, xlogx_counts, workspaces, false);
-    }
+    for (std::int64_t j = 0; j < std::int64_t(small.size()); ++j)
+      errors.run([&] {
+        const std::size_t i = std::size_t(small[j]);
+        results[i] = process_node(set, samples, spare, level[i], options, tree_seed, xlogx_counts, workspaces, false);
+      });
+    errors.rethrow();
     // Children and leaves are numbered in level order, which makes the tree independent of scheduling.
     std::vector<NodeTask> next;
     for (std::size_t i = 0; i < level.size(); ++i) {

@@ -7,6 +7,7 @@
 #include "geodesic/internal.hpp"
 #include "geodesic/surface.hpp"
 #include "mesh/topology.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::geodesic {
 
@@ -60,45 +61,37 @@ void CgalHeatSolver::Impl::run(const std::vector<int>& sources, Eigen::MatrixXd&
   const RepairedSurface& s = surface;
   const size_t nv = s.original.size();
   const int S = int(sources.size());
-  std::exception_ptr failure;
+  util::ParallelErrors errors;
 #pragma omp parallel
   {
     // One CGAL object per thread: it factorises on construction and keeps its source set.
     std::unique_ptr<HeatMethod<Mode>> heat;
-    try {
+    std::vector<double> values;
+    errors.run([&] {
       heat = std::make_unique<HeatMethod<Mode>>(s.mesh);
-    } catch (...) {
-#pragma omp critical
-      if (!failure) failure = std::current_exception();
-    }
-    std::vector<double> values(nv);
+      values.resize(nv);
+    });
 #pragma omp for schedule(dynamic, 1)
-    for (int k = 0; k < S; ++k) {
-      if (!heat) continue;
-      const int source = sources[size_t(k)];
-      auto column = out.col(k);
-      column[source] = 0.0;
-      const auto& starts = s.copies[size_t(source)];
-      if (starts.empty()) continue;
-      try {
+    for (int k = 0; k < S; ++k)
+      errors.run([&] {
+        const int source = sources[size_t(k)];
+        auto column = out.col(k);
+        column[source] = 0.0;
+        const auto& starts = s.copies[size_t(source)];
+        if (starts.empty()) return;
         heat->clear_sources();
         for (int c : starts) heat->add_source(SurfaceMesh::Vertex_index(uint32_t(c)));
         heat->estimate_geodesic_distances(VectorDistanceMap{&values});
-      } catch (...) {
-#pragma omp critical
-        if (!failure) failure = std::current_exception();
-        continue;
-      }
-      const int comp = component[starts.front()];
-      for (size_t v = 0; v < nv; ++v) {
-        if (component[Eigen::Index(v)] != comp) continue;
-        double& o = column[s.original[v]];
-        o = std::min(o, std::max(0.0, values[v]));
-      }
-      column[source] = 0.0;
-    }
+        const int comp = component[starts.front()];
+        for (size_t v = 0; v < nv; ++v) {
+          if (component[Eigen::Index(v)] != comp) continue;
+          double& o = column[s.original[v]];
+          o = std::min(o, std::max(0.0, values[v]));
+        }
+        column[source] = 0.0;
+      });
   }
-  if (failure) std::rethrow_exception(failure);
+  errors.rethrow();
 }
 
 CgalHeatSolver::CgalHeatSolver(const mesh::TriMesh& mesh, bool intrinsic_delaunay)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::geodesic::internal {
 
@@ -21,22 +22,10 @@ inline void check_sources(const std::vector<int>& sources, int n) {
 /// first exception thrown by any item is rethrown here once all threads have stopped.
 template <class Body>
 void parallel_for(int count, const Body& body) {
-  std::exception_ptr failure;
-  std::mutex guard;
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < count; ++i) {
-    {
-      std::lock_guard<std::mutex> lock(guard);
-      if (failure) continue;
-    }
-    try {
-      body(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(guard);
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+  for (int i = 0; i < count; ++i) errors.run([&] { body(i); });
+  errors.rethrow();
 }
 
 }  // namespace rfcorr::geodesic::internal

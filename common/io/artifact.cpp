@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "config/json_file.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::io {
@@ -103,9 +104,9 @@ std::string ArtifactReader::kind() const { return read_attr_string(file_.root(),
 
 nlohmann::json ArtifactReader::config() const {
   try {
-    return nlohmann::json::parse(read_attr_string(file_.root(), "config"));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path(), "attribute config", std::string("not valid JSON: ") + e.what());
+    return config::parse_json(read_attr_string(file_.root(), "config"), "its JSON");
+  } catch (const UsageError& e) {
+    throw InputError(path(), "attribute config", e.what());
   }
 }
 

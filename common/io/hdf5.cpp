@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 
@@ -38,6 +39,12 @@ template <> hid_t file_type<double>() { return H5T_IEEE_F64LE; }
 template <> hid_t file_type<int32_t>() { return H5T_STD_I32LE; }
 template <> hid_t file_type<int64_t>() { return H5T_STD_I64LE; }
 template <> hid_t file_type<uint8_t>() { return H5T_STD_U8LE; }
+
+/// errno after a failed HDF5 write when it tells why (HDF5 keeps the system call's), else 0.
+int write_errno() {
+  const int e = errno;
+  return e == ENOSPC || e == EFBIG || e == EDQUOT || e == EIO ? e : 0;
+}
 
 Handle check(hid_t id, const std::string& what) {
   if (id < 0) throw IoError(what);
@@ -128,6 +135,9 @@ File File::open_read(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw IoError(path + ": is a folder, not an HDF5 file");
   check_input_path(path, "an HDF5 input");
   const auto bytes = std::filesystem::file_size(path, ec);
+  // H5Fis_hdf5 cannot tell an unreadable file from one without the signature.
+  if (::access(path.c_str(), R_OK) != 0)
+    throw IoError(path + ": cannot open for reading: " + std::strerror(errno));
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw InputError(path, "", ec || bytes == 0 ? std::string("is empty, not an HDF5 file")
                                                 : "not an HDF5 file (no HDF5 signature)");
@@ -148,17 +158,22 @@ File File::create(const std::string& path, const std::string& name) {
   silence_hdf5();
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG);
+  errno = 0;
   hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
   const std::string shown = name.empty() ? path : name;
-  if (id < 0) throw IoError(shown + ": cannot create (does the folder exist and is it writable?)");
+  if (id < 0) {
+    if (const int e = write_errno()) throw IoError(write_failure(shown, e));
+    throw IoError(shown + ": cannot create (does the folder exist and is it writable?)");
+  }
   return File(Handle(id), shown, true);
 }
 
 void File::close() {
   if (!handle_.valid()) return;
   hid_t id = handle_.id();
-  if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw IoError(path_ + ": cannot write (disk full?)");
-  if (H5Fclose(id) < 0) throw IoError(path_ + ": cannot close (disk full?)");
+  errno = 0;
+  if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw IoError(write_failure(path_, write_errno()));
+  if (H5Fclose(id) < 0) throw IoError(write_failure(path_, write_errno()));
   // The identifier is gone: forget it without closing it again.
   Handle released = std::move(handle_);
   (void)released.release();
@@ -218,8 +233,9 @@ void write_array(const Group& g, const std::string& name, const T* data, const s
   }
   Handle ds = check(H5Dcreate2(g.id(), name.c_str(), file_type<T>(), space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT),
                     "cannot create dataset " + g.where(name));
+  errno = 0;
   if (total > 0 && H5Dwrite(ds.id(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    throw IoError("cannot write dataset " + g.where(name) + " (disk full?)");
+    throw IoError(write_failure(g.file(), write_errno()) + " (dataset " + g.path() + "/" + name + ")");
 }
 
 std::vector<hsize_t> dataset_dims(const Group& g, const std::string& name) {
@@ -258,6 +274,15 @@ std::vector<hsize_t> read_array(const Group& g, const std::string& name, std::ve
       }
       return dims;
     }
+  } else {
+    // HDF5 would convert integers to real numbers without a word: a real-valued dataset (eigenvalues,
+    // coordinates, weights) stored as integers lost its fractions when it was written.
+    Handle type(H5Dget_type(ds.id()));
+    if (H5Tget_class(type.id()) == H5T_INTEGER)
+      throw InputError(g.file(), "", "dataset '" + g.path() + "/" + name + "' is stored as " +
+                                         std::to_string(8 * H5Tget_size(type.id())) +
+                                         "-bit integers, but holds real numbers (float32 or float64 expected): "
+                                         "its values were truncated when it was written");
   }
   out.resize(total);
   if (total > 0 && H5Dread(ds.id(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)

@@ -8,8 +8,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <sstream>
 
@@ -38,12 +40,13 @@ struct Completed {
 };
 std::vector<Completed> g_completed;
 bool g_transaction = false;
-std::vector<std::pair<std::string, std::string>> g_paths;
+std::vector<CallPath> g_paths;
 std::vector<std::string> g_targets;  // targets claimed by the open transaction
 unsigned g_counter = 0;
 
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 struct sigaction g_previous[3];
+struct sigaction g_previous_xfsz;
 
 extern "C" void remove_temporaries_and_die(int sig) {
   for (auto& s : g_slots) {
@@ -109,7 +112,7 @@ void check_target(const fs::path& target, const std::string& path, const std::st
 /// Removes `NAME.tmp.PID[.N]` beside `target` whose process no longer runs.
 void remove_stale_temporaries(const fs::path& target) {
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const std::string prefix = target.filename().string() + ".tmp.";
+  const std::string prefix = temporary_stem(target.string()) + ".tmp.";
   std::error_code ec;
   fs::directory_iterator it(dir, ec), end;
   for (; !ec && it != end; it.increment(ec)) {
@@ -134,7 +137,44 @@ void remove_stale_temporaries(const fs::path& target) {
 
 std::string flag_prefix(const std::string& flag) { return flag.empty() ? "" : flag + " "; }
 
+// The longest ".tmp.PID.N" suffix: a PID and a counter of up to 10 digits each.
+constexpr size_t kTempSuffix = 5 + 10 + 1 + 10;
+
+uint64_t fnv1a(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
 }  // namespace
+
+std::string temporary_stem(const std::string& target) {
+  const fs::path t = target;
+  const std::string name = t.filename().string();
+  const fs::path dir = t.parent_path().empty() ? fs::path(".") : t.parent_path();
+  const long limit = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  const size_t name_max = limit > 0 ? size_t(limit) : 255;
+  if (name.size() + kTempSuffix <= name_max) return name;
+  // A name near NAME_MAX keeps a prefix and a hash of the whole name: still one stem per output name, so
+  // that the next writer of the same name finds a killed run's temporary.
+  char hash[20];
+  std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a(name)));
+  size_t keep = name_max > kTempSuffix + 17 ? name_max - kTempSuffix - 17 : 0;
+  while (keep > 0 && (static_cast<unsigned char>(name[keep]) & 0xC0) == 0x80) --keep;  // whole UTF-8 characters
+  return name.substr(0, keep) + hash;
+}
+
+std::string write_failure(const std::string& path, int err) {
+  std::string why;
+  switch (err) {
+    case ENOSPC: why = "no space left on the device (disk full)"; break;
+    case EFBIG: why = "the file would exceed the file-size limit (ulimit -f) or the file system's largest file"; break;
+    case EDQUOT: why = "disk quota exceeded"; break;
+    case 0: why = "write error (disk full?)"; break;
+    default: why = std::string(std::strerror(err)) + " (disk full?)"; break;
+  }
+  return path + ": cannot write: " + why;
+}
 
 bool same_file(const std::string& a, const std::string& b) {
   struct stat sa, sb;
@@ -165,21 +205,20 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
   {
     std::lock_guard<std::mutex> lock(g_mutex);
     if (g_transaction) {
-      std::vector<std::string> flags;
-      for (const auto& [flag, p] : g_paths)
-        if (!p.empty() && same_file(p, path)) flags.push_back(flag);
-      if (flags.size() >= 2) {
-        std::string list;
-        for (const auto& f : flags) list += (list.empty() ? "" : " and ") + f;
-        throw UsageError(path + ": named by both " + list +
-                         ": an output cannot also be an input (or another output) of the same call");
-      }
+      // Every file the call writes, also one whose name it derives (rfcorr-eval --csv PREFIX), is checked
+      // against the files the call reads.
+      for (const auto& c : g_paths)
+        if (!c.output && !c.path.empty() && same_file(c.path, path))
+          throw UsageError(path + ": is also the input " + c.flag + " " + c.path +
+                           ": an output cannot also be an input (or another output) of the same call");
       for (const auto& t : g_targets)
         if (same_file(t, target_))
           throw UsageError(path + ": written twice by the same call (two outputs name the same file)");
       g_targets.push_back(target_);
     }
-    temp_ = target_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(g_counter++);
+    const fs::path dir = target.parent_path();
+    temp_ = (dir / (temporary_stem(target_) + ".tmp." + std::to_string(::getpid()) + "." +
+                    std::to_string(g_counter++))).string();
   }
   remove_stale_temporaries(target);
   slot_ = claim_slot(temp_);
@@ -224,19 +263,70 @@ void OutputFile::complete() {
 }
 
 TextOutput::TextOutput(const std::string& path) : file_(path) {
+  errno = 0;
   open(file_.temp(), std::ios::binary | std::ios::trunc);
-  if (!is_open()) throw IoError(path + ": cannot write the file: " + std::strerror(errno));
+  if (!is_open()) {
+    const int err = errno;
+    if (err == ENOSPC || err == EDQUOT) throw IoError(write_failure(path, err));
+    throw IoError(path + ": cannot create the file: " + std::strerror(err));
+  }
 }
 
 void TextOutput::commit() {
+  // errno after a failed flush or close is the write's (ENOSPC, EFBIG): the message says which.
+  errno = 0;
   flush();
+  int err = errno;
   const bool ok = bool(*this);
   close();
-  if (!ok || fail()) throw IoError(file_.path() + ": write error (disk full?)");
+  if (err == 0) err = errno;
+  if (!ok || fail()) throw IoError(write_failure(file_.path(), err));
   file_.complete();
 }
 
-OutputTransaction::OutputTransaction(std::vector<std::pair<std::string, std::string>> paths) {
+void write_file(const std::string& path, const std::string& data) {
+  OutputFile out(path);
+  errno = 0;
+  std::FILE* f = std::fopen(out.temp().c_str(), "wb");
+  if (!f) {
+    const int err = errno;
+    if (err == ENOSPC || err == EDQUOT) throw IoError(write_failure(path, err));
+    throw IoError(path + ": cannot create the file: " + std::strerror(err));
+  }
+  const bool written = std::fwrite(data.data(), 1, data.size(), f) == data.size();
+  int err = written ? 0 : errno;
+  const bool flushed = std::fflush(f) == 0;
+  if (err == 0 && !flushed) err = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (err == 0 && !closed) err = errno;
+  if (!written || !flushed || !closed) throw IoError(write_failure(path, err));
+  out.complete();
+}
+
+bool write_file_if_changed(const std::string& path, const std::string& data) {
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (in) {
+      std::ostringstream now;
+      now << in.rdbuf();
+      if (in.good() || in.eof())
+        if (now.str() == data) return false;
+    }
+  }
+  write_file(path, data);
+  return true;
+}
+
+std::vector<CallPath> call_paths_by_flag(const std::vector<std::pair<std::string, std::string>>& paths) {
+  std::vector<CallPath> out;
+  for (const auto& [flag, path] : paths) out.push_back({flag, path, flag.rfind("--out", 0) == 0});
+  return out;
+}
+
+OutputTransaction::OutputTransaction(std::vector<std::pair<std::string, std::string>> paths)
+    : OutputTransaction(call_paths_by_flag(paths)) {}
+
+OutputTransaction::OutputTransaction(std::vector<CallPath> paths) {
   std::lock_guard<std::mutex> lock(g_mutex);
   if (g_transaction) throw Error(ExitCode::kInternal, "an output transaction is already open");
   g_transaction = true;
@@ -252,6 +342,12 @@ OutputTransaction::OutputTransaction(std::vector<std::pair<std::string, std::str
     // A signal the process was started with ignored (nohup, a background job) stays ignored.
     if (g_previous[i].sa_handler == SIG_IGN) ::sigaction(kSignals[i], &g_previous[i], nullptr);
   }
+  // A file-size limit (ulimit -f) is a full disk: with SIGXFSZ ignored the write fails with EFBIG, which the
+  // writers report, instead of the signal killing the process with its temporaries left behind.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  ::sigaction(SIGXFSZ, &ignore, &g_previous_xfsz);
 }
 
 OutputTransaction::~OutputTransaction() {
@@ -265,6 +361,7 @@ OutputTransaction::~OutputTransaction() {
   g_targets.clear();
   g_transaction = false;
   for (int i = 0; i < 3; ++i) ::sigaction(kSignals[i], &g_previous[i], nullptr);
+  ::sigaction(SIGXFSZ, &g_previous_xfsz, nullptr);
 }
 
 void OutputTransaction::commit() {

@@ -3,12 +3,16 @@
 // text): docs/reliability.md states the guarantees and the tests that check them.
 //
 // - An output is written to a temporary `NAME.tmp.PID.N` in the destination folder (so that the final rename
-//   stays on one file system and is atomic) and is renamed to NAME only when it is complete.
+//   stays on one file system and is atomic) and is renamed to NAME only when it is complete. A NAME too long
+//   for that within NAME_MAX is shortened to a prefix and a hash of the whole name (temporary_stem).
+// - Every file written anywhere outside common/io goes through OutputFile, TextOutput or write_file (a drift
+//   test in tests/reliability fails on any other way of opening a file for writing).
 // - Inside a stage call (an OutputTransaction, opened by stage::run), a complete output waits: every output of
 //   the call is renamed, in the order they were completed, only after the call's body returned. A call that
 //   fails (an error, an exception, a full disk) renames nothing: each previous file stays as it was and the
 //   call's temporaries are removed. SIGINT, SIGTERM and SIGHUP remove them too, then end the process with the
-//   signal's default action.
+//   signal's default action. SIGXFSZ (a file-size limit) is ignored meanwhile, so that such a write fails
+//   with EFBIG and is reported like a full disk.
 // - Temporaries of processes that no longer run (killed with SIGKILL, a crash, a power cut) are removed by the
 //   next call that writes the same output name.
 // - An output path is refused (UsageError) when it names a folder, a device, a FIFO or a socket, when it is
@@ -65,7 +69,8 @@ class TextOutput : public std::ofstream {
  public:
   explicit TextOutput(const std::string& path);
   TextOutput(TextOutput&& o) noexcept : std::ofstream(std::move(o)), file_(std::move(o.file_)) {}
-  /// Closes the stream (IoError on a write error, e.g. a full disk) and completes the output.
+  /// Closes the stream (IoError naming the output and the cause, e.g. a full disk or the file-size limit)
+  /// and completes the output.
   void commit();
   const std::string& path() const { return file_.path(); }
 
@@ -73,12 +78,28 @@ class TextOutput : public std::ofstream {
   OutputFile file_;
 };
 
+/// Writes `data` to `path` as one output (OutputFile, a checked close, the rename).
+/// @throws IoError naming `path` and the cause (a full disk, the file-size limit)
+void write_file(const std::string& path, const std::string& data);
+
+/// write_file unless `path` already holds exactly `data` (its time stamp then stays, for make).
+/// @return true when the file was written
+bool write_file_if_changed(const std::string& path, const std::string& data);
+
+/// A file named on a call's command line.
+struct CallPath {
+  std::string flag, path;
+  bool output = false;  ///< the call writes it (else it reads it)
+};
+
 /// The outputs of one stage call. While one is open, OutputFile::complete() defers the rename to commit().
-/// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the call's temporaries.
+/// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the call's temporaries, and ignores SIGXFSZ.
 class OutputTransaction {
  public:
-  /// @param[in] paths  every file named on the call's command line, as (flag, path): an output that is the
-  ///                   same file as one of them other than itself is refused
+  /// @param[in] paths  every file named on the call's command line: an output that is the same file as one
+  ///                   of its inputs is refused, also an output whose name the call derives
+  explicit OutputTransaction(std::vector<CallPath> paths);
+  /// As above, with the flags starting with `--out` taken as the outputs.
   explicit OutputTransaction(std::vector<std::pair<std::string, std::string>> paths = {});
   /// Removes every temporary of the call that was not committed and restores the signal handlers.
   ~OutputTransaction();
@@ -96,6 +117,14 @@ void check_output_path(const std::string& path, const std::string& flag);
 /// Checks a file given as input before it is opened: InputError when it is a FIFO, a device or a socket
 /// (opening a FIFO would block). Missing files and folders are left to the reader's own message.
 void check_input_path(const std::string& path, const std::string& flag);
+
+/// The part of a temporary's name before `.tmp.PID.N` for the output `target`: its file name, or when that
+/// would not fit NAME_MAX, a prefix of it and a hash of the whole name.
+std::string temporary_stem(const std::string& target);
+
+/// "PATH: cannot write: <the cause>" for a write that failed with errno `err` (ENOSPC: disk full; EFBIG: the
+/// file-size limit; 0: unknown): the message every writer gives, naming the output, never its temporary.
+std::string write_failure(const std::string& path, int err);
 
 /// True when `a` and `b` name the same file: the same inode when both exist, else the same normalised
 /// absolute path (symlinks resolved as far as they exist).

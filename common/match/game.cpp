@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::match {
 
@@ -24,16 +25,19 @@ Eigen::MatrixXd distortion_compatibility(const std::vector<Candidate>& c, const 
     if (a.p < 0 || a.p >= dist_M.rows() || a.q < 0 || a.q >= dist_R.rows())
       throw Error(ExitCode::kInternal, "distortion_payoff: candidate index out of range");
   Eigen::MatrixXd pi = Eigen::MatrixXd::Zero(n, n);
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 16)
-  for (Eigen::Index a = 0; a < n; ++a) {
-    for (Eigen::Index b = a + 1; b < n; ++b) {
-      if (c[a].p == c[b].p || c[a].q == c[b].q) continue;
-      double distortion = std::abs(dist_M(c[a].p, c[b].p) - dist_R(c[a].q, c[b].q));
-      double v = std::exp(-distortion / scale);
-      pi(a, b) = v;
-      pi(b, a) = v;
-    }
-  }
+  for (Eigen::Index a = 0; a < n; ++a)
+    errors.run([&] {
+      for (Eigen::Index b = a + 1; b < n; ++b) {
+        if (c[a].p == c[b].p || c[a].q == c[b].q) continue;
+        double distortion = std::abs(dist_M(c[a].p, c[b].p) - dist_R(c[a].q, c[b].q));
+        double v = std::exp(-distortion / scale);
+        pi(a, b) = v;
+        pi(b, a) = v;
+      }
+    });
+  errors.rethrow();
   return pi;
 }
 

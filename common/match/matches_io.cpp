@@ -1,5 +1,7 @@
 #include "match/matches_io.hpp"
 
+#include <cmath>
+
 #include "io/artifact.hpp"
 #include "util/error.hpp"
 
@@ -34,6 +36,11 @@ SparseMatches read_matches(const std::string& path, int num_vertices_M, int num_
   for (Eigen::Index i = 0; i < p.size(); ++i) {
     if (p[i] < 0 || p[i] >= num_vertices_M || q[i] < 0 || q[i] >= num_vertices_R)
       throw InputError(path, "match " + std::to_string(i), "vertex out of range for these shapes");
+    // A weight is the game's probability of the match: a NaN would make the regularised solve non-finite far
+    // from the file that holds it.
+    if (!std::isfinite(w[i]) || w[i] < 0)
+      throw InputError(path, "/weight[" + std::to_string(i) + "]",
+                       "weight " + std::to_string(w[i]) + " of match " + std::to_string(i) + ": a weight is finite and >= 0");
     m.p.push_back(p[i]);
     m.q.push_back(q[i]);
     m.weight.push_back(w[i]);

@@ -3,6 +3,7 @@
 #include "fmap/functional_map.hpp"
 #include "fmap/reference_free.hpp"
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::match {
 
@@ -92,25 +93,29 @@ std::vector<int> forest_point_map(const MatchingProblem& p) {
   }
   Eigen::SparseMatrix<float, Eigen::ColMajor, int> XMc = XM;  // columns = vertices of M
   std::vector<int> map(static_cast<size_t>(XM.cols()), -1);
+  util::ParallelErrors errors;
 #pragma omp parallel
   {
-    std::vector<double> acc(static_cast<size_t>(XN.cols()), 0.0);
+    std::vector<double> acc;
     std::vector<int> touched;
+    errors.run([&] { acc.assign(static_cast<size_t>(XN.cols()), 0.0); });
 #pragma omp for schedule(dynamic, 256)
-    for (Eigen::Index m = 0; m < XM.cols(); ++m) {
-      for (Eigen::SparseMatrix<float, Eigen::ColMajor, int>::InnerIterator it(XMc, m); it; ++it)
-        for (PredictionMatrix::InnerIterator jt(XN, it.row()); jt; ++jt) {
-          if (acc[size_t(jt.col())] == 0) touched.push_back(int(jt.col()));
-          acc[size_t(jt.col())] += double(it.value()) * jt.value();
-        }
-      int best = -1;
-      for (int n : touched)
-        if (best < 0 || acc[size_t(n)] > acc[size_t(best)] || (acc[size_t(n)] == acc[size_t(best)] && n < best)) best = n;
-      map[size_t(m)] = best;
-      for (int n : touched) acc[size_t(n)] = 0;
-      touched.clear();
-    }
+    for (Eigen::Index m = 0; m < XM.cols(); ++m)
+      errors.run([&] {
+        for (Eigen::SparseMatrix<float, Eigen::ColMajor, int>::InnerIterator it(XMc, m); it; ++it)
+          for (PredictionMatrix::InnerIterator jt(XN, it.row()); jt; ++jt) {
+            if (acc[size_t(jt.col())] == 0) touched.push_back(int(jt.col()));
+            acc[size_t(jt.col())] += double(it.value()) * jt.value();
+          }
+        int best = -1;
+        for (int n : touched)
+          if (best < 0 || acc[size_t(n)] > acc[size_t(best)] || (acc[size_t(n)] == acc[size_t(best)] && n < best)) best = n;
+        map[size_t(m)] = best;
+        for (int n : touched) acc[size_t(n)] = 0;
+        touched.clear();
+      });
   }
+  errors.rethrow();
   return map;
 }
 

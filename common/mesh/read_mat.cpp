@@ -2,6 +2,7 @@
 // TRIV (triangles, 1-based, stored as double or as an integer class).
 #include <matio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -65,6 +66,49 @@ bool looks_like_v73(const std::string& path) {
   return std::string_view(header, n).find("MATLAB 7.3 MAT-file") != std::string_view::npos;
 }
 
+/// A MATLAB v5/v7 file (128-byte header, then data elements, each an 8-byte tag of type and byte count and
+/// that many bytes) whose last element ends beyond the end of the file: cut short in a copy or a download.
+/// matio reads such a file without a word, the missing bytes as zeros (8 bytes short: the last z is 0), so
+/// the sizes are checked here, before any value is read. Other versions are left to matio.
+void check_not_truncated(const std::string& path, std::uint64_t bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return;
+  unsigned char header[128];
+  const bool has_header = std::fread(header, 1, sizeof header, f) == sizeof header;
+  const bool v5 = has_header && ((header[126] == 'I' && header[127] == 'M') || (header[126] == 'M' && header[127] == 'I')) &&
+                  std::memcmp(header, "MATLAB 7.3", 10) != 0;
+  const bool swap = has_header && header[126] == 'M';  // written big-endian
+  auto u32 = [swap](const unsigned char* b) {
+    return swap ? (std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3])
+                : (std::uint32_t(b[3]) << 24 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[1]) << 8 | b[0]);
+  };
+  std::uint64_t at = 128;
+  std::string problem;
+  while (v5 && at < bytes) {
+    unsigned char tag[8];
+    if (std::fseek(f, long(at), SEEK_SET) != 0) break;
+    if (bytes - at < 8 || std::fread(tag, 1, 8, f) != 8) {
+      problem = "it ends " + std::to_string(bytes - at) + " bytes into the tag of a data element at byte " + std::to_string(at);
+      break;
+    }
+    const std::uint32_t type = u32(tag), size = u32(tag + 4);
+    if ((type >> 16) != 0) {  // a small element: its data are in the tag
+      at += 8;
+      continue;
+    }
+    const std::uint64_t end = at + 8 + size;
+    if (end > bytes) {
+      problem = "the data element at byte " + std::to_string(at) + " declares " + std::to_string(size) +
+                " bytes, but the file ends " + std::to_string(end - bytes) + " bytes before its end";
+      break;
+    }
+    at = type == 15 ? end : std::min<std::uint64_t>(bytes, (end + 7) / 8 * 8);  // 15: compressed, not padded
+  }
+  std::fclose(f);
+  if (!problem.empty())
+    fail(path, "truncated (" + std::to_string(bytes) + " bytes): " + problem + "; the file is incomplete, copy it again");
+}
+
 const char* version_name(mat_ft v) {
   switch (v) {
     case MAT_FT_MAT73: return "v7.3 (HDF5-based)";
@@ -96,6 +140,7 @@ TriMesh read_mat(const std::string& path, const ReadOptions&) {
     // matio opens an empty (or very short) file as a MATLAB v4 file with no variables.
     if (!ec && bytes < 128) fail(path, bytes == 0 ? "is empty, not a MATLAB .mat file"
                                                   : "is " + std::to_string(bytes) + " bytes: not a MATLAB .mat file (too short for its header)");
+    if (!ec) check_not_truncated(path, bytes);
   }
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) {

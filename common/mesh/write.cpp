@@ -16,22 +16,6 @@
 namespace rfcorr::mesh {
 namespace {
 
-/// Writes `data` to `path` through a temporary file in the same folder and a rename (io::OutputFile: inside a
-/// stage call the rename waits until every output of the call is complete).
-void write_file_atomically(const std::string& path, const std::string& data) {
-  io::OutputFile out(path);
-  std::FILE* f = std::fopen(out.temp().c_str(), "wb");
-  if (!f) throw IoError(path + ": cannot create " + out.temp() + ": " + std::strerror(errno));
-  const bool written = std::fwrite(data.data(), 1, data.size(), f) == data.size();
-  const int saved_errno = errno;
-  const bool flushed = std::fflush(f) == 0;
-  const int flush_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !flushed || !closed)
-    throw IoError(path + ": write failed: " + std::strerror(!written ? saved_errno : !flushed ? flush_errno : errno));
-  out.complete();
-}
-
 /// Refuses meshes that no reader of ours would accept back.
 void check_writable(const std::string& path, const TriMesh& mesh) {
   if (!mesh.V.allFinite()) throw NumericalError(path + ": cannot write a mesh with non-finite coordinates");
@@ -87,7 +71,7 @@ void write_off(const std::string& path, const TriMesh& mesh) {
     }
     out += '\n';
   }
-  write_file_atomically(path, out);
+  io::write_file(path, out);  // temporary, checked close, rename with the call's outputs
 }
 
 void write_ply(const std::string& path, const TriMesh& mesh, const VertexColors& colors, PlyPrecision precision) {
@@ -122,7 +106,7 @@ void write_ply(const std::string& path, const TriMesh& mesh, const VertexColors&
     out += char(3);
     for (int c = 0; c < 3; ++c) append_le(out, std::int32_t(mesh.F(f, c)));
   }
-  write_file_atomically(path, out);
+  io::write_file(path, out);  // temporary, checked close, rename with the call's outputs
 }
 
 }  // namespace rfcorr::mesh

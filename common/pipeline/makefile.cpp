@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/output.hpp"
 #include "stage/registry.hpp"
 #include "util/error.hpp"
 
@@ -132,25 +133,12 @@ nlohmann::json run_section(const Plan& plan, const Run& r, const std::string& na
 }
 
 bool write_if_changed(const std::string& path, const std::string& text) {
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (in) {
-      std::stringstream ss;
-      ss << in.rdbuf();
-      if (ss.str() == text) return false;
-    }
-  }
-  fs::create_directories(fs::path(path).parent_path());
-  std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw IoError(tmp + ": cannot write");
-  }
+  const fs::path folder = fs::path(path).parent_path();
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw IoError(path + ": cannot move into place: " + ec.message());
-  return true;
+  if (!folder.empty()) fs::create_directories(folder, ec);
+  if (ec) throw IoError(folder.string() + ": cannot create the folder: " + ec.message());
+  // io::OutputFile: inside rfcorr-plan's call every file is renamed into place at its end, or none is.
+  return io::write_file_if_changed(path, text);
 }
 
 void write_config_files(const Plan& plan, const MakefileOptions& o) {

@@ -153,6 +153,26 @@ Correspondence parse_correspondence(const nlohmann::json& p, const std::string& 
   return c;
 }
 
+// A shape named twice in a run's training or test list, or both trained on and tested: the forest would have
+// seen the test's labels (its results would not measure anything) or the shape would be made twice.
+void check_run_shapes(const Run& r, const std::string& where) {
+  auto duplicate = [&](const std::vector<std::string>& list, const char* key) {
+    for (size_t i = 0; i < list.size(); ++i)
+      for (size_t k = 0; k < i; ++k)
+        if (list[i] == list[k])
+          throw UsageError(where + ": " + key + "[" + std::to_string(i) + "]: shape '" + list[i] + "' is named twice (also " +
+                           key + "[" + std::to_string(k) + "])");
+  };
+  duplicate(r.train, "train");
+  duplicate(r.tests, "tests");
+  for (size_t i = 0; i < r.tests.size(); ++i)
+    for (size_t k = 0; k < r.train.size(); ++k)
+      if (r.tests[i] == r.train[k])
+        throw UsageError(where + ": tests[" + std::to_string(i) + "]: shape '" + r.tests[i] +
+                         "' is also a training shape (train[" + std::to_string(k) +
+                         "]): a test shape must be one the forest has not seen");
+}
+
 void require_file(const std::string& path, const std::string& what) {
   if (!fs::is_regular_file(path)) throw InputError(path, "", "no such file (" + what + ")");
 }
@@ -240,6 +260,7 @@ void resolve_correspondence(Plan& plan, const std::string& origin) {
 
 Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohmann::json& defaults,
                const std::string& file) {
+  check_pipeline_schema(p, file);  // keys and types at every level, before any value is read
   const std::string origin = (file.empty() ? "" : file + ": ") + "pipeline " +
                              get_or<std::string>(p, "name", "(unnamed)", file.empty() ? "pipeline" : file);
   if (!p.is_object()) throw UsageError("a pipeline is a JSON object");
@@ -280,7 +301,17 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
   auto wanted = get_or<std::vector<std::string>>(p, "classes", {}, origin);
   for (const auto& s : all)
     if (wanted.empty() || std::find(wanted.begin(), wanted.end(), s.klass) != wanted.end()) plan.shapes.push_back(s);
-  if (plan.shapes.empty()) throw InputError(dir.string(), "", "no meshes of the classes " + origin + " names");
+  for (size_t i = 0; i < wanted.size(); ++i)
+    if (std::none_of(all.begin(), all.end(), [&](const Shape& s) { return s.klass == wanted[i]; })) {
+      std::set<std::string> present;
+      for (const auto& s : all) present.insert(s.klass);
+      std::string list;
+      for (const auto& k : present) list += (list.empty() ? "" : ", ") + k;
+      throw InputError(dir.string(), "", origin + ": classes[" + std::to_string(i) + "]: no meshes of class '" +
+                                             wanted[i] + "' here (the classes found: " +
+                                             (list.empty() ? "none" : list) + ")");
+    }
+  if (plan.shapes.empty()) throw InputError(dir.string(), "", "no meshes (" + origin + ")");
 
   std::map<std::string, std::vector<std::string>> by_class;
   for (const auto& s : plan.shapes) by_class[s.klass].push_back(s.name);
@@ -343,7 +374,8 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
     }
   } else if (protocol == "explicit") {
     if (!p.contains("runs") || !p["runs"].is_array()) throw UsageError(origin + ": the explicit protocol needs 'runs'");
-    for (const auto& j : p["runs"]) {
+    for (size_t index = 0; index < p["runs"].size(); ++index) {
+      const nlohmann::json& j = p["runs"][index];
       Run r;
       r.id = get_or<std::string>(j, "id", "", origin);
       r.train = get_or<std::vector<std::string>>(j, "train", {}, origin);
@@ -371,6 +403,7 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
       if (r.pair_matching != "direct" && r.pair_matching != "via_reference")
         throw UsageError(origin + ": run '" + r.id + "': pair_matching '" + r.pair_matching + "' (direct, via_reference)");
       if (r.id.empty() || r.train.empty()) throw UsageError(origin + ": every run needs an 'id' and 'train' shapes");
+      check_run_shapes(r, origin + ": runs[" + std::to_string(index) + "] ('" + r.id + "')");
       plan.runs.push_back(r);
     }
   } else {

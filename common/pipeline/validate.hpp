@@ -12,6 +12,15 @@ namespace rfcorr::pipeline {
 /// `.`, `_`, `-`, `+`, not starting with `.` or `-` (so no `/`, no `..`, no spaces or make/shell characters).
 bool is_plain_name(const std::string& name);
 
+/// Checks the shape of a pipeline description before anything reads it (pipelines/README.md): the top level
+/// and every run, export and correspondence is an object with known keys (keys starting with `_` are
+/// comments), and every value has its type (names are strings, shape lists are lists of strings, counts are
+/// non-negative integers, `config` and `report` are objects, pairs are [M, N] or {"all": [...]}).
+/// @param[in] pipeline  the parsed description
+/// @param[in] file      its file, which every message names first with the JSON path (`p.json: runs[0].trian`)
+/// @throws UsageError for the first key or value that does not fit
+void check_pipeline_schema(const nlohmann::json& pipeline, const std::string& file);
+
 /// Checks an expanded pipeline. Throws UsageError naming `origin` and the place for:
 /// - a config section or key (in the pipeline's `config` or a run's `config`) that configs/default.json does
 ///   not have, or a value of another JSON type than the default's (a number for a number, an integer for an

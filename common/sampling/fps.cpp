@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::sampling {
 
@@ -57,9 +58,11 @@ int first_sample(int num_vertices, uint64_t seed) {
 FpsResult farthest_points_euclidean(const mesh::TriMesh& mesh, int count, uint64_t seed) {
   return sample(mesh.num_vertices(), count, seed, [&](int s, std::vector<double>& nearest) {
     const Eigen::RowVector3d p = mesh.V.row(s);
+    util::ParallelErrors errors;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < mesh.num_vertices(); ++i)
-      nearest[size_t(i)] = std::min(nearest[size_t(i)], (mesh.V.row(i) - p).norm());
+      errors.run([&] { nearest[size_t(i)] = std::min(nearest[size_t(i)], (mesh.V.row(i) - p).norm()); });
+    errors.rethrow();
   });
 }
 

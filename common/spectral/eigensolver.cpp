@@ -16,6 +16,7 @@
 
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::spectral {
 
@@ -60,11 +61,14 @@ void transpose_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ve
                      Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index n = V.rows(), nb = num_blocks(n);
   Eigen::MatrixXd partial(V.cols(), nb);
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (worth_threads(V))
-  for (Eigen::Index b = 0; b < nb; ++b) {
-    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
-    partial.col(b).noalias() = V.middleRows(lo, len).transpose() * z.segment(lo, len);
-  }
+  for (Eigen::Index b = 0; b < nb; ++b)
+    errors.run([&] {
+      const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+      partial.col(b).noalias() = V.middleRows(lo, len).transpose() * z.segment(lo, len);
+    });
+  errors.rethrow();
   out = partial.col(0);
   for (Eigen::Index b = 1; b < nb; ++b) out += partial.col(b);
 }
@@ -72,11 +76,14 @@ void transpose_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ve
 void subtract_times(const Eigen::Ref<const Eigen::MatrixXd>& V, const Eigen::Ref<const Eigen::VectorXd>& h,
                     Eigen::Ref<Eigen::VectorXd> f) {
   const Eigen::Index n = V.rows(), nb = num_blocks(n);
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (worth_threads(V))
-  for (Eigen::Index b = 0; b < nb; ++b) {
-    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
-    f.segment(lo, len).noalias() -= V.middleRows(lo, len) * h;
-  }
+  for (Eigen::Index b = 0; b < nb; ++b)
+    errors.run([&] {
+      const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+      f.segment(lo, len).noalias() -= V.middleRows(lo, len) * h;
+    });
+  errors.rethrow();
 }
 
 void times_in_place(Eigen::MatrixXd& V, const Eigen::MatrixXd& Q, Eigen::Index cols) {
@@ -84,26 +91,32 @@ void times_in_place(Eigen::MatrixXd& V, const Eigen::MatrixXd& Q, Eigen::Index c
   // After the implicit shifts, column j < cols - 1 of Q is zero below row m - (cols - 1) + j (Spectra's
   // compress_V relies on the same structure): multiply chunks of columns by the rows they use only.
   constexpr Eigen::Index kChunk = 16;
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (worth_threads(V))
-  for (Eigen::Index b = 0; b < nb; ++b) {
-    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
-    Eigen::MatrixXd block(len, cols);
-    for (Eigen::Index c0 = 0; c0 < cols; c0 += kChunk) {
-      const Eigen::Index c1 = std::min(cols, c0 + kChunk);
-      const Eigen::Index rows = c1 == cols ? m : std::min(m, m - (cols - 1) + c1);
-      block.middleCols(c0, c1 - c0).noalias() = V.block(lo, 0, len, rows) * Q.block(0, c0, rows, c1 - c0);
-    }
-    V.block(lo, 0, len, cols) = block;
-  }
+  for (Eigen::Index b = 0; b < nb; ++b)
+    errors.run([&] {
+      const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+      Eigen::MatrixXd block(len, cols);
+      for (Eigen::Index c0 = 0; c0 < cols; c0 += kChunk) {
+        const Eigen::Index c1 = std::min(cols, c0 + kChunk);
+        const Eigen::Index rows = c1 == cols ? m : std::min(m, m - (cols - 1) + c1);
+        block.middleCols(c0, c1 - c0).noalias() = V.block(lo, 0, len, rows) * Q.block(0, c0, rows, c1 - c0);
+      }
+      V.block(lo, 0, len, cols) = block;
+    });
+  errors.rethrow();
 }
 Eigen::MatrixXd times(const Eigen::MatrixXd& V, const Eigen::MatrixXd& Y) {
   const Eigen::Index n = V.rows(), nb = num_blocks(n);
   Eigen::MatrixXd result(n, Y.cols());
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (worth_threads(V))
-  for (Eigen::Index b = 0; b < nb; ++b) {
-    const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
-    result.middleRows(lo, len).noalias() = V.middleRows(lo, len) * Y;
-  }
+  for (Eigen::Index b = 0; b < nb; ++b)
+    errors.run([&] {
+      const Eigen::Index lo = b * kRowBlock, len = std::min(kRowBlock, n - lo);
+      result.middleRows(lo, len).noalias() = V.middleRows(lo, len) * Y;
+    });
+  errors.rethrow();
   return result;
 }
 }  // namespace detail
@@ -311,8 +324,6 @@ void normalise_signs(Eigen::MatrixXd& vectors) {
 
 // ---- the solver -----------------------------------------------------------------------------------------
 
-constexpr double kResidualWarning = 1e-6;
-
 struct ShiftInvertEigenSolver::Impl {
   SparseMatrix W;  // a copy (a few MB), so that the solver does not depend on the caller's matrix living on
   Eigen::VectorXd mass;
@@ -397,14 +408,7 @@ EigenDecomposition ShiftInvertEigenSolver::solve(int k, const EigenSolverOptions
   const Eigen::MatrixXd R = impl_->W * result.vectors - impl_->mass.asDiagonal() * result.vectors * result.values.asDiagonal();
   const Eigen::VectorXd residual = (impl_->mass.cwiseInverse().asDiagonal() * R.cwiseAbs2()).colwise().sum().cwiseSqrt().transpose();
   stats.max_residual = residual.maxCoeff() / std::max(std::abs(result.values(k - 1)), 1e-300);
-  // Converged Ritz pairs have residuals of 1e-12 to 3e-8 here (TOSCA, KIDS); far more means W - shift A was
-  // too ill-conditioned for the solves (near-degenerate triangles), and the eigenpairs deserve suspicion.
-  if (stats.max_residual > kResidualWarning) {
-    std::ostringstream m;
-    m << "eigenpair residual " << stats.max_residual << " (relative to lambda_max) exceeds " << kResidualWarning
-      << ": W - shift A may be ill-conditioned (nearly degenerate triangles?)";
-    log::warn(m.str());
-  }
+  // The caller judges the residual (spectral::check_residual), naming the mesh.
   return result;
 }
 

@@ -44,8 +44,8 @@ struct EigenSolverStats {
   long long restarts = 0;          ///< Spectra's iterations (1 = no restart needed)
   long long factor_nonzeros = 0;   ///< entries of the Cholesky factor L
   int ncv = 0;                     ///< subspace dimension used
-  double max_residual = 0;         ///< max_i ||W phi_i - lambda_i A phi_i||_{A^-1} / lambda_max (a warning
-                                   ///< is logged above 1e-6; converged pairs give 1e-12 to 3e-8)
+  double max_residual = 0;         ///< max_i ||W phi_i - lambda_i A phi_i||_{A^-1} / lambda_max (converged
+                                   ///< pairs give 1e-12 to 3e-8; spectral::check_residual judges it)
   nlohmann::json to_json() const;
 };
 

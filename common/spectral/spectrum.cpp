@@ -28,6 +28,21 @@ LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, MassType mass
   return p;
 }
 
+void check_residual(double residual, const std::string& name) {
+  // Converged Ritz pairs have residuals of 1e-12 to 3e-8 (TOSCA, KIDS); far more means W - shift A was too
+  // ill-conditioned for the solves (faces of nearly zero area: slivers just above the zero-area threshold
+  // gave 1104), and the eigenpairs are not the mesh's.
+  std::ostringstream m;
+  m << name << ": eigenpair residual " << residual << " (||W phi - lambda A phi|| relative to lambda_max)";
+  if (!(residual <= kResidualRefused))
+    throw NumericalError(m.str() + " is far above " + std::to_string(kResidualRefused) +
+                         ": the eigenpairs do not solve the mesh's eigenproblem; W - shift A is too ill-conditioned, "
+                         "typically from faces of nearly zero area (slivers): repair or remesh them");
+  if (residual > kResidualWarning)
+    log::warn(m.str() + " exceeds " + std::to_string(kResidualWarning) +
+              ": W - shift A may be ill-conditioned (nearly degenerate triangles?)");
+}
+
 Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name) {
   const int n = problem.mesh.num_vertices(), k = options.num_eigenpairs;
   if (k < 1) throw UsageError("spectrum.num_eigenpairs = " + std::to_string(k) + ": expected at least 1");
@@ -65,6 +80,7 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
   eo.max_restarts = options.max_restarts;
   EigenDecomposition d = smallest_eigenpairs(problem.W, problem.mass, k, options.shift,
                                              options.factorization, eo);
+  check_residual(d.stats.max_residual, name);
   Spectrum s;
   s.mesh = problem.mesh;
   s.scale = problem.scale;

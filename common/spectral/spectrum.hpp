@@ -88,12 +88,20 @@ struct Spectrum {
 /// @throws InputError naming `name` when the mesh cannot have a Laplacian
 LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, MassType mass, const std::string& name);
 
+/// The relative eigenpair residual above which solve_spectrum warns, and above which it refuses the result.
+constexpr double kResidualWarning = 1e-6, kResidualRefused = 1e-3;
+
+/// Judges an eigensolver's max_residual: NumericalError naming `name` above kResidualRefused (the eigenpairs
+/// are not the mesh's: an ill-conditioned W - shift A, typically sliver faces), a warning naming it above
+/// kResidualWarning.
+void check_residual(double residual, const std::string& name);
+
 /// Solves for the first options.num_eigenpairs eigenpairs.
 /// @param[in] problem  from make_laplacian_problem
 /// @param[in] options  the "spectrum" section
 /// @param[in] name     the mesh's file name, for messages
 /// @throws InputError when the mesh has too few vertices for k or is disconnected with disconnected = error,
-///         NumericalError when the solver fails
+///         NumericalError when the solver fails or its residual is far above the tolerance (check_residual)
 Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name);
 
 /// orient_faces (when options.orient), make_laplacian_problem, then solve_spectrum.

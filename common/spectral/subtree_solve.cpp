@@ -1,4 +1,5 @@
 #include "spectral/subtree_solve.hpp"
+#include "util/parallel.hpp"
 
 #include <algorithm>
 #include <queue>
@@ -178,8 +179,10 @@ void SubtreeLdlSolver::solve(const double* b, double* x) const {
   for (int k = 0; k < n_; ++k) y[k] = b[perm_[size_t(k)]];
   accumulators_.setZero();
   // L y = P b
+  util::ParallelErrors forward_errors;
 #pragma omp parallel for schedule(dynamic, 1) if (threaded_)
-  for (int bin = 0; bin < kBins; ++bin) forward_bin(bin);
+  for (int bin = 0; bin < kBins; ++bin) forward_errors.run([&] { forward_bin(bin); });
+  forward_errors.rethrow();
   auto bins_sum = [&](size_t t) {
     double sum = 0;
     for (int bin = 0; bin < kBins; ++bin) sum += accumulators_(Eigen::Index(t), bin);
@@ -205,8 +208,10 @@ void SubtreeLdlSolver::solve(const double* b, double* x) const {
   for (int k = 0; k < n_; ++k) y[k] /= diagonal_(k);
   // L^T w = z, top part first
   backward_sequence(top_);
+  util::ParallelErrors backward_errors;
 #pragma omp parallel for schedule(dynamic, 1) if (threaded_)
-  for (int bin = 0; bin < kBins; ++bin) backward_sequence(bins_[size_t(bin)]);
+  for (int bin = 0; bin < kBins; ++bin) backward_errors.run([&] { backward_sequence(bins_[size_t(bin)]); });
+  backward_errors.rethrow();
   // x = P^T w
   for (int k = 0; k < n_; ++k) x[perm_[size_t(k)]] = y[k];
 }

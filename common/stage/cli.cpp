@@ -11,6 +11,7 @@
 #include <new>
 #include <sstream>
 
+#include "config/json_file.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
 #include "util/error.hpp"
@@ -103,14 +104,7 @@ config::OptionSet* Cli::find_section(const std::string& name) {
 }
 
 void Cli::apply_config_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open the config file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw UsageError(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
+  const nlohmann::json j = config::read_json_file(path, "the config file");
   if (!j.is_object()) throw UsageError(path + ": a config file is a JSON object of sections");
   const auto& known = known_sections();
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -171,13 +165,16 @@ bool Cli::parse(int argc, char** argv) {
     } else if (a == "--set" || a.rfind("--set=", 0) == 0) {
       sets.push_back(a == "--set" ? next_value(a) : a.substr(6));
     } else if (a == "--threads") {
-      std::string v = next_value(a);
+      const std::string v = next_value(a);
+      // The whole word must be the number: std::stoi would take "1.5" as 1 and "4x" as 4.
       int n = 0;
+      size_t used = 0;
       try {
-        n = std::stoi(v);
+        n = std::stoi(v, &used);
       } catch (...) {
+        used = 0;
       }
-      if (n < 1) throw UsageError("--threads " + v + ": expected a positive integer");
+      if (used == 0 || used != v.size() || n < 1) throw UsageError("--threads " + v + ": expected a positive integer");
       omp_set_num_threads(n);
     } else if (FileOption* f = find_option(a)) {
       f->seen = true;
@@ -185,6 +182,11 @@ bool Cli::parse(int argc, char** argv) {
         if (has_inline) throw UsageError(a + " takes no value");
         *f->flag_value = true;
       } else if (f->value) {
+        // A second value would silently replace the first: `--out a.h5 --out b.h5` names two outputs.
+        if (f->seen_value)
+          throw UsageError(a + " given twice (" + *f->value + " and " + (has_inline ? inline_value : i + 1 < args.size() ? args[i + 1] : "") +
+                           "): it takes one " + (f->is_path ? "file" : "value"));
+        f->seen_value = true;
         *f->value = next_value(a);
       } else if (has_inline) {
         f->values->push_back(inline_value);
@@ -239,6 +241,19 @@ nlohmann::json Cli::resolved_config() const {
   return j;
 }
 
+std::vector<io::CallPath> Cli::call_paths() const {
+  std::vector<io::CallPath> out;
+  for (const auto& f : files_) {
+    if (!f.is_path || f.flag_value) continue;
+    const bool output = f.output != 0;
+    if (f.value && !f.value->empty()) out.push_back({f.flag, *f.value, output});
+    if (f.values)
+      for (const auto& v : *f.values)
+        if (!v.empty()) out.push_back({f.flag, v, output});
+  }
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> Cli::paths() const {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& f : files_) {
@@ -272,6 +287,14 @@ void Cli::check_paths() const {
         throw UsageError(f->flag + " " + path + ": the same file as " + all[j].first->flag + " " + all[j].second +
                          ": an output cannot also be an input (or another output) of the same call");
   }
+}
+
+void Cli::check_output(const std::string& path, const std::string& flag) const {
+  io::check_output_path(path, flag);
+  for (const auto& c : call_paths())
+    if (!c.output && c.flag != flag && io::same_file(path, c.path))
+      throw UsageError(flag + " writes " + path + ", the same file as " + c.flag + " " + c.path +
+                       ": an output cannot also be an input (or another output) of the same call");
 }
 
 io::Provenance Cli::provenance(const std::string& kind, const std::vector<std::string>& inputs) const {
@@ -328,7 +351,7 @@ int run_checked(Cli& cli, int argc, char** argv, const std::function<void()>& bo
   try {
     if (!cli.parse(argc, argv)) return 0;
     cli.check_paths();
-    io::OutputTransaction outputs(cli.paths());
+    io::OutputTransaction outputs(cli.call_paths());
     body();
     outputs.commit();
     return 0;

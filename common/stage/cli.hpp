@@ -10,6 +10,7 @@
 
 #include "config/options.hpp"
 #include "io/artifact.hpp"
+#include "io/output.hpp"
 #include "stage/registry.hpp"
 
 namespace rfcorr::stage {
@@ -76,9 +77,17 @@ class Cli {
   nlohmann::json resolved_config() const;
   /// Every file named on the command line, as (flag, path).
   std::vector<std::pair<std::string, std::string>> paths() const;
+  /// The same, each marked as an output (add_output, or a flag starting with --out) or an input.
+  std::vector<io::CallPath> call_paths() const;
   /// Checks the files before the body runs: inputs that are FIFOs or devices (InputError), outputs that are
   /// not regular files or that are also another file option of the call (UsageError).
   void check_paths() const;
+  /// Checks an output whose name the call derives (rfcorr-eval --csv PREFIX writes PREFIX.errors.csv...) as
+  /// check_paths checks a declared one: UsageError when it names a folder, a device, a FIFO or a socket, or
+  /// the same file as one of the call's inputs; IoError when its folder is missing.
+  /// @param[in] path  the derived name
+  /// @param[in] flag  the option it derives from, for the message
+  void check_output(const std::string& path, const std::string& flag) const;
   /// Provenance for an artifact of `kind` made from `inputs`.
   io::Provenance provenance(const std::string& kind, const std::vector<std::string>& inputs) const;
   const std::string& program() const { return program_; }
@@ -90,6 +99,7 @@ class Cli {
     std::string* value = nullptr;
     std::vector<std::string>* values = nullptr;
     bool required = false, seen = false, is_path = true;
+    bool seen_value = false;  // a single-value option already has its value
     bool* flag_value = nullptr;
     bool positional = false;
     int output = 0;  // 0 input, 1 output by its name (--out...), 2 declared output (add_output)

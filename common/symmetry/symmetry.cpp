@@ -7,6 +7,7 @@
 #include "geodesic/point_index.hpp"
 #include "mesh/geometry.hpp"
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::symmetry {
 
@@ -23,13 +24,16 @@ void match(const mesh::TriMesh& m, const geodesic::PointIndex& index, const Plan
   const int n = m.num_vertices();
   to.resize(size_t(n));
   distance.resize(size_t(n));
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(static)
-  for (int v = 0; v < n; ++v) {
-    Eigen::Vector3d r = reflect(m.V.row(v).transpose(), plane.n, plane.offset);
-    auto [w, d2] = index.nearest(r.data());
-    to[size_t(v)] = w;
-    distance[size_t(v)] = std::sqrt(d2);
-  }
+  for (int v = 0; v < n; ++v)
+    errors.run([&] {
+      Eigen::Vector3d r = reflect(m.V.row(v).transpose(), plane.n, plane.offset);
+      auto [w, d2] = index.nearest(r.data());
+      to[size_t(v)] = w;
+      distance[size_t(v)] = std::sqrt(d2);
+    });
+  errors.rethrow();
 }
 
 double mean(const std::vector<double>& x) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::wks {
 namespace {
@@ -138,17 +139,20 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
   // Over fixed vertex blocks, each with a single-threaded product: the same bits for any thread count.
   constexpr int kBlock = 512;
   const int blocks = (n + kBlock - 1) / kBlock;
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic)
-  for (int b = 0; b < blocks; ++b) {
-    const int lo = b * kBlock, len = std::min(kBlock, n - lo);
-    const Eigen::MatrixXd squares = eigenvectors.block(lo, c, len, terms).cwiseAbs2().transpose();  // terms x len
-    Eigen::MatrixXd block(nk * ne, len);
-    for (int ik = 0; ik < nk; ++ik) {
-      const int t = k_values(ik) - c + 1;
-      block.middleRows(ik * ne, ne).noalias() = weights.block(ik * ne, 0, ne, t) * squares.topRows(t);
-    }
-    table.values.middleCols(lo, len) = block.cast<float>();
-  }
+  for (int b = 0; b < blocks; ++b)
+    errors.run([&] {
+      const int lo = b * kBlock, len = std::min(kBlock, n - lo);
+      const Eigen::MatrixXd squares = eigenvectors.block(lo, c, len, terms).cwiseAbs2().transpose();  // terms x len
+      Eigen::MatrixXd block(nk * ne, len);
+      for (int ik = 0; ik < nk; ++ik) {
+        const int t = k_values(ik) - c + 1;
+        block.middleRows(ik * ne, ne).noalias() = weights.block(ik * ne, 0, ne, t) * squares.topRows(t);
+      }
+      table.values.middleCols(lo, len) = block.cast<float>();
+    });
+  errors.rethrow();
   return table;
 }
 
