@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   cli.add_value("--map-dataset", &dataset, "dataset of an HDF5 --map holding the point map (default map)");
   cli.add_path("--out-test", &out_test, "output: M with its colours (.ply)", false);
   cli.add_path("--out-reference", &out_reference, "output: R with its colours (.ply)", false);
-  cli.add_path("--html", &out_html, "output: the viewer page (.html)", false);
+  cli.add_output("--html", &out_html, "output: the viewer page (.html)", false);
   cli.add_value("--title", &title, "the viewer page's title (default: the test and reference names)");
   return stage::run(cli, argc, argv, [&] {
     if (out_test.empty() != out_reference.empty())

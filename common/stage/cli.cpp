@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -359,8 +360,15 @@ int run_checked(Cli& cli, int argc, char** argv, const std::function<void()>& bo
     log::error(e.what());
     return int(e.code());
   } catch (const std::bad_alloc&) {
-    log::error("out of memory");
+    // Also from inside a parallel region (util::ParallelErrors carries it out).
+    log::error("out of memory: an allocation failed (the process's memory limit, e.g. ulimit -v, or the "
+               "machine's memory); lower the options that size the result");
     return int(ExitCode::kNumerical);
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder that cannot be made or listed (a path that is a file, no permission): the user's files, not a bug.
+    log::error(e.path1().string() + ": " + e.code().message() +
+               (e.path2().empty() ? std::string() : " (" + e.path2().string() + ")"));
+    return int(ExitCode::kIo);
   } catch (const std::exception& e) {
     log::error(std::string("internal error: ") + e.what());
     return int(ExitCode::kInternal);

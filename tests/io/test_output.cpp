@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 
@@ -152,4 +153,59 @@ TEST_CASE("the output size limit refuses an estimate above it unless forced", "[
   io::set_force_size(true);
   CHECK_NOTHROW(io::check_output_size(1e15, "a petabyte"));
   io::set_force_size(false);
+}
+
+TEST_CASE("an output name of 255 bytes gets a temporary within NAME_MAX, one stem per name", "[io][output]") {
+  const fs::path d = test::scratch_dir("output_long_name");
+  const std::string long_a = std::string(251, 'a') + ".csv", long_b = std::string(251, 'a') + ".txt";
+  REQUIRE(long_a.size() == 255);
+  const std::string stem_a = io::temporary_stem((d / long_a).string()), stem_b = io::temporary_stem((d / long_b).string());
+  CHECK(stem_a != stem_b);                                    // the hash keeps the names apart
+  CHECK(stem_a == io::temporary_stem((d / long_a).string()));  // and is the same for every writer of a name
+  CHECK(io::temporary_stem((d / "short.h5").string()) == "short.h5");
+  {
+    io::OutputFile out((d / long_a).string());
+    CHECK(fs::path(out.temp()).filename().string().size() <= 255);
+    CHECK(fs::path(out.temp()).parent_path() == d);
+  }
+  io::TextOutput text((d / long_a).string());
+  text << "written";
+  text.commit();
+  CHECK(test::slurp(d / long_a) == "written");
+  // A killed writer's temporary of the long name is found and removed by the next writer.
+  const std::string stale = stem_a + ".tmp." + std::to_string(dead_pid()) + ".0";
+  put(d / stale, "left by a killed run");
+  io::TextOutput again((d / long_a).string());
+  again << "again";
+  again.commit();
+  CHECK(!fs::exists(d / stale));
+  CHECK(count_temporaries(d) == 0);
+}
+
+TEST_CASE("write failures name the output and the cause, never the temporary", "[io][output]") {
+  CHECK(io::write_failure("out.h5", ENOSPC) == "out.h5: cannot write: no space left on the device (disk full)");
+  CHECK_THAT(io::write_failure("out.h5", EFBIG), Catch::StartsWith("out.h5: cannot write: ") &&
+                                                     Catch::Contains("file-size limit"));
+  CHECK(io::write_failure("out.h5", 0) == "out.h5: cannot write: write error (disk full?)");
+  const fs::path d = test::scratch_dir("output_write_file");
+  io::write_file((d / "bytes.bin").string(), std::string("\0\1\2", 3));
+  CHECK(test::slurp(d / "bytes.bin") == std::string("\0\1\2", 3));
+  CHECK(io::write_file_if_changed((d / "bytes.bin").string(), std::string("\0\1\2", 3)) == false);
+  CHECK(io::write_file_if_changed((d / "bytes.bin").string(), "new") == true);
+  CHECK(test::slurp(d / "bytes.bin") == "new");
+  CHECK(count_temporaries(d) == 0);
+}
+
+TEST_CASE("inside a transaction an output that is an input of the call is refused, also a derived one",
+          "[io][output]") {
+  const fs::path d = test::scratch_dir("output_derived");
+  put(d / "m.errors.csv", "the map, an input");
+  {
+    io::OutputTransaction tx(std::vector<io::CallPath>{{"--map", (d / "m.errors.csv").string(), false},
+                                                       {"--csv", (d / "m").string(), false}});
+    CHECK_THROWS_AS(io::TextOutput((d / "m.errors.csv").string()), UsageError);
+    CHECK_NOTHROW(io::TextOutput((d / "m.curve.csv").string()));
+  }
+  CHECK(test::slurp(d / "m.errors.csv") == "the map, an input");
+  CHECK(count_temporaries(d) == 0);
 }

@@ -1,9 +1,11 @@
 // The reliability suite (docs/reliability.md): malformed inputs across the stages, each with its exit code and
 // a fragment of its message, and for each that the previous file at the output path is unchanged and that no
 // temporary is left; outputs that alias inputs, symlinks, devices and folders as outputs; SIGINT/SIGTERM in the
-// middle of a run; SIGKILL's leftovers removed by the next run; a full disk on a small tmpfs.
+// middle of a run; SIGKILL's leftovers removed by the next run; a full disk on a small tmpfs, a file-size limit
+// (SIGXFSZ), concurrent writers of one output, a memory limit inside an OpenMP region.
 #include <catch2/catch.hpp>
 
+#include <matio.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
@@ -17,10 +19,12 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "mesh/write.hpp"
 #include "spectral/spectral_test_util.hpp"
+#include "stage/registry.hpp"
 #include "test_support.hpp"
 
 using namespace rfcorr;
@@ -42,6 +46,34 @@ std::vector<std::string> temporaries(const fs::path& dir) {
     if (e.path().filename().string().find(".tmp.") != std::string::npos) out.push_back(e.path().string());
   return out;
 }
+
+/// `mesh` as a TOSCA .mat file (struct surface with X, Y, Z and a 1-based TRIV), compressed or not.
+bool write_mat(const fs::path& path, const mesh::TriMesh& mesh, bool compressed) {
+  mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+  if (!mat) return false;
+  const char* names[] = {"X", "Y", "Z", "TRIV"};
+  size_t one[2] = {1, 1};
+  matvar_t* s = Mat_VarCreateStruct("surface", 2, one, names, 4);
+  const size_t n = size_t(mesh.num_vertices()), m = size_t(mesh.num_faces());
+  std::vector<double> coords[3], triv(3 * m);
+  for (int a = 0; a < 3; ++a)
+    for (size_t i = 0; i < n; ++i) coords[a].push_back(mesh.V(Eigen::Index(i), a));
+  for (size_t f = 0; f < m; ++f)
+    for (int c = 0; c < 3; ++c) triv[f + size_t(c) * m] = mesh.F(Eigen::Index(f), c) + 1;
+  for (int a = 0; a < 3; ++a) {
+    size_t dims[2] = {n, 1};
+    Mat_VarSetStructFieldByName(s, names[a], 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, coords[a].data(), 0));
+  }
+  size_t dims[2] = {m, 3};
+  Mat_VarSetStructFieldByName(s, "TRIV", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, triv.data(), 0));
+  const int err = Mat_VarWrite(mat, s, compressed ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE);
+  Mat_VarFree(s);
+  Mat_Close(mat);
+  return err == 0;
+}
+
+/// A JSON list nested `depth` deep.
+std::string nested(int depth) { return std::string(size_t(depth), '[') + std::string(size_t(depth), ']'); }
 
 /// The shared fixtures: a small sphere and the artifacts of its pipeline, made once by the stages themselves.
 struct Fixtures {
@@ -80,6 +112,9 @@ const Fixtures& fixtures() {
         bin("fps") + " --mesh " + q(d / "s.h5") + " --out " + q(d / "fps.h5") + " --set fps.num_samples=10",
         bin("eval") + " --map " + q(d / "map.txt") + " --target " + q(d / "s.h5") + " --out " + q(d / "e.h5") +
             " --set eval.method=heat",
+        bin("fps") + " --mesh " + q(d / "small.s.h5") + " --out " + q(d / "small.fps.h5") + " --set fps.num_samples=5",
+        bin("gtmatch") + " --test " + q(d / "s.h5") + " --reference " + q(d / "s.h5") + " --prediction " +
+            q(d / "p.h5") + " --samples " + q(d / "fps.h5") + " --out " + q(d / "m.h5"),
     };
     x.ok = true;
     for (const auto& s : steps)
@@ -122,12 +157,54 @@ def nan_threshold(h):
 edit('f.h5', 'bad_forest_nan.h5', nan_threshold)
 edit('p.h5', 'bad_pred_indptr.h5', lambda h: replace(h, 'X/indptr', np.zeros(3, np.int64)))
 edit('fps.h5', 'bad_fps_range.h5', lambda h: replace(h, 'samples', np.full(10, 100000, np.int32)))
+edit('fps.h5', 'bad_fps_empty.h5', lambda h: replace(h, 'samples', np.zeros(0, np.int32)))
+edit('fps.h5', 'bad_fps_connectivity.h5', lambda h: h.attrs.__setitem__('connectivity', '0123456789abcdef'))
+edit('fps.h5', 'bad_fps_faces.h5', lambda h: h.attrs.__setitem__('num_faces', np.int64(7)))
+def old_fps(h):
+    for a in ('num_faces', 'connectivity', 'num_vertices'):
+        h.attrs.__delitem__(a)
+edit('fps.h5', 'old_fps.h5', old_fps)
+edit('s.h5', 'bad_eigenvalues_int.h5', lambda h: replace(h, 'eigenvalues', np.arange(20, dtype=np.int32)))
+edit('s.h5', 'bad_mass_int.h5', lambda h: replace(h, 'mass', np.ones(162, np.int32)))
+edit('s.h5', 'bad_vertices_int.h5', lambda h: replace(h, 'mesh/vertices', np.zeros((162, 3), np.int64)))
+def eval_error(value, at):
+    def f(h):
+        v = h['error'][...]
+        v[at] = value
+        replace(h, 'error', v)
+    return f
+edit('e.h5', 'bad_eval_nan.h5', eval_error(np.nan, 0))
+edit('e.h5', 'bad_eval_negative.h5', eval_error(-0.5, 3))
+def weight(value):
+    def f(h):
+        w = h['weight'][...]
+        w[0] = value
+        replace(h, 'weight', w)
+    return f
+edit('m.h5', 'bad_matches_nan.h5', weight(np.nan))
+edit('m.h5', 'bad_matches_negative.h5', weight(-1.0))
+edit('m.h5', 'bad_matches_inf.h5', weight(np.inf))
+edit('f.h5', 'bad_forest_options_deep.h5', lambda h: h.attrs.__setitem__('options', '[' * 100000 + ']' * 100000))
 )PY");
     x.h5py = sh("/usr/bin/python3 " + q(py) + " " + q(d), err) == 0;
     if (!x.h5py) x.log += "h5py corruption script: " + test::slurp(err);
     // Files that need no tool.
     write_text(d / "text.h5", "not hdf5 at all\n");
     write_text(d / "empty.h5", "");
+    // TOSCA .mat files of the sphere, whole and cut short (as an interrupted copy leaves them).
+    const bool mats = write_mat(d / "mesh.mat", test::icosphere(2), false) && write_mat(d / "mesh_z.mat", test::icosphere(2), true);
+    if (!mats) x.log += "matio cannot write the .mat fixtures\n";
+    x.ok = x.ok && mats;
+    {
+      const std::string whole = test::slurp(d / "mesh.mat"), zipped = test::slurp(d / "mesh_z.mat");
+      write_text(d / "short8.mat", whole.substr(0, whole.size() - 8));
+      write_text(d / "short2000.mat", whole.substr(0, whole.size() - 2000));
+      write_text(d / "short_z.mat", zipped.substr(0, zipped.size() - 100));
+      write_text(d / "short_tag.mat", whole.substr(0, 132));  // the header and half a tag
+    }
+    // Configs nested 100,000 deep (the stages' stack overflowed on them).
+    write_text(d / "deep.json", "{\"wks\": {\"k_values\": " + nested(100000) + "}}");
+    write_text(d / "deep_other.json", "{\"_comment\": " + nested(100000) + "}");
     {
       const std::string good = test::slurp(d / "s.h5");
       write_text(d / "truncated.h5", good.substr(0, good.size() / 2));
@@ -160,6 +237,8 @@ std::string ply_header(const std::string& format, const std::string& vertex_prop
 const std::string kXyz = "property float x\nproperty float y\nproperty float z\n";
 const std::string kTetra = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
 const std::string kTetraFaces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+void add_hardening_cases(std::vector<Case>& c);
 
 std::vector<Case> cases() {
   std::vector<Case> c;
@@ -381,7 +460,187 @@ std::vector<Case> cases() {
   c.push_back({"colorize_csv_out_same", nullptr,
                bin("colorize") + " --test @F/s.h5 --reference @F/s.h5 --map @F/map.txt --out-test @OUT --out-reference @OUT",
                1, "same file"});
+  add_hardening_cases(c);
   return c;
+}
+
+/// Cases of the second hardening round: configs nested 100,000 deep at every stage, strict command-line
+/// values, the whole pipeline schema, derived and rfcorr-plan outputs that alias inputs, truncated .mat files,
+/// artifacts whose values would pass unseen (NaN errors and weights, integers for real numbers, samples of
+/// another mesh, no samples), unreadable files.
+void add_hardening_cases(std::vector<Case>& c) {
+  auto usage = [&](const std::string& name, const std::string& command, const std::string& fragment,
+                   std::function<void(const fs::path&)> make = nullptr) {
+    c.push_back({name, std::move(make), command, 1, fragment});
+  };
+  auto bad_input = [&](const std::string& name, const std::string& command, const std::string& fragment,
+                       bool needs_h5py = true) { c.push_back({name, nullptr, command, 2, fragment, needs_h5py}); };
+  // ---- a config nested 100,000 deep: every stage and command refuses it (it was SIGSEGV) ----------------
+  for (const auto& s : stage::stages()) {
+    usage("config_deep_" + s.name, bin(s.name) + " --config @F/deep.json", "nested deeper than");
+    for (const auto& command : s.commands)
+      usage("config_deep_" + s.name + "_" + command.name, bin(s.name) + " " + command.name + " --config @F/deep.json",
+            "nested deeper than");
+  }
+  const std::string wks = bin("wks") + " --spectrum @F/s.h5 --out @OUT";
+  usage("config_deep_in_a_comment", wks + " --config @F/deep_other.json", "nested deeper than");
+  usage("config_is_folder", wks + " --config @D/conf", "is a folder, not the config file",
+        [](const fs::path& d) { fs::create_directories(d / "conf"); });
+  usage("config_number_overflow", wks + " --config @D/c.json", "1e400",
+        [](const fs::path& d) { write_text(d / "c.json", R"({"wks": {"variance": 1e400}})"); });
+  usage("config_not_an_object", wks + " --config @D/c.json", "a config file is a JSON object",
+        [](const fs::path& d) { write_text(d / "c.json", "[1, 2]"); });
+  usage("config_trailing_garbage", wks + " --config @D/c.json", "not valid JSON",
+        [](const fs::path& d) { write_text(d / "c.json", R"({"wks": {}} x)"); });
+  usage("set_deep_list", wks + " --set 'wks.k_values=" + nested(50000) + "'", "nested deeper than");
+  usage("set_number_overflow", wks + " --set wks.variance=1e400", "wks.variance");
+  c.push_back({"config_missing", nullptr, wks + " --config @D/absent.json", 4, "absent.json: cannot open the config file"});
+  // ---- command-line values read whole, options given once --------------------------------------------
+  usage("threads_fraction", wks + " --threads 1.5", "--threads 1.5: expected a positive integer");
+  usage("threads_suffix", wks + " --threads 4x", "--threads 4x: expected a positive integer");
+  usage("threads_negative", wks + " --threads -2", "expected a positive integer");
+  usage("threads_empty", wks + " --threads=", "expected a positive integer");
+  usage("out_given_twice", bin("wks") + " --spectrum @F/s.h5 --out @OUT --out @D/other.h5", "--out given twice");
+  usage("input_given_twice", bin("wks") + " --spectrum @F/s.h5 --spectrum @F/small.s.h5 --out @OUT",
+        "--spectrum given twice");
+  usage("predict_num_trees_above_forest",
+        bin("predict") + " --forest @F/f.h5 --wks @F/w.h5 --out @OUT --set predict.num_trees=1000",
+        "predict.num_trees = 1000, but the forest has 2 trees");
+  // ---- pipelines: the whole schema before anything is written -------------------------------------------
+  const std::string plan = bin("plan") + " --data " + q(test::source_file("data/demo")) + " --out @D/plan --defaults " +
+                           q(test::source_file("configs/default.json")) + " --bin " + q(fs::path(RFCORR_BIN_DIR));
+  auto pipeline = [&](const std::string& name, const std::string& json, const std::string& fragment,
+                      const std::string& extra = "", int code = 1) {
+    c.push_back({name, [json](const fs::path& d) { write_text(d / "p.json", json); },
+                 plan + " --pipeline @D/p.json" + extra, code, fragment});
+  };
+  const std::string head = R"({"name": "x", "runs": [)";
+  const std::string run = R"({"id": "w", "train": ["wolf0"], "tests": ["wolf2"]})";
+  pipeline("pipeline_run_unknown_key", head + R"({"id": "w", "trian": ["wolf0"], "train": ["wolf0"], "tests": ["wolf2"]}]})",
+           "p.json: runs[0]: unknown key 'trian' (a run has the keys: id, train");
+  pipeline("pipeline_test_is_training_shape", head + R"({"id": "w", "train": ["wolf0", "wolf1"], "tests": ["wolf2", "wolf1"]}]})",
+           "runs[0] ('w'): tests[1]: shape 'wolf1' is also a training shape (train[1])");
+  pipeline("pipeline_duplicate_test", head + R"({"id": "w", "train": ["wolf0"], "tests": ["wolf2", "wolf1", "wolf2"]}]})",
+           "runs[0] ('w'): tests[2]: shape 'wolf2' is named twice (also tests[0])");
+  pipeline("pipeline_duplicate_train", head + R"({"id": "w", "train": ["wolf0", "wolf0"], "tests": ["wolf2"]}]})",
+           "runs[0] ('w'): train[1]: shape 'wolf0' is named twice");
+  pipeline("pipeline_top_level_not_object", "[1, 2]", "p.json: a pipeline must be a JSON object, got [1,2]");
+  pipeline("pipeline_top_level_string", "\"demo\"", "a pipeline must be a JSON object");
+  pipeline("pipeline_run_not_object", head + "3]}", "p.json: runs[0]: a run must be a JSON object, got 3");
+  pipeline("pipeline_runs_not_list", R"({"name": "x", "runs": {"id": "w"}})", "p.json: runs: must be a list of runs");
+  pipeline("pipeline_train_not_list", head + R"({"id": "w", "train": "wolf0", "tests": ["wolf2"]}]})",
+           "p.json: runs[0].train: must be a list of strings, got \"wolf0\"");
+  pipeline("pipeline_train_element_not_string", head + R"({"id": "w", "train": ["wolf0", 3], "tests": ["wolf2"]}]})",
+           "p.json: runs[0].train[1]: must be a string, got 3");
+  pipeline("pipeline_run_config_not_object", head + R"({"id": "w", "train": ["wolf0"], "tests": ["wolf2"], "config": 5}]})",
+           "p.json: runs[0].config: must be an object, got 5");
+  pipeline("pipeline_run_id_number", head + R"({"id": 7, "train": ["wolf0"], "tests": ["wolf2"]}]})",
+           "p.json: runs[0].id: must be a string, got 7");
+  pipeline("pipeline_pair_malformed", head + R"({"id": "w", "train": ["wolf0"], "tests": ["wolf2"], "pairs": [["wolf1"]]}]})",
+           "p.json: runs[0].pairs[0]: a pair is [M, N]");
+  pipeline("pipeline_methods_not_list", R"({"name": "x", "methods": "forest", "runs": [)" + run + "]}",
+           "p.json: methods: must be a list of strings");
+  pipeline("pipeline_seed_negative", R"({"name": "x", "seed": -1, "runs": [)" + run + "]}",
+           "p.json: seed: must be a non-negative integer, got -1");
+  pipeline("pipeline_symmetry_not_bool", R"({"name": "x", "symmetry": "yes", "runs": [)" + run + "]}",
+           "p.json: symmetry: must be true or false");
+  pipeline("pipeline_export_unknown_key", head + run + R"(], "export": [{"run": "w", "tset": "wolf2"}]})",
+           "p.json: export[0]: unknown key 'tset'");
+  pipeline("pipeline_correspondence_unknown_key", head + run + R"(], "correspondence": {"kind": "pairs", "pair": "x"}})",
+           "p.json: correspondence: unknown key 'pair'");
+  pipeline("pipeline_name_number", R"({"name": 5, "runs": []})", "p.json: name: must be a string, got 5");
+  pipeline("pipeline_deep_run_config",
+           head + R"({"id": "w", "train": ["wolf0"], "tests": ["wolf2"], "config": {"wks": {"k_values": )" + nested(100000) +
+               "}}}]}",
+           "nested deeper than");
+  pipeline("pipeline_number_overflow", R"({"name": "x", "seed": 1e400, "runs": []})", "1e400");
+  pipeline("pipeline_unknown_class", R"({"name": "x", "protocol": "per_class", "classes": ["zebra"], "train_count": 1})",
+           "classes[0]: no meshes of class 'zebra' here (the classes found: centaur, wolf)", "", 2);
+  const std::string good = R"({"name": "x", "runs": [{"id": "w", "train": ["wolf0", "wolf1"], "tests": ["wolf2"]}]})";
+  pipeline("plan_makefile_is_the_pipeline", good, "an output cannot also be an input", " --makefile @D/./p.json");
+  c.push_back({"plan_makefile_is_the_defaults",
+               [good](const fs::path& d) {
+                 write_text(d / "p.json", good);
+                 fs::copy_file(test::source_file("configs/default.json"), d / "d.json");
+               },
+               bin("plan") + " --data " + q(test::source_file("data/demo")) + " --out @D/plan --bin " +
+                   q(fs::path(RFCORR_BIN_DIR)) + " --pipeline @D/p.json --defaults @D/d.json --makefile @D/./d.json",
+               1, "an output cannot also be an input"});
+  pipeline("plan_bin_missing", good, "no-bin: no such folder", " --bin @D/no-bin");
+  pipeline("plan_out_is_a_file", good, "is a file; --out is the experiment's results folder", " --out @OUT");
+  c.push_back({"plan_pipeline_is_folder", [](const fs::path& d) { fs::create_directories(d / "p.json"); },
+               plan + " --pipeline @D/p.json", 1, "p.json: is a folder, not the pipeline"});
+  c.push_back({"plan_summary_pipeline_not_object",
+               [](const fs::path& d) {
+                 write_text(d / "p.json", "[]");
+                 write_text(d / "curves.csv", "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\n");
+               },
+               bin("plan") + " summary --pipeline @D/p.json --curves @D/curves.csv --out @OUT", 1,
+               "a pipeline must be a JSON object"});
+  // ---- outputs whose names the call derives, and the other writers' outputs -----------------------------
+  c.push_back({"eval_csv_errors_is_the_map",
+               [](const fs::path& d) { fs::copy_file(fixtures().dir / "map.txt", d / "m.errors.csv"); },
+               bin("eval") + " --map @D/m.errors.csv --target @F/s.h5 --out @OUT --csv @D/m --set eval.method=heat", 1,
+               "m.errors.csv, the same file as --map"});
+  c.push_back({"eval_csv_summary_is_the_truth",
+               [](const fs::path& d) { fs::copy_file(fixtures().dir / "map.txt", d / "m.summary.csv"); },
+               bin("eval") + " --map @F/map.txt --truth @D/m.summary.csv --target @F/s.h5 --out @OUT --csv @D/m "
+                             "--set eval.method=heat",
+               1, "the same file as --truth"});
+  c.push_back({"eval_csv_curve_is_a_folder", [](const fs::path& d) { fs::create_directories(d / "m.curve.csv"); },
+               bin("eval") + " --map @F/map.txt --target @F/s.h5 --out @OUT --csv @D/m --set eval.method=heat", 1,
+               "is a folder"});
+  usage("combine_plot_is_an_input", bin("eval") + " combine @D/e.h5 --out @OUT --plot @D/e.h5",
+        "an output cannot also be an input", [](const fs::path& d) { fs::copy_file(fixtures().dir / "e.h5", d / "e.h5"); });
+  usage("combine_table_is_a_folder", bin("eval") + " combine @F/e.h5 --out @OUT --table @D/t", "is a folder",
+        [](const fs::path& d) { fs::create_directories(d / "t"); });
+  usage("colorize_html_is_the_map",
+        bin("colorize") + " --test @F/s.h5 --reference @F/s.h5 --map @D/map.txt --html @D/map.txt",
+        "an output cannot also be an input", [](const fs::path& d) { fs::copy_file(fixtures().dir / "map.txt", d / "map.txt"); });
+  usage("labels_out_is_the_pairs",
+        bin("labels") + " --mesh @F/mesh.off --reference @F/mesh.off --pairs @D/pairs.txt --out @D/pairs.txt --set labels.base=0",
+        "an output cannot also be an input", [](const fs::path& d) { write_text(d / "pairs.txt", "0 0\n1 1\n"); });
+  // ---- truncated .mat files: said so, not blamed on a field ---------------------------------------------
+  const std::string spectrum = bin("spectrum") + " --out @OUT --set spectrum.num_eigenpairs=5 --mesh ";
+  bad_input("mat_truncated_8_bytes", spectrum + "@F/short8.mat", "short8.mat: truncated", false);
+  bad_input("mat_truncated_2000_bytes", spectrum + "@F/short2000.mat", "short2000.mat: truncated", false);
+  bad_input("mat_compressed_truncated", spectrum + "@F/short_z.mat", "short_z.mat: truncated", false);
+  bad_input("mat_truncated_in_a_tag", spectrum + "@F/short_tag.mat", "short_tag.mat: truncated", false);
+  // ---- values that used to pass unseen ------------------------------------------------------------------
+  const std::string gtmatch = bin("gtmatch") + " --test @F/s.h5 --reference @F/s.h5 --prediction @F/p.h5 --out @OUT --samples ";
+  bad_input("fps_no_samples", gtmatch + "@F/bad_fps_empty.h5", "bad_fps_empty.h5: holds no samples");
+  bad_input("fps_of_another_shape", gtmatch + "@F/small.fps.h5", "the samples were taken on a mesh of 42 vertices, but", false);
+  bad_input("fps_of_another_connectivity", gtmatch + "@F/bad_fps_connectivity.h5",
+            "the samples were taken on another mesh (320 faces, connectivity 0123456789abcdef)");
+  bad_input("fps_of_another_face_count", gtmatch + "@F/bad_fps_faces.h5", "samples of another shape");
+  bad_input("geodesics_sources_of_another_shape", bin("geodesics") + " --mesh @F/s.h5 --out @OUT --sources @F/small.fps.h5",
+            "samples of another shape", false);
+  c.push_back({"fps_empty_text", [](const fs::path& d) { write_text(d / "none.txt", "# no samples\n"); },
+               gtmatch + "@D/none.txt", 2, "none.txt: holds no samples"});
+  bad_input("spectrum_eigenvalues_int32", bin("wks") + " --spectrum @F/bad_eigenvalues_int.h5 --out @OUT",
+            "dataset '/eigenvalues' is stored as 32-bit integers, but holds real numbers");
+  bad_input("spectrum_mass_int32", bin("wks") + " --spectrum @F/bad_mass_int.h5 --out @OUT", "'/mass' is stored as 32-bit integers");
+  bad_input("spectrum_vertices_int64", bin("fps") + " --mesh @F/bad_vertices_int.h5 --out @OUT",
+            "'/mesh/vertices' is stored as 64-bit integers");
+  bad_input("combine_nan_error", bin("eval") + " combine @F/e.h5 @F/bad_eval_nan.h5 --out @OUT",
+            "bad_eval_nan.h5: /error[0]: error nan: an error is a distance");
+  bad_input("combine_negative_error", bin("eval") + " combine @F/bad_eval_negative.h5 --out @OUT",
+            "bad_eval_negative.h5: /error[3]: error -0.5");
+  const std::string fmap = bin("fmap") + " --test @F/s.h5 --reference @F/s.h5 --prediction @F/p.h5 --out @OUT --matches ";
+  bad_input("matches_nan_weight", fmap + "@F/bad_matches_nan.h5", "bad_matches_nan.h5: /weight[0]: weight nan");
+  bad_input("matches_negative_weight", fmap + "@F/bad_matches_negative.h5", "bad_matches_negative.h5: /weight[0]");
+  bad_input("matches_infinite_weight", fmap + "@F/bad_matches_inf.h5", "bad_matches_inf.h5: /weight[0]");
+  bad_input("forest_options_deep", bin("predict") + " --forest @F/bad_forest_options_deep.h5 --wks @F/w.h5 --out @OUT",
+            "attribute options: its JSON: JSON nested deeper than");
+  // An unreadable artifact says so (root reads every file: the stage runs as nobody then).
+  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  c.push_back({"h5_permission_denied",
+               [](const fs::path& d) {
+                 fs::copy_file(fixtures().dir / "s.h5", d / "locked.h5");
+                 fs::permissions(d / "locked.h5", fs::perms::none);
+               },
+               as_user + bin("wks") + " --spectrum @D/locked.h5 --out @OUT", 4,
+               "locked.h5: cannot open for reading: Permission denied"});
 }
 
 std::string expand(std::string s, const fs::path& d, const fs::path& f, const fs::path& out) {
@@ -394,6 +653,18 @@ std::string expand(std::string s, const fs::path& d, const fs::path& f, const fs
   return s;
 }
 
+/// Every entry under `dir` (but the call's stderr), with the content of each regular file: what a refused call
+/// must leave as it found it (its inputs, the pipeline, the defaults, nothing new).
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = fs::relative(e.path(), dir).string();
+    if (name == "stderr.txt") continue;
+    out[name] = e.is_regular_file() && !e.is_symlink() ? test::slurp(e.path()) : std::string("(not a regular file)");
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("malformed inputs: exit code, message, the previous artifact unchanged, no temporary left",
@@ -402,7 +673,7 @@ TEST_CASE("malformed inputs: exit code, message, the previous artifact unchanged
   INFO(fx.log);
   REQUIRE(fx.ok);
   const auto all = cases();
-  CHECK(all.size() >= 60);
+  CHECK(all.size() >= 200);
   int run = 0;
   for (const Case& k : all) {
     if (k.needs_h5py && !fx.h5py) continue;
@@ -411,19 +682,22 @@ TEST_CASE("malformed inputs: exit code, message, the previous artifact unchanged
     fs::create_directories(d);
     if (k.make) k.make(d);
     write_text(out, kPrevious);
+    const auto before = snapshot(d);
     const std::string command = expand(k.command, d, fx.dir, out) + " --quiet";
     const int code = test::run(command, err);
     const std::string message = test::slurp(err);
-    INFO(k.name << ": " << command << "\n" << message);
+    INFO(k.name << ": " << (command.size() > 600 ? command.substr(0, 600) + "..." : command) << "\n" << message);
     CHECK(code == k.code);
-    CHECK_THAT(message, Catch::Contains(k.fragment));
+    CHECK_THAT(message, Catch::Contains(expand(k.fragment, d, fx.dir, out)));
+    CHECK(message.find(".tmp.") == std::string::npos);  // messages name the outputs, never their temporaries
     CHECK(test::slurp(out) == kPrevious);
+    CHECK(snapshot(d) == before);
     CHECK(temporaries(d).empty());
     CHECK(temporaries(fx.dir).empty());
     CHECK(!fs::exists(d / "plan"));  // rfcorr-plan's results folder: nothing written for a refused pipeline
     ++run;
   }
-  CHECK(run >= (fx.h5py ? 60 : 45));
+  CHECK(run >= (fx.h5py ? 200 : 150));
 }
 
 TEST_CASE("a symlinked output is written through to its target and the link stays", "[reliability]") {
@@ -597,4 +871,243 @@ TEST_CASE("an estimate above the output size limit is refused, and the same call
   CHECK(test::run(predict + " --force", err) == 0);
   CHECK(test::slurp(out).rfind("\x89HDF", 0) == 0);
   CHECK(temporaries(d).empty());
+}
+
+namespace {
+
+/// Pairs `i perm(i)` for every vertex of the 162-vertex sphere: rfcorr-labels turns them into a labelling.
+void write_pairs(const fs::path& p, int shift) {
+  std::ofstream out(p);
+  for (int i = 0; i < 162; ++i) out << i << " " << (i + shift) % 162 << "\n";
+}
+
+/// rfcorr-labels of the fixture sphere with `pairs` into `out`.
+std::string labels_command(const fs::path& pairs, const fs::path& out) {
+  const fs::path mesh = fixtures().dir / "mesh.off";
+  return bin("labels") + " --mesh " + q(mesh) + " --reference " + q(mesh) + " --pairs " + q(pairs) + " --out " + q(out) +
+         " --set labels.base=0 --quiet";
+}
+
+/// Every file under `dir` with its content.
+std::map<std::string, std::string> files_under(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = test::slurp(e.path());
+  return out;
+}
+
+bool any_temporary(const std::map<std::string, std::string>& files) {
+  for (const auto& [name, content] : files)
+    if (name.find(".tmp") != std::string::npos) return true;
+  return false;
+}
+
+/// rfcorr-plan of a two-run pipeline on the demo data into `out` (`trees` makes the config files differ).
+std::string plan_command(const fs::path& dir, const fs::path& out, int trees) {
+  write_text(dir / "p.json", R"({"name": "x", "config": {"train": {"num_trees": )" + std::to_string(trees) +
+                                 R"(}}, "runs": [{"id": "w", "train": ["wolf0", "wolf1"], "tests": ["wolf2"]}]})");
+  return bin("plan") + " --pipeline " + q(dir / "p.json") + " --data " + q(test::source_file("data/demo")) + " --out " +
+         q(out) + " --defaults " + q(test::source_file("configs/default.json")) + " --bin " + q(fs::path(RFCORR_BIN_DIR)) +
+         " --quiet";
+}
+
+/// Fills the file system of `dir` to the last block.
+void fill_disk(const fs::path& dir) {
+  std::ofstream filler(dir / "filler", std::ios::binary | std::ios::app);
+  const std::string block(4096, 'x');
+  for (int i = 0; i < 100000 && filler; ++i) filler << block << std::flush;
+  std::ofstream small(dir / "filler2", std::ios::binary);  // the last partial block
+  for (int i = 0; i < 4096 && small; ++i) small << 'x' << std::flush;
+}
+
+}  // namespace
+
+TEST_CASE("a full disk: rfcorr-labels, rfcorr-plan and rfcorr-eval combine --plot fail with exit 4, every previous "
+          "file intact, no temporary left",
+          "[reliability]") {
+  const Fixtures& fx = fixtures();
+  REQUIRE(fx.ok);
+  const fs::path d = test::scratch_dir("reliability_disk_full_writers"), mnt = d / "small", err = d / "err.txt";
+  fs::create_directories(mnt);
+  if (::geteuid() != 0 || ::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=2m") != 0) {
+    std::cout << "RFCORR-SKIP: cannot mount a 2 MB tmpfs here (needs root); the disk-full writers are not tested" << std::endl;
+    return;
+  }
+  struct Unmount {
+    fs::path p;
+    ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
+  } unmount{mnt};
+  // The previous results, written while there is room.
+  write_pairs(d / "a.txt", 0);
+  write_pairs(d / "b.txt", 5);
+  REQUIRE(test::run(labels_command(d / "a.txt", mnt / "labels.txt"), err) == 0);
+  REQUIRE(test::run(plan_command(d, mnt / "plan", 3), err) == 0);
+  // The plot's artifact on the roomy disk, so that the plot is what fails.
+  const std::string combine = bin("eval") + " combine " + q(fx.dir / "e.h5") + " --out " + q(d / "c.h5") + " --plot " +
+                              q(mnt / "c.png") + " --quiet --title ";
+  const bool gnuplot = test::run(combine + "first", err) == 0;
+  INFO(test::slurp(err));
+  const std::string previous_artifact = gnuplot ? test::slurp(d / "c.h5") : "";
+  const auto previous = files_under(mnt);
+  REQUIRE(previous.count("labels.txt") == 1);
+  REQUIRE(previous.count("plan/plan.mk") == 1);
+  REQUIRE(previous.count("plan/work/config/train.json") == 1);
+  fill_disk(mnt);
+  auto check_failed = [&](const std::string& what, int code, const std::string& output) {
+    const std::string message = test::slurp(err);
+    INFO(what << ": " << message);
+    CHECK(code == 4);
+    CHECK_THAT(message, Catch::Contains(output) && Catch::Contains("disk full"));
+    CHECK(message.find(".tmp") == std::string::npos);
+    CHECK(message.find("does the folder exist") == std::string::npos);
+    auto now = files_under(mnt);
+    now.erase("filler");
+    now.erase("filler2");
+    CHECK(now == previous);
+    CHECK_FALSE(any_temporary(now));
+  };
+  check_failed("labels", test::run(labels_command(d / "b.txt", mnt / "labels.txt"), err), "labels.txt: cannot write");
+  check_failed("plan", test::run(plan_command(d, mnt / "plan", 4), err), "cannot write");
+  if (gnuplot) {
+    check_failed("combine --plot", test::run(combine + "second", err), "c.png: cannot write");
+    CHECK(test::slurp(d / "c.h5") == previous_artifact);  // all outputs of the call, or none
+  } else std::cout << "RFCORR-SKIP: gnuplot is not installed; combine --plot on a full disk is not tested" << std::endl;
+}
+
+TEST_CASE("a file-size limit (SIGXFSZ) is a full disk: exit 4 naming the output, the previous file intact, no "
+          "temporary left",
+          "[reliability]") {
+  const Fixtures& fx = fixtures();
+  REQUIRE(fx.ok);
+  const fs::path d = test::scratch_dir("reliability_file_size_limit"), err = d / "err.txt";
+  // ulimit -f counts 512-byte blocks in dash (/bin/sh).
+  struct Writer {
+    std::string name, command, output;
+  };
+  write_pairs(d / "a.txt", 0);
+  const std::vector<Writer> writers = {
+      {"spectrum (HDF5)", "ulimit -f 100; " + bin("spectrum") + " --mesh " + q(test::source_file("data/demo/wolf0.off")) +
+                              " --out " + q(d / "s.h5") + " --quiet",
+       "s.h5"},
+      {"labels (text)", "ulimit -f 1; " + labels_command(d / "a.txt", d / "labels.txt"), "labels.txt"},
+      {"plan (many files)", "ulimit -f 1; " + plan_command(d, d / "plan", 3), "plan"},
+  };
+  for (const auto& w : writers) {
+    INFO(w.name);
+    const bool folder = w.output == "plan";  // rfcorr-plan's results folder: no file of it may appear
+    if (!folder) write_text(d / w.output, kPrevious);
+    const int code = test::run("(" + w.command + ")", err);
+    const std::string message = test::slurp(err);
+    INFO(message);
+    CHECK(code == 4);  // not killed by SIGXFSZ (the shell's 153)
+    CHECK_THAT(message, Catch::Contains(w.output) && Catch::Contains("file-size limit"));
+    CHECK(message.find(".tmp") == std::string::npos);
+    if (!folder) CHECK(test::slurp(d / w.output) == kPrevious);
+    if (folder && fs::exists(d / "plan")) CHECK(files_under(d / "plan").empty());
+    CHECK(temporaries(d).empty());
+  }
+}
+
+TEST_CASE("two concurrent writers of one output: each reports success and the file is one of theirs, whole",
+          "[reliability]") {
+  const Fixtures& fx = fixtures();
+  REQUIRE(fx.ok);
+  const fs::path d = test::scratch_dir("reliability_concurrent"), out = d / "labels.txt";
+  write_pairs(d / "a.txt", 0);
+  write_pairs(d / "b.txt", 7);
+  REQUIRE(test::run(labels_command(d / "a.txt", d / "expected_a.txt"), d / "err.txt") == 0);
+  REQUIRE(test::run(labels_command(d / "b.txt", d / "expected_b.txt"), d / "err.txt") == 0);
+  const std::string a = test::slurp(d / "expected_a.txt"), b = test::slurp(d / "expected_b.txt");
+  REQUIRE(a != b);
+  for (int round = 0; round < 10; ++round) {
+    INFO("round " << round);
+    const int code = test::run("(" + labels_command(d / "a.txt", out) + " & a=$!; " + labels_command(d / "b.txt", out) +
+                                   " & b=$!; wait $a; x=$?; wait $b; y=$?; exit $((x + y)))",
+                               d / "err.txt");
+    CHECK(code == 0);
+    const std::string now = test::slurp(out);
+    CHECK((now == a || now == b));
+  }
+  CHECK(temporaries(d).empty());
+}
+
+/// The address space of the memory-limit case, in KB: above what the stage needs to start (its libraries and
+/// thread stacks), below the prediction's blocks.
+constexpr long kPredictAddressSpaceKb = 600000;
+
+TEST_CASE("std::bad_alloc inside forest::predict's parallel region under a memory limit is exit 3 'out of memory', "
+          "not an abort",
+          "[reliability]") {
+  const fs::path d = test::scratch_dir("reliability_memory_limit"), err = d / "err.txt";
+  // A forest of max_depth 0 predicts every label at every vertex: 8 trees of one leaf reach nearly all 10,242
+  // labels, about 10^8 entries and 0.8 GB in the region's blocks, which the size estimate allows (2.5 GB, below
+  // 8 GB) and the address space set here does not.
+  mesh::write_off((d / "big.off").string(), test::icosphere(5));
+  const std::string setup[] = {
+      bin("spectrum") + " --mesh " + q(d / "big.off") + " --out " + q(d / "s.h5") + " --set spectrum.num_eigenpairs=10",
+      bin("wks") + " --spectrum " + q(d / "s.h5") + " --out " + q(d / "w.h5") +
+          " --set 'wks.k_values=[4,9]' --set wks.num_energies=5",
+      bin("train") + " --wks " + q(d / "w.h5") + " --out " + q(d / "f.h5") +
+          " --set train.num_trees=8 --set train.max_depth=0",
+  };
+  for (const auto& s : setup) REQUIRE(test::run(s + " --quiet", err) == 0);
+  write_text(d / "p.h5", kPrevious);
+  const int code = test::run("(ulimit -v " + std::to_string(kPredictAddressSpaceKb) + "; RFCORR_NO_TUNING=1 " + bin("predict") + " --forest " + q(d / "f.h5") + " --wks " +
+                                 q(d / "w.h5") + " --out " + q(d / "p.h5") + " --threads 2 --quiet)",
+                             err);
+  const std::string message = test::slurp(err);
+  INFO(message);
+  CHECK(code == 3);  // an abort would be -1 here (the shell's 134)
+  CHECK_THAT(message, Catch::Contains("out of memory") && Catch::Contains("ulimit -v"));
+  CHECK(test::slurp(d / "p.h5") == kPrevious);
+  CHECK(temporaries(d).empty());
+}
+
+TEST_CASE("a valid 255-character output name is written (its temporary within NAME_MAX)", "[reliability]") {
+  const Fixtures& fx = fixtures();
+  REQUIRE(fx.ok);
+  const fs::path d = test::scratch_dir("reliability_long_name"), err = d / "err.txt";
+  const std::string name = std::string(252, 'w') + ".h5";
+  REQUIRE(name.size() == 255);
+  CHECK(test::run(bin("fps") + " --mesh " + q(fx.dir / "s.h5") + " --out " + q(d / name) + " --set fps.num_samples=5 --quiet",
+                  err) == 0);
+  INFO(test::slurp(err));
+  CHECK(test::slurp(d / name).rfind("\x89HDF", 0) == 0);
+  write_pairs(d / "a.txt", 0);
+  const std::string text = std::string(251, 'l') + ".txt";
+  CHECK(test::run(labels_command(d / "a.txt", d / text), err) == 0);
+  CHECK(fs::is_regular_file(d / text));
+  CHECK(temporaries(d).empty());
+}
+
+TEST_CASE("rfcorr-plan --makefile with a bare file name writes it in the current folder", "[reliability]") {
+  const fs::path d = test::scratch_dir("reliability_plan_makefile"), err = d / "err.txt";
+  const std::string command = "cd " + q(d) + " && " + plan_command(d, d / "plan", 3) + " --makefile other.mk";
+  CHECK(test::run(command, err) == 0);
+  INFO(test::slurp(err));
+  CHECK(test::slurp(d / "other.mk").find("rfcorr-") != std::string::npos);
+  CHECK(!fs::exists(d / "plan" / "plan.mk"));
+  CHECK(temporaries(d).empty());
+}
+
+TEST_CASE("fps artifacts written before they recorded their mesh are still read; whole .mat fixtures read back",
+          "[reliability]") {
+  const Fixtures& fx = fixtures();
+  REQUIRE(fx.ok);
+  const fs::path d = test::scratch_dir("reliability_old_fps"), err = d / "err.txt";
+  if (fx.h5py) {
+    CHECK(test::run(bin("gtmatch") + " --test " + q(fx.dir / "s.h5") + " --reference " + q(fx.dir / "s.h5") +
+                        " --prediction " + q(fx.dir / "p.h5") + " --samples " + q(fx.dir / "old_fps.h5") + " --out " +
+                        q(d / "m.h5") + " --quiet",
+                    err) == 0);
+    INFO(test::slurp(err));
+    CHECK(fs::is_regular_file(d / "m.h5"));
+  }
+  // The samples of the fixture record the sphere they sampled, and gtmatch accepted them above (fixtures).
+  for (const char* mat : {"mesh.mat", "mesh_z.mat"}) {
+    INFO(mat);
+    CHECK(test::run(bin("spectrum") + " --mesh " + q(fx.dir / mat) + " --out " + q(d / "s.h5") +
+                        " --set spectrum.num_eigenpairs=5 --quiet",
+                    err) == 0);
+  }
 }
