@@ -28,6 +28,11 @@ LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, MassType mass
   return p;
 }
 
+namespace {
+// The smallest eigenvalue a solve may return, relative to the largest: computed zeros are 1e-13 or so.
+constexpr double kNegativeEigenvalue = 1e-6;
+}  // namespace
+
 void check_residual(double residual, const std::string& name) {
   // Converged Ritz pairs have residuals of 1e-12 to 3e-8 (TOSCA, KIDS); far more means W - shift A was too
   // ill-conditioned for the solves (faces of nearly zero area: slivers just above the zero-area threshold
@@ -81,6 +86,16 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
   EigenDecomposition d = smallest_eigenpairs(problem.W, problem.mass, k, options.shift,
                                              options.factorization, eo);
   check_residual(d.stats.max_residual, name);
+  // W is positive semi-definite for every mesh (a sum of element stiffness matrices): an eigenvalue well below
+  // zero is rounding in W - shift A gone wrong, as faces of nearly zero area do (lambda_1 = -728.7 on a wolf
+  // with cap slivers just above the zero-area threshold, at a residual of 7e-6 that passed).
+  if (d.values.size() > 0 && d.values(0) < -kNegativeEigenvalue * std::max(1.0, std::abs(d.values(d.values.size() - 1)))) {
+    std::ostringstream m;
+    m << name << ": eigenvalue " << d.values(0) << " is negative (the Laplacian has none below 0; the largest is "
+      << d.values(d.values.size() - 1) << "): W - shift A is too ill-conditioned for the solves, typically from faces "
+      << "of nearly zero area (slivers): repair or remesh them";
+    throw NumericalError(m.str());
+  }
   Spectrum s;
   s.mesh = problem.mesh;
   s.scale = problem.scale;

@@ -22,10 +22,13 @@
 #include <map>
 #include <thread>
 
+#include "mesh/read.hpp"
 #include "mesh/write.hpp"
+#include "spectral/spectrum.hpp"
 #include "spectral/spectral_test_util.hpp"
 #include "stage/registry.hpp"
 #include "test_support.hpp"
+#include "util/error.hpp"
 
 using namespace rfcorr;
 namespace fs = std::filesystem;
@@ -464,6 +467,35 @@ std::vector<Case> cases() {
   return c;
 }
 
+/// The wolf with cap slivers: faces whose apex is moved towards the midpoint of the opposite edge until their
+/// area is 3e-10 of the mean, just above the zero-area threshold (1e-10), no two sharing a vertex's faces.
+mesh::TriMesh sliver_wolf() {
+  mesh::TriMesh m = mesh::read_mesh(test::source_file("data/demo/wolf0.off").string());
+  auto area = [&](int f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    return 0.5 * (b - a).cross(c - a).norm();
+  };
+  double mean = 0;
+  for (int f = 0; f < m.num_faces(); ++f) mean += area(f) / m.num_faces();
+  std::vector<std::vector<int>> faces_of(size_t(m.num_vertices()));
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) faces_of[size_t(m.F(f, c))].push_back(f);
+  std::vector<bool> touched(size_t(m.num_faces()), false);
+  for (int f = 0, made = 0; f < m.num_faces() && made < 1000; f += std::max(1, m.num_faces() / 1000)) {
+    bool free = true;
+    for (int c = 0; c < 3; ++c)
+      for (int g : faces_of[size_t(m.F(f, c))]) free = free && !touched[size_t(g)];
+    if (!free) continue;
+    const double t = 3e-10 * mean / area(f);
+    const Eigen::RowVector3d mid = 0.5 * (m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2)));
+    m.V.row(m.F(f, 0)) = mid + t * (m.V.row(m.F(f, 0)) - mid);
+    for (int c = 0; c < 3; ++c)
+      for (int g : faces_of[size_t(m.F(f, c))]) touched[size_t(g)] = true;
+    ++made;
+  }
+  return m;
+}
+
 /// Cases of the second hardening round: configs nested 100,000 deep at every stage, strict command-line
 /// values, the whole pipeline schema, derived and rfcorr-plan outputs that alias inputs, truncated .mat files,
 /// artifacts whose values would pass unseen (NaN errors and weights, integers for real numbers, samples of
@@ -632,6 +664,10 @@ void add_hardening_cases(std::vector<Case>& c) {
   bad_input("matches_infinite_weight", fmap + "@F/bad_matches_inf.h5", "bad_matches_inf.h5: /weight[0]");
   bad_input("forest_options_deep", bin("predict") + " --forest @F/bad_forest_options_deep.h5 --wks @F/w.h5 --out @OUT",
             "attribute options: its JSON: JSON nested deeper than");
+  // Sliver faces just above the zero-area threshold: the solve is refused naming the mesh (it passed with
+  // lambda_1 = -728.7).
+  c.push_back({"mesh_sliver_faces", [](const fs::path& d) { mesh::write_off((d / "slivers.off").string(), sliver_wolf()); },
+               bin("spectrum") + " --mesh @D/slivers.off --out @OUT", 3, "slivers.off: eigen"});
   // An unreadable artifact says so (root reads every file: the stage runs as nobody then).
   const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
   c.push_back({"h5_permission_denied",
@@ -1033,27 +1069,28 @@ TEST_CASE("two concurrent writers of one output: each reports success and the fi
 
 /// The address space of the memory-limit case, in KB: above what the stage needs to start (its libraries and
 /// thread stacks), below the prediction's blocks.
-constexpr long kPredictAddressSpaceKb = 600000;
+constexpr long kPredictAddressSpaceKb = 300000;
 
 TEST_CASE("std::bad_alloc inside forest::predict's parallel region under a memory limit is exit 3 'out of memory', "
           "not an abort",
           "[reliability]") {
   const fs::path d = test::scratch_dir("reliability_memory_limit"), err = d / "err.txt";
-  // A forest of max_depth 0 predicts every label at every vertex: 8 trees of one leaf reach nearly all 10,242
-  // labels, about 10^8 entries and 0.8 GB in the region's blocks, which the size estimate allows (2.5 GB, below
-  // 8 GB) and the address space set here does not.
-  mesh::write_off((d / "big.off").string(), test::icosphere(5));
+  // A forest of max_depth 0 predicts every label at every vertex: 4 trees of one leaf on the wolf reach nearly
+  // all 4,344 labels, about 1.9 x 10^7 entries built in the region's blocks, which the size estimate allows
+  // (0.45 GB, below 8 GB) and the address space set here does not (the build of main aborted: exit 134).
   const std::string setup[] = {
-      bin("spectrum") + " --mesh " + q(d / "big.off") + " --out " + q(d / "s.h5") + " --set spectrum.num_eigenpairs=10",
+      bin("spectrum") + " --mesh " + q(test::source_file("data/demo/wolf0.off")) + " --out " + q(d / "s.h5") +
+          " --set spectrum.num_eigenpairs=20",
       bin("wks") + " --spectrum " + q(d / "s.h5") + " --out " + q(d / "w.h5") +
           " --set 'wks.k_values=[4,9]' --set wks.num_energies=5",
       bin("train") + " --wks " + q(d / "w.h5") + " --out " + q(d / "f.h5") +
-          " --set train.num_trees=8 --set train.max_depth=0",
+          " --set train.num_trees=4 --set train.max_depth=0",
   };
-  for (const auto& s : setup) REQUIRE(test::run(s + " --quiet", err) == 0);
+  for (const auto& s : setup) REQUIRE(test::run("RFCORR_NO_TUNING=1 " + s + " --quiet", err) == 0);
   write_text(d / "p.h5", kPrevious);
-  const int code = test::run("(ulimit -v " + std::to_string(kPredictAddressSpaceKb) + "; RFCORR_NO_TUNING=1 " + bin("predict") + " --forest " + q(d / "f.h5") + " --wks " +
-                                 q(d / "w.h5") + " --out " + q(d / "p.h5") + " --threads 2 --quiet)",
+  const int code = test::run("(ulimit -v " + std::to_string(kPredictAddressSpaceKb) + "; RFCORR_NO_TUNING=1 " +
+                                 bin("predict") + " --forest " + q(d / "f.h5") + " --wks " + q(d / "w.h5") + " --out " +
+                                 q(d / "p.h5") + " --threads 2 --quiet)",
                              err);
   const std::string message = test::slurp(err);
   INFO(message);
@@ -1110,4 +1147,12 @@ TEST_CASE("fps artifacts written before they recorded their mesh are still read;
                         " --set spectrum.num_eigenpairs=5 --quiet",
                     err) == 0);
   }
+}
+
+TEST_CASE("an eigenpair residual far above the tolerance is refused naming the mesh", "[reliability]") {
+  CHECK_NOTHROW(spectral::check_residual(3e-8, "m.off"));  // converged pairs: 1e-12 to 3e-8
+  CHECK_NOTHROW(spectral::check_residual(1e-5, "m.off"));  // a warning only
+  CHECK_THROWS_AS(spectral::check_residual(1104, "m.off"), NumericalError);
+  CHECK_THROWS_WITH(spectral::check_residual(1104, "m.off"), Catch::StartsWith("m.off: eigenpair residual 1104"));
+  CHECK_THROWS_AS(spectral::check_residual(std::nan(""), "m.off"), NumericalError);
 }
