@@ -95,7 +95,7 @@ TEST_CASE("outputs that are inputs, written twice, folders, devices or FIFOs are
   put(d / "in.off", "input");
   fs::create_symlink("in.off", d / "alias.off");
   {
-    io::OutputTransaction tx({{"--mesh", (d / "in.off").string()}, {"--out", (d / "alias.off").string()}});
+    io::OutputTransaction tx({{"--mesh", (d / "in.off").string(), false}, {"--out", (d / "alias.off").string(), true}});
     CHECK_THROWS_AS(io::OutputFile((d / "alias.off").string()), UsageError);
     io::OutputFile once((d / "x.h5").string());
     CHECK_THROWS_AS(io::OutputFile((d / "x.h5").string()), UsageError);

@@ -709,6 +709,7 @@ TEST_CASE("malformed inputs: exit code, message, the previous artifact unchanged
   INFO(fx.log);
   REQUIRE(fx.ok);
   const auto all = cases();
+  std::cout << "reliability: " << all.size() << " cases of malformed input" << std::endl;
   CHECK(all.size() >= 200);
   int run = 0;
   for (const Case& k : all) {
