@@ -598,8 +598,13 @@ void add_hardening_cases(std::vector<Case>& c) {
                bin("plan") + " --data " + q(test::source_file("data/demo")) + " --out @D/plan --bin " +
                    q(fs::path(RFCORR_BIN_DIR)) + " --pipeline @D/p.json --defaults @D/d.json --makefile @D/./d.json",
                1, "an output cannot also be an input"});
-  pipeline("plan_bin_missing", good, "no-bin: no such folder", " --bin @D/no-bin");
-  pipeline("plan_out_is_a_file", good, "is a file; --out is the experiment's results folder", " --out @OUT");
+  const std::string plan_without = bin("plan") + " --data " + q(test::source_file("data/demo")) + " --defaults " +
+                                   q(test::source_file("configs/default.json")) + " --pipeline @D/p.json";
+  c.push_back({"plan_bin_missing", [good](const fs::path& d) { write_text(d / "p.json", good); },
+               plan_without + " --out @D/plan --bin @D/no-bin", 1, "--bin @D/no-bin: no such folder"});
+  c.push_back({"plan_out_is_a_file", [good](const fs::path& d) { write_text(d / "p.json", good); },
+               plan_without + " --bin " + q(fs::path(RFCORR_BIN_DIR)) + " --out @OUT", 1,
+               "is a file; --out is the experiment's results folder"});
   c.push_back({"plan_pipeline_is_folder", [](const fs::path& d) { fs::create_directories(d / "p.json"); },
                plan + " --pipeline @D/p.json", 1, "p.json: is a folder, not the pipeline"});
   c.push_back({"plan_summary_pipeline_not_object",
