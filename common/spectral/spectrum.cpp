@@ -87,7 +87,7 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
                                              options.factorization, eo);
   check_residual(d.stats.max_residual, name);
   // W is positive semi-definite for every mesh (a sum of element stiffness matrices): an eigenvalue well below
-  // zero is rounding in W - shift A gone wrong, as faces of nearly zero area do (lambda_1 = -728.7 on a wolf
+  // zero is rounding in W - shift A gone wrong, as faces of nearly zero area do (eigenvalues -849 and -729 on a wolf
   // with cap slivers just above the zero-area threshold, at a residual of 7e-6 that passed).
   if (d.values.size() > 0 && d.values(0) < -kNegativeEigenvalue * std::max(1.0, std::abs(d.values(d.values.size() - 1)))) {
     std::ostringstream m;

@@ -101,7 +101,8 @@ void check_residual(double residual, const std::string& name);
 /// @param[in] options  the "spectrum" section
 /// @param[in] name     the mesh's file name, for messages
 /// @throws InputError when the mesh has too few vertices for k or is disconnected with disconnected = error,
-///         NumericalError when the solver fails or its residual is far above the tolerance (check_residual)
+///         NumericalError when the solver fails, its residual is far above the tolerance (check_residual) or an
+///         eigenvalue is below zero (W is positive semi-definite: rounding gone wrong, typically sliver faces)
 Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name);
 
 /// orient_faces (when options.orient), make_laplacian_problem, then solve_spectrum.

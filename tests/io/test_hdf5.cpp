@@ -83,7 +83,9 @@ TEST_CASE("dense arrays, vectors and attributes round trip", "[io]") {
   CHECK(dims == std::vector<hsize_t>{5, 3});
   CHECK(io::read_vector<double>(f.root(), "v") == v);
   CHECK(io::read_vector<int32_t>(f.root(), "idx") == idx);
-  CHECK(io::read_vector<double>(f.root(), "idx").cast<int32_t>() == idx);  // HDF5 converts types on read
+  CHECK(io::read_vector<float>(f.root(), "v").cast<double>().isApprox(v, 1e-6));  // HDF5 converts types on read
+  // ... but not integers to real numbers: a real-valued dataset stored as integers lost its fractions.
+  CHECK_THROWS_WITH(io::read_vector<double>(f.root(), "idx"), Catch::Contains("'/idx' is stored as 32-bit integers"));
   CHECK(io::read_attr_string(g, "name") == "ünïcode text");
   CHECK(io::read_attr_double(g, "pi") == 3.25);
   CHECK(io::read_attr_int(g, "n") == (int64_t(1) << 40));

@@ -275,7 +275,7 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
   CHECK_THAT(message(json::array({{{"run", "a"}, {"test", "cat2"}}, {{"run", "a"}, {"test", "cat2"}, {"method", "regularized"}}})),
              Catch::Contains("exported twice"));
   CHECK_THAT(message(json::array({{{"run", "a"}, {"test", "cat2"}, {"shape", "x"}}})), Catch::Contains("unknown key 'shape'"));
-  CHECK_THAT(message(json::object({{"run", "a"}})), Catch::Contains("is a list"));
+  CHECK_THAT(message(json::object({{"run", "a"}})), Catch::Contains("export: must be a list of"));
   CHECK(message(json::array()) == "(no error)");
 }
 

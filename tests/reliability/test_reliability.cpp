@@ -670,7 +670,7 @@ void add_hardening_cases(std::vector<Case>& c) {
   bad_input("forest_options_deep", bin("predict") + " --forest @F/bad_forest_options_deep.h5 --wks @F/w.h5 --out @OUT",
             "attribute options: its JSON: JSON nested deeper than");
   // Sliver faces just above the zero-area threshold: the solve is refused naming the mesh (it passed with
-  // lambda_1 = -728.7).
+  // eigenvalues of -849 and -729).
   c.push_back({"mesh_sliver_faces", [](const fs::path& d) { mesh::write_off((d / "slivers.off").string(), sliver_wolf()); },
                bin("spectrum") + " --mesh @D/slivers.off --out @OUT", 3, "slivers.off: eigen"});
   // An unreadable artifact says so (root reads every file: the stage runs as nobody then).
