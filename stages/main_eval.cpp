@@ -7,6 +7,7 @@
 #include "eval/inputs.hpp"
 #include "eval/output.hpp"
 #include "geodesic/mesh_input.hpp"
+#include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -103,6 +104,8 @@ int main(int argc, char** argv) {
       throw UsageError("--map-dataset: give one dataset for all maps or one per map (" + std::to_string(K) + ")");
     if (!labels.empty() && labels.size() != K) throw UsageError("--label: give one label per map (" + std::to_string(K) + ")");
     if (K > 1 && !csv_path.empty()) throw UsageError("--csv takes one map; evaluate the maps one by one for their CSV");
+    if (options.method == eval::DistanceMethod::kExact)
+      spectral::refuse_point_cloud(target_path, "eval.method = exact (CGAL shortest paths)", "use eval.method = heat");
     mesh::TriMesh target = geodesic::load_mesh(target_path);
     const int n = target.num_vertices();
     std::vector<eval::VertexMap> maps;

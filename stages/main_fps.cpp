@@ -3,6 +3,7 @@
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "sampling/fps.hpp"
+#include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "util/log.hpp"
 
@@ -19,6 +20,10 @@ int main(int argc, char** argv) {
   cli.add_output("--out", &out_path, "output artifact (.h5)");
   cli.add_section("fps", &options);
   return stage::run(cli, argc, argv, [&] {
+    if (options.metric == sampling::Metric::kGeodesic && options.geodesic_method != geodesic::Method::kHeat)
+      spectral::refuse_point_cloud(mesh_path,
+                                   "fps.geodesic_method = " + geodesic::method_name(options.geodesic_method) + " (CGAL)",
+                                   "use fps.geodesic_method = heat or fps.metric = euclidean");
     mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
     log::Timer timer;
     const sampling::FpsResult fps = api::farthest_points(mesh, options);

@@ -8,6 +8,7 @@
 #include "io/artifact.hpp"
 #include "io/output.hpp"
 #include "sampling/index_list.hpp"
+#include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -28,6 +29,9 @@ int main(int argc, char** argv) {
   cli.add_section("geodesics", &options);
   return stage::run(cli, argc, argv, [&] {
     const geodesic::Method method = options.method;
+    if (method != geodesic::Method::kHeat)
+      spectral::refuse_point_cloud(mesh_path, "geodesics.method = " + geodesic::method_name(method) + " (CGAL)",
+                                   "use geodesics.method = heat");
     mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
     std::vector<int> sources = sampling::read_samples(sources_path, mesh.num_vertices());
     if (sources.empty()) throw InputError(sources_path, "", "no source vertices");

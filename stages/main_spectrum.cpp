@@ -16,9 +16,11 @@ int main(int argc, char** argv) {
   std::string mesh_path, out_path, operators_path;
   spectral::SpectrumOptions options;
   stage::Cli cli(stage::stage_info("spectrum"),
-                 "Scales a mesh to unit area and computes the first k eigenpairs of its cotangent Laplacian "
-                 "(W phi = lambda A phi, lumped mass), writing them with the mesh and the mass.");
-  cli.add_path("--mesh", &mesh_path, "input mesh (.off, .ply, .obj, .mat)");
+                 "Scales a mesh to unit area and computes the first k eigenpairs of its Laplacian (W phi = lambda A "
+                 "phi, lumped mass; cotangent, or the robust Laplacian for degenerate and non-manifold meshes), "
+                 "writing them with the mesh and the mass. A point cloud (a file without faces) gets the "
+                 "point-cloud Laplacian, and its local triangles are written as its mesh.");
+  cli.add_path("--mesh", &mesh_path, "input mesh or point cloud (.off, .ply, .obj, .mat)");
   cli.add_output("--out", &out_path, "output spectrum artifact (.h5)");
   cli.add_output("--operators", &operators_path,
                "also write W and A of the unit-area mesh here (for running another solver on them)", false);
@@ -38,7 +40,7 @@ int main(int argc, char** argv) {
       }
     }
     const spectral::LaplacianProblem problem =
-        spectral::make_laplacian_problem(mesh, options.mass, mesh_path);
+        spectral::make_laplacian_problem(mesh, options, mesh_path);
     if (!operators_path.empty()) {
       io::ArtifactWriter ops(operators_path, cli.provenance("operators", {mesh_path}));
       spectral::write_operators(ops.root(), problem);

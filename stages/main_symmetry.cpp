@@ -6,6 +6,7 @@
 #include "eval/inputs.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
+#include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "symmetry/symmetry.hpp"
 #include "symmetry/symmetry_io.hpp"
@@ -37,6 +38,9 @@ int main(int argc, char** argv) {
         throw UsageError("--compare-base " + compare_base_text + ": expected 0 or 1");
       compare_base = compare_base_text == "1";
     }
+    if (!compare_path.empty())
+      spectral::refuse_point_cloud(mesh_path, "--compare (exact geodesic agreement, CGAL)",
+                                   "compute the symmetry without --compare, or compare on a mesh of the shape");
     mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
     log::Timer timer;
     symmetry::SymmetryResult sym = symmetry::compute_symmetry(mesh, options);

@@ -9,6 +9,7 @@
 #include "geodesic/cholmod.hpp"
 #include "geodesic/internal.hpp"
 #include "geodesic/intrinsic.hpp"
+#include "mesh/neighbours.hpp"
 #include "mesh/topology.hpp"
 #include "util/error.hpp"
 
@@ -48,8 +49,9 @@ bool layout_face(const Eigen::Vector3i& corner, double l01, double l12, double l
 
 struct HeatSolver::Impl {
   int n = 0;                            // vertices of the input
-  int nv = 0;                           // vertices of the operators (split copies included)
-  std::vector<int> original;            // operator vertex -> input vertex
+  int nv = 0;                           // vertices of the operators (coincident input vertices welded)
+  std::vector<int> original;            // operator vertex -> input vertex (the first of a welded group)
+  std::vector<int> same_as;             // input vertex -> the input vertex whose distances it takes (welded)
   std::vector<std::vector<int>> copies; // input vertex -> operator vertices (empty: on no face)
   std::vector<Face> faces;
   Eigen::VectorXi component;            // per operator vertex, -1 on no face
@@ -64,9 +66,15 @@ struct HeatSolver::Impl {
   void solve_block(const int* sources, int count, Eigen::Ref<Eigen::MatrixXd> out) const;
 };
 
-void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& options) {
-  n = mesh.num_vertices();
+void HeatSolver::Impl::build(const mesh::TriMesh& input, const HeatOptions& options) {
+  n = input.num_vertices();
   block = std::max(1, options.block_size);
+  // Coincident vertices that share no face (marching cubes, unwelded exports) would be cracks the heat
+  // cannot cross: they are one vertex of the operators, and every copy gets its distances.
+  const mesh::Welding welding = mesh::weld_coincident(input.V, mesh::kDefaultWeldTolerance);
+  mesh::TriMesh welded_mesh;
+  if (welding.num_merged() > 0) welded_mesh = mesh::apply_welding(input, welding);
+  const mesh::TriMesh& mesh = welding.num_merged() > 0 ? welded_mesh : input;
   double side_sum = 0;
   long sides = 0;
   for (int f = 0; f < mesh.num_faces(); ++f)
@@ -76,10 +84,14 @@ void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& optio
     }
   // Both ways work on the soup's own vertices: per-face operators ignore orientation, and the intrinsic
   // triangulation only needs faces reoriented (no vertex is split, see intrinsic_from_soup).
-  nv = n;
-  original.resize(size_t(n));
+  nv = mesh.num_vertices();
+  original.assign(size_t(nv), -1);
   copies.assign(size_t(n), {});
-  for (int i = 0; i < n; ++i) original[size_t(i)] = i;
+  for (int i = n - 1; i >= 0; --i) original[size_t(welding.welded[size_t(i)])] = i;
+  if (welding.num_merged() > 0) {
+    same_as.resize(size_t(n));
+    for (int i = 0; i < n; ++i) same_as[size_t(i)] = original[size_t(welding.welded[size_t(i)])];
+  }
   Face face;
   if (!options.intrinsic_delaunay) {
     for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -94,7 +106,7 @@ void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& optio
     SoupOrientation report;
     IntrinsicTriangulation tri = intrinsic_from_soup(mesh, &report);
     degenerate = report.dropped_faces;
-    flips = flip_to_delaunay(tri, 100L * long(tri.tail.size()) + 1000);
+    flips = flip_to_delaunay(tri, mesh::default_max_flips(tri));
     for (int f = 0; f < tri.num_faces(); ++f) {
       Eigen::Vector3i c(tri.tail[size_t(3 * f)], tri.tail[size_t(3 * f + 1)], tri.tail[size_t(3 * f + 2)]);
       if (layout_face(c, tri.length[size_t(3 * f)], tri.length[size_t(3 * f + 1)], tri.length[size_t(3 * f + 2)], face))
@@ -110,7 +122,7 @@ void HeatSolver::Impl::build(const mesh::TriMesh& mesh, const HeatOptions& optio
   for (size_t f = 0; f < faces.size(); ++f) kept.F.row(Eigen::Index(f)) = faces[f].corner.transpose();
   mesh::connected_components(kept, component);
   for (int i = 0; i < n; ++i)
-    if (component[i] >= 0) copies[size_t(i)].push_back(i);
+    if (component[welding.welded[size_t(i)]] >= 0) copies[size_t(i)].push_back(welding.welded[size_t(i)]);
   factorise(sides ? side_sum / double(sides) : 0.0, options);
 }
 
@@ -214,6 +226,9 @@ void HeatSolver::Impl::solve_block(const int* sources, int count, Eigen::Ref<Eig
       o = std::min(o, std::max(0.0, phi(v, j) - base));
     }
     column[s] = 0.0;
+    if (!same_as.empty())
+      for (int i = 0; i < n; ++i)
+        if (same_as[size_t(i)] != i) column[i] = column[same_as[size_t(i)]];
   }
 }
 

@@ -10,31 +10,6 @@
 
 namespace rfcorr::geodesic {
 
-namespace {
-
-inline int next_slot(int s) { return s - s % 3 + (s % 3 + 1) % 3; }
-inline int prev_slot(int s) { return s - s % 3 + (s % 3 + 2) % 3; }
-
-// Area of a triangle from its side lengths (Kahan's stable form of Heron's formula); 0 when rounding breaks
-// the triangle inequality.
-double area_from_lengths(double a, double b, double c) {
-  if (a < b) std::swap(a, b);
-  if (a < c) std::swap(a, c);
-  if (b < c) std::swap(b, c);
-  double p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-  return p > 0 ? 0.25 * std::sqrt(p) : 0.0;
-}
-
-// Position of the apex of a triangle over its base [0, base] on the x axis, at distances `left` from the
-// origin and `right` from (base, 0), on the side `sign` (+1 above, -1 below).
-Eigen::Vector2d apex(double base, double left, double right, double sign) {
-  double x = (base * base + left * left - right * right) / (2 * base);
-  double y2 = left * left - x * x;
-  return {x, sign * std::sqrt(std::max(0.0, y2))};
-}
-
-}  // namespace
-
 IntrinsicTriangulation intrinsic_from_mesh(const mesh::TriMesh& oriented) {
   IntrinsicTriangulation t;
   t.num_vertices = oriented.num_vertices();
@@ -168,74 +143,6 @@ IntrinsicTriangulation intrinsic_from_soup(const mesh::TriMesh& soup, SoupOrient
   if (report) *report = r;
   if (kept_faces) *kept_faces = origin;
   return t;
-}
-
-double opposite_cotangent(const IntrinsicTriangulation& t, int slot) {
-  double a = t.length[size_t(slot)], b = t.length[size_t(next_slot(slot))], c = t.length[size_t(prev_slot(slot))];
-  double area = area_from_lengths(a, b, c);
-  double num = b * b + c * c - a * a;
-  if (!(area > 0)) return num >= 0 ? 1e30 : -1e30;  // a flat triangle: the angle is 0 or pi
-  return num / (4 * area);
-}
-
-bool is_delaunay_edge(const IntrinsicTriangulation& t, int slot, double tolerance) {
-  int other = t.twin[size_t(slot)];
-  if (other < 0) return true;
-  return opposite_cotangent(t, slot) + opposite_cotangent(t, other) >= -tolerance;
-}
-
-long flip_to_delaunay(IntrinsicTriangulation& t, long max_flips) {
-  std::vector<int> stack;
-  stack.reserve(t.tail.size());
-  for (int s = 0; s < int(t.tail.size()); ++s)
-    if (t.twin[size_t(s)] > s) stack.push_back(s);
-  long flips = 0;
-  while (!stack.empty()) {
-    const int h = stack.back();
-    stack.pop_back();
-    const int o = t.twin[size_t(h)];
-    if (o < 0 || o / 3 == h / 3 || is_delaunay_edge(t, h)) continue;
-    if (flips >= max_flips)
-      throw NumericalError("intrinsic Delaunay flips did not finish within " + std::to_string(max_flips) + " flips");
-    // Face of h: i -> j -> k, face of o: j -> i -> l. The new edge joins k and l.
-    const int h1 = next_slot(h), h2 = prev_slot(h), o1 = next_slot(o), o2 = prev_slot(o);
-    const int k = t.tail[size_t(h2)], l = t.tail[size_t(o2)];
-    const double lij = t.length[size_t(h)], ljk = t.length[size_t(h1)], lki = t.length[size_t(h2)];
-    const double lil = t.length[size_t(o1)], llj = t.length[size_t(o2)];
-    // Unfold both triangles into the plane across i-j to measure the new diagonal.
-    Eigen::Vector2d pk = apex(lij, lki, ljk, 1.0), pl = apex(lij, lil, llj, -1.0);
-    const double lkl = (pk - pl).norm();
-    if (!(lkl > 0) || !std::isfinite(lkl)) continue;  // cannot happen for a non-Delaunay edge; be safe
-    // Old contents of the six slots, moved to their new places: face of h becomes k -> l -> j, face of o
-    // becomes l -> k -> i.
-    struct Slot { int tail, twin; double length; };
-    const int old_slots[6] = {h, h1, h2, o, o1, o2};
-    Slot old[6];
-    for (int q = 0; q < 6; ++q)
-      old[q] = {t.tail[size_t(old_slots[q])], t.twin[size_t(old_slots[q])], t.length[size_t(old_slots[q])]};
-    // where[q]: the new slot of the half-edge that was in old_slots[q] (h and o become the new edge).
-    const int where[6] = {h, h2, o1, o, o2, h1};
-    auto moved = [&](int s) {
-      for (int q = 0; q < 6; ++q)
-        if (old_slots[q] == s) return where[q];
-      return s;
-    };
-    // New face of h: h = k -> l, h1 = l -> j (old o2), h2 = j -> k (old h1).
-    // New face of o: o = l -> k, o1 = k -> i (old h2), o2 = i -> l (old o1).
-    t.tail[size_t(h)] = k, t.twin[size_t(h)] = o, t.length[size_t(h)] = lkl;
-    t.tail[size_t(o)] = l, t.twin[size_t(o)] = h, t.length[size_t(o)] = lkl;
-    for (int q : {1, 2, 4, 5}) {
-      const int dest = where[q];
-      t.tail[size_t(dest)] = old[q].tail;
-      t.length[size_t(dest)] = old[q].length;
-      const int tw = old[q].twin < 0 ? -1 : moved(old[q].twin);
-      t.twin[size_t(dest)] = tw;
-      if (tw >= 0) t.twin[size_t(tw)] = dest;
-    }
-    ++flips;
-    for (int s : {h1, h2, o1, o2}) stack.push_back(s);
-  }
-  return flips;
 }
 
 }  // namespace rfcorr::geodesic

@@ -1,27 +1,22 @@
 #pragma once
-// Intrinsic triangulations: a triangulation described by its connectivity and edge lengths only, so that
-// edges can be flipped without moving any vertex (Fisher, Springborn, Bobenko, Schröder 2007; Sharp, Soliman,
-// Crane 2019). Flipping to the intrinsic Delaunay triangulation makes every cotangent weight non-negative, so
+// The heat method's intrinsic triangulation (mesh/intrinsic.hpp: connectivity and edge lengths only, flips
+// without moving a vertex; Fisher, Springborn, Bobenko, Schröder 2007; Sharp, Soliman, Crane 2019). Flipping to the intrinsic Delaunay triangulation makes every cotangent weight non-negative, so
 // the heat method's M + tL is an M-matrix and its solves stay accurate far from the source. On TOSCA meshes,
 // where ~17% of the edges have negative weights, the direct cotangent Laplacian gives heat values that turn
 // negative far from the source and distances off by 5-20% of the diameter (docs/geodesics.md).
-//
-// Half-edge slots: slot 3f + k is the half-edge of face f from corner k to corner k + 1 (mod 3). A face may
-// name a vertex twice after flips (a Delta-complex); the operators below only need the corners and lengths.
 #include <Eigen/Core>
 #include <vector>
 
+#include "mesh/intrinsic.hpp"
 #include "mesh/mesh.hpp"
 
 namespace rfcorr::geodesic {
 
-struct IntrinsicTriangulation {
-  int num_vertices = 0;
-  std::vector<int> tail;       ///< per slot: the vertex the half-edge starts at (= corner k of face slot/3)
-  std::vector<int> twin;       ///< per slot: the opposite half-edge, -1 on the boundary
-  std::vector<double> length;  ///< per slot: length of its edge (equal on both half-edges)
-  int num_faces() const { return int(tail.size() / 3); }
-};
+// The triangulation itself, its flips and its cotangents are shared with the robust Laplacian.
+using mesh::IntrinsicTriangulation;
+using mesh::flip_to_delaunay;
+using mesh::is_delaunay_edge;
+using mesh::opposite_cotangent;
 
 /// The triangulation of an oriented manifold mesh (every edge used at most once in each direction; the
 /// repaired soup of geodesic/surface.hpp), with the Euclidean edge lengths.
@@ -46,18 +41,5 @@ struct SoupOrientation {
 /// @param[out] kept_faces  for every face of the result, its soup face (may be null)
 IntrinsicTriangulation intrinsic_from_soup(const mesh::TriMesh& soup, SoupOrientation* report = nullptr,
                                            std::vector<int>* kept_faces = nullptr);
-
-/// Cotangent of the angle at the corner opposite slot s (in s's face), from the lengths.
-double opposite_cotangent(const IntrinsicTriangulation& t, int slot);
-
-/// Whether interior edge `slot` is Delaunay: the cotangents opposite it sum to at least -tolerance.
-bool is_delaunay_edge(const IntrinsicTriangulation& t, int slot, double tolerance = 1e-10);
-
-/// Flips edges until every interior edge is Delaunay.
-/// @param[in,out] t  the triangulation
-/// @param[in] max_flips  safety bound (the algorithm terminates in theory; rounding could make it cycle)
-/// @return number of flips done
-/// @throws NumericalError when max_flips is reached
-long flip_to_delaunay(IntrinsicTriangulation& t, long max_flips);
 
 }  // namespace rfcorr::geodesic

@@ -5,6 +5,8 @@
 #include "geodesic/cgal_heat.hpp"
 #include "geodesic/exact.hpp"
 #include "geodesic/heat.hpp"
+#include "geodesic/internal.hpp"
+#include "mesh/neighbours.hpp"
 #include "util/error.hpp"
 
 namespace rfcorr::geodesic {
@@ -25,7 +27,46 @@ Method parse_method(const std::string& name, const std::string& origin) {
 
 const std::string& method_name(Method method) { return config::enum_name(method_names(), method); }
 
-std::unique_ptr<DistanceSolver> make_solver(const mesh::TriMesh& mesh, Method method, const HeatOptions& heat) {
+namespace {
+
+// A solver on the mesh with its coincident vertices welded (cracks of duplicate vertices that share no face,
+// which CGAL's repair would keep open), answering for the input's vertices: every copy takes the distances of
+// its welded vertex. Our heat method welds by itself.
+class WeldedSolver : public DistanceSolver {
+ public:
+  WeldedSolver(mesh::Welding welding, std::unique_ptr<DistanceSolver> inner)
+      : welding_(std::move(welding)), inner_(std::move(inner)) {}
+  int num_vertices() const override { return int(welding_.welded.size()); }
+  Method method() const override { return inner_->method(); }
+  Eigen::MatrixXd distances(const std::vector<int>& sources) const override {
+    internal::check_sources(sources, num_vertices());
+    return expand(inner_->distances(welded_sources(sources)));
+  }
+  void distances_by_block(const std::vector<int>& sources, const BlockConsumer& consume) const override {
+    internal::check_sources(sources, num_vertices());
+    inner_->distances_by_block(welded_sources(sources), [&](int first, const Eigen::Ref<const Eigen::MatrixXd>& block) {
+      consume(first, expand(block));
+    });
+  }
+
+ private:
+  std::vector<int> welded_sources(const std::vector<int>& sources) const {
+    std::vector<int> out;
+    out.reserve(sources.size());
+    for (int s : sources) out.push_back(welding_.welded[size_t(s)]);
+    return out;
+  }
+  Eigen::MatrixXd expand(const Eigen::Ref<const Eigen::MatrixXd>& d) const {
+    Eigen::MatrixXd out(num_vertices(), d.cols());
+    for (int i = 0; i < num_vertices(); ++i) out.row(i) = d.row(welding_.welded[size_t(i)]);
+    return out;
+  }
+  mesh::Welding welding_;
+  std::unique_ptr<DistanceSolver> inner_;
+};
+
+std::unique_ptr<DistanceSolver> make_unwelded_solver(const mesh::TriMesh& mesh, Method method,
+                                                     const HeatOptions& heat) {
   switch (method) {
     case Method::kExact: return std::make_unique<ExactSolver>(mesh);
     case Method::kHeat: return std::make_unique<HeatSolver>(mesh, heat);
@@ -33,6 +74,19 @@ std::unique_ptr<DistanceSolver> make_solver(const mesh::TriMesh& mesh, Method me
     case Method::kHeatCgalIdt: return std::make_unique<CgalHeatSolver>(mesh, true);
   }
   throw std::logic_error("make_solver: unknown method");
+}
+
+}  // namespace
+
+std::unique_ptr<DistanceSolver> make_solver(const mesh::TriMesh& mesh, Method method, const HeatOptions& heat) {
+  if (method != Method::kHeat) {
+    mesh::Welding welding = mesh::weld_coincident(mesh.V, mesh::kDefaultWeldTolerance);
+    if (welding.num_merged() > 0) {
+      const mesh::TriMesh welded = mesh::apply_welding(mesh, welding);
+      return std::make_unique<WeldedSolver>(std::move(welding), make_unwelded_solver(welded, method, heat));
+    }
+  }
+  return make_unwelded_solver(mesh, method, heat);
 }
 
 Eigen::MatrixXd distance_maps(const mesh::TriMesh& mesh, const std::vector<int>& sources, Method method,

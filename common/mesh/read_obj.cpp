@@ -1,5 +1,6 @@
-// Wavefront OBJ reader: only geometry (`v`) and faces (`f`) matter; texture coordinates, normals, groups,
-// materials and smoothing are other statements and are skipped.
+// Wavefront OBJ reader: only geometry (`v`) and faces (`f`) matter, and the normals (`vn`) of a point cloud
+// (a file without faces); texture coordinates, groups, materials and smoothing are other statements and are
+// skipped.
 #include <climits>
 #include <cmath>
 
@@ -26,7 +27,8 @@ TriMesh parse_obj(std::string_view data, const std::string& name, const ReadOpti
   if (data.substr(0, 3) == "\xEF\xBB\xBF") data.remove_prefix(3);
   detail::LineReader lines(data);
   detail::FaceCollector faces(name, options);
-  std::vector<double> xyz;
+  std::vector<double> xyz, normals;
+  long long bad_normal_line = 0;  // the first vn line without three finite numbers
   std::vector<long long> polygon;
   std::vector<ForwardReference> forward;
   std::string_view line, token;
@@ -63,8 +65,18 @@ TriMesh parse_obj(std::string_view data, const std::string& name, const ReadOpti
         polygon.push_back(index);
       }
       faces.add(polygon.data(), int(polygon.size()), -1, here);
+    } else if (token == "vn") {
+      // Checked only if the file turns out to be a point cloud: a mesh's normals are not read.
+      for (int c = 0; c < 3; ++c) {
+        double x = 0;
+        if (!bad_normal_line && (!detail::next_token(content, token) || !detail::parse_double(token, x) ||
+                                 !std::isfinite(x)))
+          bad_normal_line = here.number;
+        normals.push_back(x);
+      }
     }
-    // Every other statement (vt, vn, g, o, s, usemtl, mtllib, l, p, ...) does not describe the surface.
+    // Every other statement (vt, g, o, s, usemtl, mtllib, l, p, ...) does not describe the surface; normals
+    // (vn) only matter for a point cloud.
   }
   const long long num_vertices = (long long)(xyz.size() / 3);
   for (const ForwardReference& r : forward)
@@ -75,6 +87,15 @@ TriMesh parse_obj(std::string_view data, const std::string& name, const ReadOpti
   TriMesh mesh;
   mesh.V = detail::to_vertices(xyz);
   mesh.F = faces.finish();
+  // A point cloud's normals: without faces, vn number k is the normal of v number k.
+  if (mesh.F.rows() == 0 && !normals.empty()) {
+    if (bad_normal_line)
+      fail(name, Location{"line", bad_normal_line}, "a normal (vn) needs three finite numbers");
+    if (normals.size() != xyz.size())
+      fail(name, "a point cloud with " + std::to_string(num_vertices) + " vertices and " +
+                     std::to_string(normals.size() / 3) + " normals (vn): expected one normal per vertex or none");
+    mesh.N = detail::to_vertices(normals);
+  }
   return mesh;
 }
 

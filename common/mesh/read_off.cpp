@@ -17,7 +17,7 @@ using detail::Location;
 using detail::quote;
 
 /// Parses an OFF keyword: [ST][C][N][4][n]OFF. Sets `has_dimension` for the nOFF variant.
-bool parse_keyword(std::string_view t, bool& four_d, bool& has_dimension) {
+bool parse_keyword(std::string_view t, bool& four_d, bool& has_dimension, bool& has_normals) {
   if (t.size() < 3 || t.substr(t.size() - 3) != "OFF") return false;
   t.remove_suffix(3);
   auto take = [&](std::string_view prefix) {
@@ -27,7 +27,7 @@ bool parse_keyword(std::string_view t, bool& four_d, bool& has_dimension) {
   };
   take("ST");
   take("C");
-  take("N");
+  has_normals = take("N");
   four_d = take("4");
   has_dimension = take("n");
   return t.empty();
@@ -49,6 +49,7 @@ class OffParser {
            "unexpected data after the last face (the header announces " + std::to_string(num_faces_) +
                " faces): " + quote(extra));
     mesh.F = faces_.finish();
+    if (mesh.F.rows() == 0 && has_normals_) mesh.N = detail::to_vertices(normals_);
     return mesh;
   }
 
@@ -79,7 +80,7 @@ class OffParser {
     std::string_view probe = content;
     detail::next_token(probe, token);
     bool four_d = false, has_dimension = false;
-    if (parse_keyword(token, four_d, has_dimension)) {
+    if (parse_keyword(token, four_d, has_dimension, has_normals_)) {
       content = probe;
       if (four_d) fail(name_, here(), "4-dimensional OFF (" + quote(token) + ") is not supported");
       std::string_view word = content;
@@ -132,7 +133,19 @@ class OffParser {
           fail(name_, here(), "vertex " + std::to_string(i) + ": non-finite coordinate " + quote(token));
         xyz.push_back(x);
       }
-      // Anything after x y z (normal, colour, texture coordinates) is ignored.
+      // A point cloud's normal (NOFF: nx ny nz after x y z) is kept; anything else (colour, texture
+      // coordinates), and a mesh's normals, are ignored.
+      if (has_normals_ && num_faces_ == 0)
+        for (int c = 0; c < 3; ++c) {
+          double x;
+          if (!detail::next_token(content, token))
+            fail(name_, here(), "vertex " + std::to_string(i) + " has " + std::to_string(c) +
+                                    " normal components after x y z, 3 are needed (the keyword announces normals)");
+          if (!detail::parse_double(token, x) || !std::isfinite(x))
+            fail(name_, here(), "vertex " + std::to_string(i) + ": expected a finite normal component, got " +
+                                    quote(token));
+          normals_.push_back(x);
+        }
     }
     return detail::to_vertices(xyz);
   }
@@ -171,6 +184,8 @@ class OffParser {
   detail::FaceCollector faces_;
   long long num_vertices_ = 0;
   long long num_faces_ = 0;
+  bool has_normals_ = false;    ///< the keyword has N (NOFF, CNOFF...)
+  std::vector<double> normals_;  ///< a point cloud's nx, ny, nz per vertex
 };
 
 }  // namespace

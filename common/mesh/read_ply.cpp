@@ -1,6 +1,6 @@
 // PLY reader: the header describes elements and their properties; the body holds them in order, as text or
-// binary. Only vertex x, y, z and the face index list are kept; every other property and element is parsed
-// (to stay in step with the file) and dropped.
+// binary. Only vertex x, y, z and the face index list are kept (and nx, ny, nz of a point cloud: a file
+// without faces); every other property and element is parsed (to stay in step with the file) and dropped.
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -103,6 +103,7 @@ struct Targets {
   int vertex_element = -1;
   int face_element = -1;
   int xyz[3] = {-1, -1, -1};  ///< property index of x, y, z in the vertex element
+  int normal[3] = {-1, -1, -1};  ///< property index of nx, ny, nz in the vertex element, when all three exist
   int face_list = -1;         ///< property index of the index list in the face element
 };
 
@@ -199,7 +200,7 @@ class PlyParser {
     const std::string_view body = data_.substr(body_offset);
     check_sizes(body);
     xyz_.reserve(3 * size_t(elements_[t_.vertex_element].count));
-    faces_.reserve(size_t(elements_[t_.face_element].count));
+    if (t_.face_element >= 0) faces_.reserve(size_t(elements_[t_.face_element].count));
     if (format_ == Format::kAscii) {
       read_ascii(body);
     } else {
@@ -208,6 +209,13 @@ class PlyParser {
     TriMesh mesh;
     mesh.V = detail::to_vertices(xyz_);
     mesh.F = faces_.finish();
+    // A point cloud keeps its normals (the point-cloud Laplacian's tangent planes); a mesh has faces for that.
+    if (mesh.F.rows() == 0 && t_.normal[0] >= 0) {
+      mesh.N = detail::to_vertices(normals_);
+      for (Eigen::Index v = 0; v < mesh.N.rows(); ++v)
+        if (!mesh.N.row(v).allFinite())
+          fail(name_, "vertex " + std::to_string(v) + ": non-finite normal (nx, ny, nz)");
+    }
     return mesh;
   }
 
@@ -295,6 +303,12 @@ class PlyParser {
           if (e.properties[t_.xyz[a]].is_list)
             fail(name_, where, std::string("the vertex property '") + axes[a] + "' is a list");
         }
+        const char* normal_axes[3] = {"nx", "ny", "nz"};
+        int normal[3] = {-1, -1, -1};
+        for (int a = 0; a < 3; ++a)
+          for (int p = 0; p < int(e.properties.size()); ++p)
+            if (e.properties[p].name == normal_axes[a] && !e.properties[p].is_list) normal[a] = p;
+        if (normal[0] >= 0 && normal[1] >= 0 && normal[2] >= 0) std::copy(normal, normal + 3, t_.normal);
       } else if (e.name == "face") {
         if (t_.face_element >= 0) fail(name_, where, "a second 'face' element");
         t_.face_element = i;
@@ -308,7 +322,7 @@ class PlyParser {
       }
     }
     if (t_.vertex_element < 0) fail(name_, "the PLY header declares no 'vertex' element");
-    if (t_.face_element < 0) fail(name_, "the PLY header declares no 'face' element (a point cloud, not a mesh)");
+    // No face element: a point cloud (docs/mesh-input.md).
   }
 
   /// Rejects counts the remaining bytes cannot hold before anything is allocated for them.
@@ -343,7 +357,7 @@ class PlyParser {
     AsciiReader in(body, header_lines_ + 1);
     std::string_view token;
     std::vector<long long> polygon;
-    double coordinate[3];
+    double coordinate[3], normal[3] = {0, 0, 0};
     for (int ei = 0; ei < int(elements_.size()); ++ei) {
       const Element& e = elements_[ei];
       const bool is_vertex = ei == t_.vertex_element, is_face = ei == t_.face_element;
@@ -368,8 +382,10 @@ class PlyParser {
               misfit_warned_ = true;
             }
             if (is_vertex)
-              for (int a = 0; a < 3; ++a)
+              for (int a = 0; a < 3; ++a) {
                 if (pi == t_.xyz[a]) coordinate[a] = v;
+                if (pi == t_.normal[a]) normal[a] = v;
+              }
             continue;
           }
           long long n;
@@ -388,8 +404,10 @@ class PlyParser {
           }
           if (keep) faces_.add(polygon.data(), int(n), vertex_count(), here);
         }
-        if (is_vertex)
+        if (is_vertex) {
           for (int a = 0; a < 3; ++a) store_coordinate(coordinate[a], k, {"line", in.line()});
+          if (t_.normal[0] >= 0) normals_.insert(normals_.end(), normal, normal + 3);
+        }
       }
     }
     if (in.token(token))
@@ -408,7 +426,7 @@ class PlyParser {
   void read_binary(std::string_view body) {
     BinaryReader in(body, (format_ == Format::kBinaryLittle) != host_is_little_endian());
     std::vector<long long> polygon;
-    double coordinate[3];
+    double coordinate[3], normal[3] = {0, 0, 0};
     for (int ei = 0; ei < int(elements_.size()); ++ei) {
       const Element& e = elements_[ei];
       const bool is_vertex = ei == t_.vertex_element, is_face = ei == t_.face_element;
@@ -434,8 +452,10 @@ class PlyParser {
           if (!p.is_list) {
             if (!in.value(p.type, v)) truncated(e, k, here);
             if (is_vertex)
-              for (int a = 0; a < 3; ++a)
+              for (int a = 0; a < 3; ++a) {
                 if (pi == t_.xyz[a]) coordinate[a] = v;
+                if (pi == t_.normal[a]) normal[a] = v;
+              }
             continue;
           }
           double count = 0;
@@ -456,8 +476,10 @@ class PlyParser {
           }
           faces_.add(polygon.data(), int(n), vertex_count(), here);
         }
-        if (is_vertex)
+        if (is_vertex) {
           for (int a = 0; a < 3; ++a) store_coordinate(coordinate[a], k, here);
+          if (t_.normal[0] >= 0) normals_.insert(normals_.end(), normal, normal + 3);
+        }
       }
     }
     // Some writers end the body with a newline; anything else means the header's counts are wrong.
@@ -477,6 +499,7 @@ class PlyParser {
   Targets t_;
   long long header_lines_ = 0;
   std::vector<double> xyz_;
+  std::vector<double> normals_;  ///< nx, ny, nz per vertex when the vertex element has them
   bool misfit_warned_ = false;
 };
 

@@ -150,7 +150,11 @@ std::vector<Finding> findings(const MeshReport& r) {
     out.push_back({true, count(r.overflow_faces.count, "face", "faces") +
                              " whose area overflows double precision (coordinates too large; rescale the mesh)" +
                              list_text(r.overflow_faces)});
-  if (r.num_faces == 0) out.push_back({true, "no faces"});
+  if (r.num_faces == 0)
+    out.push_back({true, r.num_vertices > 0 ? "no faces (a point cloud: rfcorr-spectrum accepts it, and the stages "
+                                              "after it read the points' local triangles from its spectrum "
+                                              "artifact: give them that)"
+                                            : "no faces"});
   if (r.repeated_index_faces.count)
     out.push_back({false, count(r.repeated_index_faces.count, "face", "faces") +
                               " naming a vertex twice (degenerate)" + list_text(r.repeated_index_faces)});

@@ -103,12 +103,12 @@ int check_spectral_mesh(const mesh::TriMesh& mesh, const std::string& name) {
   const mesh::MeshReport report = mesh::check_mesh(mesh, name);
   if (report.repeated_index_faces.count > 0)
     throw InputError(name, "face " + std::to_string(report.repeated_index_faces.first[0]),
-                     "names a vertex twice; its cotangent weights are undefined (" +
+                     "names a vertex twice; its cotangent weights are undefined (spectrum.laplacian = robust accepts it; " +
                          std::to_string(report.repeated_index_faces.count) + " such faces: " +
                          first_list(report.repeated_index_faces) + ")");
   if (report.zero_area_faces.count > 0)
     throw InputError(name, "face " + std::to_string(report.zero_area_faces.first[0]),
-                     "has zero area; its cotangent weights are infinite (" +
+                     "has zero area; its cotangent weights are infinite (spectrum.laplacian = robust accepts it; " +
                          std::to_string(report.zero_area_faces.count) + " such faces: " +
                          first_list(report.zero_area_faces) + ")");
   if (report.unreferenced_vertices.count > 0)

@@ -3,12 +3,14 @@
 #include <algorithm>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "io/artifact.hpp"
 #include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
+#include "mesh/validate.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -28,8 +30,98 @@ LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, MassType mass
   return p;
 }
 
+namespace {
+
+// Scales a robust or point-cloud operator's input to unit area, the area being the operator's total mass.
+void scale_to_unit_mass(LaplacianProblem& p, const std::string& name) {
+  p.area = p.mass.sum();
+  if (!(p.area > 0) || !std::isfinite(p.area))
+    throw InputError(name, "", "the surface has no area (total mass " + std::to_string(p.area) + ")");
+  p.scale = 1 / std::sqrt(p.area);
+  p.mesh.V *= p.scale;
+  p.mass *= p.scale * p.scale;
+}
+
+// The welding of a robust operator as the problem keeps it, and the mesh vertex that names a massless
+// operator vertex (-1: none).
+int take_welding(LaplacianProblem& p, const RobustOperators& op) {
+  if (op.welding.num_merged() > 0) {
+    p.welded = op.welding.welded;
+    p.group_size = op.welding.group_size;
+  }
+  for (int i = 0; i < int(op.welding.welded.size()); ++i)
+    if (!(op.mass(op.welding.welded[size_t(i)]) > 0)) return i;
+  return -1;
+}
+
+std::string summary(const RobustOperators& op) {
+  std::ostringstream m;
+  m << op.welding.num_merged() << " coincident vertices welded, " << op.cover.nonmanifold_edges
+    << " non-manifold and " << op.cover.boundary_edges << " boundary edges on the tufted cover, edge lengths + "
+    << op.mollify_epsilon << " (mollification), " << op.flips << " intrinsic Delaunay flips";
+  return m.str();
+}
+
+LaplacianProblem robust_problem(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
+  mesh::check_mesh(mesh, name);  // errors (non-finite, out of range, no face); the rest is only reported
+  LaplacianProblem p;
+  p.laplacian = "robust";
+  RobustOperators op = robust_laplacian(mesh, options.robust);
+  p.mesh = mesh;
+  p.W = std::move(op.W);
+  p.mass = op.mass;
+  p.num_components = op.num_components;
+  const int massless = take_welding(p, op);
+  if (massless >= 0)
+    throw InputError(name, "vertex " + std::to_string(massless),
+                     "is in no face and coincides with no vertex that is, so its mass is zero and the Laplacian is "
+                     "singular");
+  scale_to_unit_mass(p, name);
+  log::info(name + ": robust Laplacian: " + summary(op));
+  return p;
+}
+
+LaplacianProblem point_cloud_problem(const mesh::TriMesh& cloud, const SpectrumOptions& options,
+                                     const std::string& name) {
+  if (!cloud.V.allFinite()) throw InputError(name, "", "a point cloud with non-finite coordinates");
+  if (cloud.N.rows() != 0 && (cloud.N.rows() != cloud.V.rows() || !cloud.N.allFinite()))
+    throw InputError(name, "", "a point cloud whose normals are not one finite vector per point");
+  if (options.mass == MassType::kVoronoi)
+    log::warn(name + ": spectrum.mass = voronoi does not apply to a point cloud: the mass is lumped from its "
+                     "local triangles");
+  LaplacianProblem p;
+  p.laplacian = "point-cloud";
+  RobustOperators op = point_cloud_laplacian(cloud, options.robust);
+  p.mesh.V = cloud.V;
+  p.mesh.F = op.surface;
+  p.W = std::move(op.W);
+  p.mass = op.mass;
+  p.num_components = op.num_components;
+  const int massless = take_welding(p, op);
+  if (massless >= 0)
+    throw InputError(name, "point " + std::to_string(massless),
+                     "is in no local triangle (its " + std::to_string(options.robust.point_cloud_neighbours) +
+                         " nearest neighbours are collinear in its tangent plane); raise "
+                         "spectrum.point_cloud_neighbours");
+  scale_to_unit_mass(p, name);
+  if (options.orient) mesh::orient_faces(p.mesh);
+  log::info(name + ": point cloud of " + std::to_string(cloud.num_vertices()) + " points (" +
+            (cloud.N.rows() ? "normals from the file" : "PCA normals") + "), " +
+            std::to_string(p.mesh.num_faces()) + " local triangles; " + summary(op));
+  return p;
+}
+
+}  // namespace
+
+LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const SpectrumOptions& options,
+                                        const std::string& name) {
+  if (mesh.is_point_cloud()) return point_cloud_problem(mesh, options, name);
+  if (options.laplacian == LaplacianType::kRobust) return robust_problem(mesh, options, name);
+  return make_laplacian_problem(mesh, options.mass, name);
+}
+
 Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name) {
-  const int n = problem.mesh.num_vertices(), k = options.num_eigenpairs;
+  const int n = problem.num_operator_vertices(), k = options.num_eigenpairs;
   if (k < 1) throw UsageError("spectrum.num_eigenpairs = " + std::to_string(k) + ": expected at least 1");
   if (n <= k)
     throw InputError(name, "", std::to_string(n) + " vertices are too few for " + std::to_string(k) +
@@ -71,17 +163,30 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
   s.area = problem.area;
   s.num_components = problem.num_components;
   s.eigenvalues = std::move(d.values);
-  s.eigenvectors = std::move(d.vectors);
-  s.mass = problem.mass;
+  s.laplacian = problem.laplacian;
   s.stats = d.stats;
+  if (problem.welded.empty()) {
+    s.eigenvectors = std::move(d.vectors);
+    s.mass = problem.mass;
+    return s;
+  }
+  // Every copy of a welded vertex takes its values and an equal share of its mass, so that Phi^T A Phi = I
+  // still holds on the mesh's vertices.
+  const int nv = problem.mesh.num_vertices();
+  s.eigenvectors.resize(nv, d.vectors.cols());
+  s.mass.resize(nv);
+  for (int i = 0; i < nv; ++i) {
+    const int w = problem.welded[size_t(i)];
+    s.eigenvectors.row(i) = d.vectors.row(w);
+    s.mass(i) = problem.mass(w) / problem.group_size[size_t(w)];
+  }
   return s;
 }
 
 Spectrum compute_spectrum(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
   mesh::TriMesh oriented = mesh;
   if (options.orient) mesh::orient_faces(oriented);
-  return solve_spectrum(make_laplacian_problem(oriented, options.mass, name), options,
-                        name);
+  return solve_spectrum(make_laplacian_problem(oriented, options, name), options, name);
 }
 
 void write_spectrum(const io::Group& root, const Spectrum& s) {
@@ -97,6 +202,8 @@ void write_spectrum(const io::Group& root, const Spectrum& s) {
   io::write_matrix(root, "eigenvectors", s.eigenvectors.cast<float>().eval());
   io::write_vector(root, "mass", s.mass);
   io::write_attr(root, "solver_stats", s.stats.to_json().dump());
+  io::write_attr(root, "laplacian", s.laplacian);
+  io::write_attr(root, "point_cloud", int64_t(s.point_cloud()));
 }
 
 namespace {
@@ -123,6 +230,8 @@ Spectrum read_spectrum(const std::string& path) {
   s.scale = io::read_attr_double(root, "scale");
   s.area = io::read_attr_double(root, "area");
   s.num_components = int(io::read_attr_int(root, "num_components"));
+  // Artifacts written before the robust Laplacian existed have no such attribute: cotangent.
+  if (io::has_attr(root, "laplacian")) s.laplacian = io::read_attr_string(root, "laplacian");
   s.eigenvalues = io::read_vector<double>(root, "eigenvalues");
   const long k = long(s.eigenvalues.size());
   s.eigenvectors = io::read_matrix<float>(root, "eigenvectors", n, k).cast<double>();
@@ -137,6 +246,19 @@ Spectrum read_spectrum(const std::string& path) {
   return s;
 }
 
+bool is_point_cloud_artifact(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".h5" && ext != ".H5" && ext != ".hdf5") return false;
+  io::ArtifactReader reader(path, "spectrum");
+  return io::has_attr(reader.root(), "point_cloud") && io::read_attr_int(reader.root(), "point_cloud") != 0;
+}
+
+void refuse_point_cloud(const std::string& path, const std::string& what, const std::string& instead) {
+  if (is_point_cloud_artifact(path))
+    throw InputError(path, "", "the spectrum of a point cloud: its /mesh holds the points' local triangles, not a "
+                               "manifold mesh, and " + what + " needs one; " + instead);
+}
+
 void write_operators(const io::Group& root, const LaplacianProblem& p) {
   // CSR of a symmetric matrix = CSC of the same matrix, which is what Eigen stores.
   auto [handle, group] = root.create_group("stiffness");
@@ -149,6 +271,11 @@ void write_operators(const io::Group& root, const LaplacianProblem& p) {
   io::write_attr(group, "encoding-version", std::string("0.1.0"));
   io::write_attr(group, "shape", std::vector<int64_t>{W.rows(), W.cols()});
   io::write_vector(root, "mass", p.mass);
+  // Welded coincident vertices: the matrices are on the operator's vertices; this maps the mesh's to them.
+  if (!p.welded.empty()) {
+    const Eigen::VectorXi welded = Eigen::Map<const Eigen::VectorXi>(p.welded.data(), Eigen::Index(p.welded.size()));
+    io::write_vector(root, "operator_vertex", welded);
+  }
 }
 
 }  // namespace rfcorr::spectral

@@ -10,6 +10,7 @@
 #include "mesh/mesh.hpp"
 #include "spectral/eigensolver.hpp"
 #include "spectral/laplacian.hpp"
+#include "spectral/robust.hpp"
 
 namespace rfcorr::spectral {
 
@@ -31,6 +32,8 @@ struct SpectrumOptions {
   Factorization factorization = Factorization::kCholmodSimplicial;
   Disconnected disconnected = Disconnected::kWarn;
   bool orient = true;
+  LaplacianType laplacian = LaplacianType::kCotangent;
+  RobustOptions robust;
 
   void declare(config::OptionSet& s) {
     s.add("num_eigenpairs", &num_eigenpairs, "eigenpairs k to compute (lambda_0 = 0 included)")
@@ -46,6 +49,26 @@ struct SpectrumOptions {
     s.add("tolerance", &tolerance, "relative tolerance on the Ritz residual").above(0).below(1);
     s.add("max_restarts", &max_restarts, "implicit restarts before giving up").at_least(0);
     s.add_enum("mass", &mass, mass_type_names(), "lumped mass: barycentric | voronoi (mixed Voronoi, Meyer et al. 2003)");
+    s.add_enum("laplacian", &laplacian, laplacian_type_names(),
+               "cotangent (the mesh as it is; refuses degenerate faces) | robust (tufted-cover intrinsic Delaunay "
+               "Laplacian of Sharp and Crane 2020: any triangle input, coincident vertices welded); a point cloud "
+               "always gets the point-cloud Laplacian of the same paper");
+    s.relation("mass = voronoi needs laplacian = cotangent", [this]() -> std::string {
+      if (mass != MassType::kVoronoi || laplacian == LaplacianType::kCotangent) return "";
+      return "spectrum.mass = voronoi needs spectrum.laplacian = cotangent (the robust Laplacian lumps the mass of "
+             "its intrinsic Delaunay triangles: barycentric)";
+    });
+    s.add("mollify_factor", &robust.mollify_factor,
+          "robust Laplacian: every triangle satisfies the triangle inequality by this times the mean edge length "
+          "(lengths grow by the least amount that ensures it; 0 on a clean mesh)")
+        .at_least(0);
+    s.add("weld_tolerance", &robust.weld_tolerance,
+          "robust Laplacian and point clouds: vertices closer than this times the bounding-box diagonal are one "
+          "(each copy gets the eigenvector values of the welded vertex and a share of its mass); 0: no welding")
+        .at_least(0);
+    s.add("point_cloud_neighbours", &robust.point_cloud_neighbours,
+          "point clouds: the k nearest neighbours of each point's local Delaunay triangulation")
+        .at_least(3);
     s.add_enum("factorization", &factorization, factorization_names(),
                "cholmod-simplicial | cholmod-supernodal | eigen-ldlt");
     s.add_enum("disconnected", &disconnected, disconnected_names(),
@@ -58,17 +81,23 @@ struct SpectrumOptions {
 
 /// A mesh at unit area with its Laplacian, ready for the eigensolver.
 struct LaplacianProblem {
-  mesh::TriMesh mesh;    ///< scaled to unit area
+  mesh::TriMesh mesh;    ///< scaled to unit area (a point cloud: its points and local triangles)
   double scale = 1;      ///< s = 1 / sqrt(original area); mesh.V = s * original positions
-  double area = 0;       ///< original surface area
-  SparseMatrix W;        ///< cotangent stiffness (scale-invariant)
-  Eigen::VectorXd mass;  ///< lumped mass of the unit-area mesh (sums to 1)
+  double area = 0;       ///< original surface area (robust and point clouds: the operator's total mass)
+  SparseMatrix W;        ///< stiffness (scale-invariant), on the operator's vertices
+  Eigen::VectorXd mass;  ///< lumped mass of the unit-area operator (sums to 1), on the operator's vertices
   int num_components = 1;
+  std::string laplacian = "cotangent";  ///< "cotangent", "robust" or "point-cloud"
+  /// Welded coincident vertices: per mesh vertex its operator vertex, and per operator vertex the number of
+  /// mesh vertices it stands for. Empty: the operator's vertices are the mesh's.
+  std::vector<int> welded;
+  std::vector<int> group_size;
+  int num_operator_vertices() const { return int(mass.size()); }
 };
 
 /// The spectrum of a shape.
 struct Spectrum {
-  mesh::TriMesh mesh;            ///< scaled to unit area
+  mesh::TriMesh mesh;            ///< scaled to unit area (a point cloud: its points and local triangles)
   double scale = 1;              ///< s = 1 / sqrt(original area): original positions = mesh.V / s
   double area = 0;               ///< original surface area
   int num_components = 1;        ///< connected components = number of zero eigenvalues
@@ -76,17 +105,29 @@ struct Spectrum {
   Eigen::MatrixXd eigenvectors;  ///< #V x k, A-orthonormal (stored as float32)
   Eigen::VectorXd mass;          ///< #V lumped mass of the unit-area mesh
   EigenSolverStats stats;        ///< how the eigenpairs were computed (empty when read from a file)
+  std::string laplacian = "cotangent";  ///< the operator: "cotangent", "robust" or "point-cloud"
+  bool point_cloud() const { return laplacian == "point-cloud"; }
 
   int num_vertices() const { return mesh.num_vertices(); }
   int num_eigenpairs() const { return int(eigenvalues.size()); }
 };
 
-/// Checks the mesh (check_spectral_mesh), scales it to unit area and assembles W and A.
+/// Checks the mesh (check_spectral_mesh), scales it to unit area and assembles the cotangent W and A.
 /// @param[in] mesh  the mesh as read
 /// @param[in] mass  lumped mass type
 /// @param[in] name  the mesh's file name, for messages
 /// @throws InputError naming `name` when the mesh cannot have a Laplacian
 LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, MassType mass, const std::string& name);
+
+/// The operator options.laplacian names (cotangent: as above), or the point-cloud Laplacian for a mesh
+/// without faces; the robust and point-cloud operators are scaled so that their mass sums to 1.
+/// @param[in] mesh  the mesh as read (faces oriented already when wanted; a point cloud's surface is oriented
+///                  here when options.orient)
+/// @param[in] options  the "spectrum" section
+/// @param[in] name  the mesh's file name, for messages
+/// @throws InputError naming `name` when the input cannot have a Laplacian
+LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const SpectrumOptions& options,
+                                        const std::string& name);
 
 /// Solves for the first options.num_eigenpairs eigenpairs.
 /// @param[in] problem  from make_laplacian_problem
@@ -106,6 +147,18 @@ void write_spectrum(const io::Group& root, const Spectrum& spectrum);
 /// @throws IoError when the file cannot be read, InputError naming the file and dataset when it is not a
 ///         well-formed spectrum
 Spectrum read_spectrum(const std::string& path);
+
+/// Whether `path` is a spectrum artifact of a point cloud (its /mesh holds the local triangles, no manifold
+/// mesh): the stages that need a manifold mesh refuse it by this. False for a mesh file or any other file.
+/// @param[in] path  a --mesh argument
+bool is_point_cloud_artifact(const std::string& path);
+
+/// Throws InputError naming `path` when it is a point cloud's spectrum artifact, saying that `what` needs a
+/// manifold mesh and what to use instead.
+/// @param[in] path  a --mesh argument
+/// @param[in] what  what needs the mesh, e.g. "the exact geodesics (CGAL, geodesics.method = exact)"
+/// @param[in] instead  e.g. "use geodesics.method = heat"
+void refuse_point_cloud(const std::string& path, const std::string& what, const std::string& instead);
 
 /// Writes W (group "stiffness", anndata CSR layout with float64 data) and the mass (dataset "mass") of a
 /// problem, so that another solver can be run on exactly the same matrices (bench/spectrum).

@@ -166,8 +166,6 @@ TEST_CASE("PLY: malformed files name the file, the line or element, and the prob
       {"keyword.ply", "ply\nformat ascii 1.0\nelephant 3\n", {"line 3", "unknown PLY header keyword"}},
       {"bad_count.ply", "ply\nformat ascii 1.0\nelement vertex many\n", {"line 3", "invalid count"}},
       {"no_z.ply", replace(ascii, "property int z", "property int w"), {"line 5", "no property 'z'"}},
-      {"no_face.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                      "property float z\nend_header\n0 0 0\n", {"no 'face' element"}},
       {"no_index_list.ply", replace(ascii, "vertex_index", "corners"), {"line 15", "no list property"}},
       {"ascii_word.ply", replace(ascii, "7 0 0 1e0", "7 0 0 one"), {"line 21", "'one'", "property 'y'"}},
       {"ascii_range.ply", replace(ascii, "3 0 3 2 2", "3 0 3 4 2"), {"line 27", "vertex index 4 out of range"}},

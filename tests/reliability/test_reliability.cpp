@@ -179,7 +179,8 @@ std::vector<Case> cases() {
   c.push_back(mesh_case("off_extra_data", "m.off", off + kTetra + kTetraFaces + "3 0 1 2\n", 2, "m.off"));
   c.push_back(mesh_case("off_binary", "m.off", "OFF BINARY\n" + std::string(40, '\1'), 2, "binary OFF is not supported"));
   c.push_back(mesh_case("off_homogeneous", "m.off", "4OFF\n4 4 0\n", 2, "4OFF"));
-  c.push_back(mesh_case("off_no_faces", "m.off", "OFF\n4 0 0\n" + kTetra, 2, "no faces"));
+  // A file without faces is a point cloud: these four points are too few for five eigenpairs.
+  c.push_back(mesh_case("off_no_faces", "m.off", "OFF\n4 0 0\n" + kTetra, 2, "too few"));
   c.push_back(mesh_case("off_huge_coordinates", "m.off",
                         off + "0 0 0\n1e200 0 0\n0 1e200 0\n0 0 1e200\n" + kTetraFaces, 2, "overflows"));
   c.push_back(mesh_case("mesh_unknown_extension", "m.xyz", off + kTetra + kTetraFaces, 2, "m.xyz"));
@@ -188,7 +189,7 @@ std::vector<Case> cases() {
   c.push_back(mesh_case("ply_no_x", "m.ply", ply_header("ascii", "property float y\nproperty float z\n", 4, 4) +
                                                  "0 0\n0 0\n1 0\n0 1\n" + kTetraFaces, 2, "x"));
   c.push_back(mesh_case("ply_no_faces_element", "m.ply",
-                        "ply\nformat ascii 1.0\nelement vertex 4\n" + kXyz + "end_header\n" + kTetra, 2, "face"));
+                        "ply\nformat ascii 1.0\nelement vertex 4\n" + kXyz + "end_header\n" + kTetra, 2, "too few"));
   c.push_back(mesh_case("ply_bad_format", "m.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", 2, "format"));
   c.push_back(mesh_case("ply_ascii_truncated", "m.ply", ply_header("ascii", kXyz, 4, 4) + kTetra + "3 0 2 1\n", 2,
                         "truncated"));

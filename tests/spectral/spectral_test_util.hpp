@@ -50,6 +50,28 @@ inline mesh::TriMesh icosphere(int level) {
   return m;
 }
 
+/// A planar n x n grid of the unit square, each cell split into two triangles, vertices jittered (seeded).
+inline mesh::TriMesh jittered_grid(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  mesh::TriMesh m;
+  m.V.resize((n + 1) * (n + 1), 3);
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const bool inner = i > 0 && i < n && j > 0 && j < n;
+      m.V.row(i * (n + 1) + j) << (j + (inner ? u(rng) : 0)) / n, (i + (inner ? u(rng) : 0)) / n, 0;
+    }
+  m.F.resize(2 * n * n, 3);
+  int f = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j, b = a + 1, c = a + n + 1, d = c + 1;
+      m.F.row(f++) << a, b, d;
+      m.F.row(f++) << a, d, c;
+    }
+  return m;
+}
+
 /// Moves each vertex radially by a factor in [1 - amplitude, 1 + amplitude] (seeded), which breaks every
 /// symmetry and so every multiple eigenvalue.
 inline mesh::TriMesh perturbed(mesh::TriMesh m, double amplitude, unsigned seed) {
@@ -104,6 +126,59 @@ inline Eigen::VectorXi random_permutation(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::shuffle(p.data(), p.data() + n, rng);
   return p;
+}
+
+/// Marching-cubes-like damage to a clean mesh, keeping its vertices first and in order: around every
+/// `split_every`-th vertex each face but the first gets its own coincident copy of the vertex (cracks that
+/// share no face), and every `zero_every`-th face gets three zero-area neighbours on its first edge (a, b):
+/// (a, b, a copy of a) with two coincident corners, (a, a, b) naming a vertex twice, and, with `midpoints`,
+/// (a, b, m) with m a new vertex at the midpoint of ab (three collinear corners, a non-manifold edge; m is on
+/// no face of any area).
+inline mesh::TriMesh damaged(const mesh::TriMesh& clean, int split_every, int zero_every, bool midpoints = true) {
+  std::vector<Eigen::RowVector3d> V;
+  for (int v = 0; v < clean.num_vertices(); ++v) V.push_back(clean.V.row(v));
+  std::vector<Eigen::RowVector3i> F;
+  for (int f = 0; f < clean.num_faces(); ++f) F.push_back(clean.F.row(f));
+  std::vector<char> seen(size_t(clean.num_vertices()), 0);
+  for (auto& face : F)
+    for (int c = 0; c < 3; ++c) {
+      const int v = face(c);
+      if (v % split_every != 0) continue;
+      if (!seen[size_t(v)]) {
+        seen[size_t(v)] = 1;
+        continue;
+      }
+      V.push_back(clean.V.row(v));
+      face(c) = int(V.size()) - 1;
+    }
+  for (int f = 0; f < clean.num_faces(); f += zero_every) {
+    const int a = clean.F(f, 0), b = clean.F(f, 1);
+    V.push_back(clean.V.row(a));
+    F.emplace_back(a, b, int(V.size()) - 1);
+    F.emplace_back(a, a, b);
+    if (!midpoints) continue;
+    V.push_back((clean.V.row(a) + clean.V.row(b)) / 2);
+    F.emplace_back(a, b, int(V.size()) - 1);
+  }
+  mesh::TriMesh m;
+  m.V.resize(Eigen::Index(V.size()), 3);
+  for (size_t i = 0; i < V.size(); ++i) m.V.row(Eigen::Index(i)) = V[i];
+  m.F.resize(Eigen::Index(F.size()), 3);
+  for (size_t i = 0; i < F.size(); ++i) m.F.row(Eigen::Index(i)) = F[i];
+  return m;
+}
+
+/// n points evenly spread on the unit sphere (the Fibonacci lattice), with their normals.
+inline mesh::TriMesh fibonacci_sphere(int n) {
+  mesh::TriMesh m;
+  m.V.resize(n, 3);
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - (2 * i + 1.0) / n, r = std::sqrt(1 - z * z);
+    m.V.row(i) << r * std::cos(golden * i), r * std::sin(golden * i), z;
+  }
+  m.N = m.V;
+  return m;
 }
 
 /// Every eigenpair of W phi = lambda A phi by a dense solver: the brute-force peer for small meshes.

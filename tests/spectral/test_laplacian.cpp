@@ -26,28 +26,6 @@ mesh::TriMesh right_triangle() {
   return m;
 }
 
-/// A planar n x n grid of the unit square, each cell split into two triangles, vertices jittered (seeded).
-mesh::TriMesh jittered_grid(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-0.2, 0.2);
-  mesh::TriMesh m;
-  m.V.resize((n + 1) * (n + 1), 3);
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) {
-      const bool inner = i > 0 && i < n && j > 0 && j < n;
-      m.V.row(i * (n + 1) + j) << (j + (inner ? u(rng) : 0)) / n, (i + (inner ? u(rng) : 0)) / n, 0;
-    }
-  m.F.resize(2 * n * n, 3);
-  int f = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const int a = i * (n + 1) + j, b = a + 1, c = a + n + 1, d = c + 1;
-      m.F.row(f++) << a, b, d;
-      m.F.row(f++) << a, d, c;
-    }
-  return m;
-}
-
 std::string input_error_of(const std::function<void()>& f) {
   try {
     f();
@@ -89,7 +67,7 @@ TEST_CASE("mixed Voronoi mass of an obtuse triangle gives half its area to the o
 
 TEST_CASE("W is symmetric, annihilates constants, is positive semi-definite, and its Dirichlet energy is exact "
           "for linear functions", "[spectral]") {
-  const mesh::TriMesh m = jittered_grid(6, 3);
+  const mesh::TriMesh m = test::jittered_grid(6, 3);
   const spectral::SparseMatrix W = spectral::cotangent_stiffness(m);
   const Eigen::MatrixXd Wd(W);
   CHECK((Wd - Wd.transpose()).cwiseAbs().maxCoeff() == 0);
