@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     mesh::TriMesh mesh = mesh::read_mesh(mesh_path);
     mesh::OrientationReport oriented;
     if (options.orient) {
-      oriented = mesh::orient_faces(mesh);
+      oriented = spectral::orient_input(mesh, options);
       if (oriented.flipped_faces > 0 || oriented.conflicts > 0 || oriented.non_manifold_edges > 0) {
         std::ostringstream m;
         m << mesh_path << ": orientation: " << oriented.flipped_faces << " of " << mesh.num_faces()

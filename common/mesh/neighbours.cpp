@@ -18,7 +18,7 @@ struct Adaptor {
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>, Adaptor, 3, size_t>;
 
-int find_root(std::vector<int>& parent, int v) {
+int root_of(std::vector<int>& parent, int v) {
   while (parent[size_t(v)] != v) v = parent[size_t(v)] = parent[size_t(parent[size_t(v)])];
   return v;
 }
@@ -72,7 +72,7 @@ Welding weld_coincident(const Vertices& points, double relative_tolerance) {
         const Eigen::Vector3d q = points.row(i).transpose();
         tree.radiusSearch(q.data(), radius * radius, matches, params);
         for (const auto& m : matches) {
-          const int a = find_root(parent, i), b = find_root(parent, int(m.first));
+          const int a = root_of(parent, i), b = root_of(parent, int(m.first));
           if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
         }
       }
@@ -81,7 +81,7 @@ Welding weld_coincident(const Vertices& points, double relative_tolerance) {
   Welding w;
   w.welded.assign(size_t(n), -1);
   for (int i = 0; i < n; ++i) {
-    const int root = find_root(parent, i);
+    const int root = root_of(parent, i);
     if (root == i) {
       w.welded[size_t(i)] = w.num_welded++;
       w.group_size.push_back(0);

@@ -183,9 +183,23 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
   return s;
 }
 
+mesh::OrientationReport orient_input(mesh::TriMesh& mesh, const SpectrumOptions& options) {
+  if (!options.orient) return {};
+  if (options.laplacian != LaplacianType::kRobust || mesh.is_point_cloud()) return mesh::orient_faces(mesh);
+  const mesh::Welding welding = mesh::weld_coincident(mesh.V, options.robust.weld_tolerance);
+  if (welding.num_merged() == 0) return mesh::orient_faces(mesh);
+  mesh::TriMesh welded = mesh::apply_welding(mesh, welding);
+  const mesh::Faces before = welded.F;
+  const mesh::OrientationReport report = mesh::orient_faces(welded);
+  // orient_faces only reverses faces; a reversed one gets its input corners reversed too.
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    if (welded.F.row(f) != before.row(f)) std::swap(mesh.F(f, 1), mesh.F(f, 2));
+  return report;
+}
+
 Spectrum compute_spectrum(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
   mesh::TriMesh oriented = mesh;
-  if (options.orient) mesh::orient_faces(oriented);
+  orient_input(oriented, options);
   return solve_spectrum(make_laplacian_problem(oriented, options, name), options, name);
 }
 

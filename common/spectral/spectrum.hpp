@@ -8,6 +8,7 @@
 #include "config/options.hpp"
 #include "io/hdf5.hpp"
 #include "mesh/mesh.hpp"
+#include "mesh/orient.hpp"
 #include "spectral/eigensolver.hpp"
 #include "spectral/laplacian.hpp"
 #include "spectral/robust.hpp"
@@ -137,7 +138,15 @@ LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const Spectru
 ///         NumericalError when the solver fails
 Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name);
 
-/// orient_faces (when options.orient), make_laplacian_problem, then solve_spectrum.
+/// Orients the faces as the spectrum stage does (mesh::orient_faces, when options.orient): on the surface the
+/// Laplacian sees, i.e. with coincident vertices welded for the robust Laplacian, so that patches separated
+/// only by cracks of duplicate vertices are oriented as one; the vertex indices do not change.
+/// @param[in,out] mesh  the mesh as read
+/// @param[in] options  the "spectrum" section
+/// @return what orient_faces changed (all zero when options.orient is off)
+mesh::OrientationReport orient_input(mesh::TriMesh& mesh, const SpectrumOptions& options);
+
+/// orient_input, make_laplacian_problem, then solve_spectrum.
 Spectrum compute_spectrum(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name);
 
 /// Writes the datasets and attributes of docs/artifacts.md "spectrum" into `root`.

@@ -106,9 +106,13 @@ TEST_CASE("robust Laplacian: a mesh with zero-area faces and duplicate vertices 
   REQUIRE(b.num_vertices() == broken.num_vertices());
   CHECK(b.num_components == 1);  // welding closed the cracks
   // Welding restores the clean surface exactly; what remains is the mollification (every length + 1e-5 of the
-  // mean edge: relative changes of that order) and the collinear faces, which the flips fold into their
-  // neighbours' triangles as extra vertices of no area: both far below 1e-3 of an eigenvalue.
+  // mean edge: measured 6e-7 relative on the eigenvalues without the midpoints) and the collinear faces,
+  // whose midpoints the flips fold into their neighbours' triangles as extra vertices (each splits a triangle
+  // of one sheet: measured up to 5e-4 relative over these 16 eigenvalues).
   for (int i = 1; i < k; ++i) CHECK(b.eigenvalues(i) == Approx(a.eigenvalues(i)).epsilon(1e-3));
+  const spectral::Spectrum c =
+      spectral::compute_spectrum(test::damaged(clean, 7, 25, false), robust_options(k), "cracked.off");
+  for (int i = 1; i < k; ++i) CHECK(c.eigenvalues(i) == Approx(a.eigenvalues(i)).epsilon(1e-5));
   // Phi^T A Phi = I on the input's vertices, copies included.
   const Eigen::MatrixXd gram = b.eigenvectors.transpose() * b.mass.asDiagonal() * b.eigenvectors;
   CHECK((gram - Eigen::MatrixXd::Identity(k, k)).cwiseAbs().maxCoeff() < 1e-5);
@@ -152,11 +156,9 @@ TEST_CASE("robust Laplacian: non-manifold edges and vertices and faces naming a 
 
 TEST_CASE("point-cloud Laplacian: a sampled sphere against 4 pi l(l+1) with multiplicities 2l + 1",
           "[spectral][robust][point-cloud]") {
-  // 4,000 Fibonacci points: spacing h = sqrt(4 pi / 4000) = 0.056 on the unit sphere. A first-order
-  // discretisation of that spacing is off by O(h^2 lambda) relative to lambda_l = l(l+1): 3.8% for l = 3
-  // before the constant, which for these Laplacians is about a third (the icosphere of 2,562 vertices, spacing
-  // 0.07, is 1.1% off at l = 3). The tolerance, 2% up to l = 3, is that bound; what is measured is below 1%
-  // (docs/spectrum.md).
+  // 4,000 Fibonacci points, h^2 = 4 pi / 4000 the area per point on the unit sphere. The discretisation error of
+  // lambda_l is first order in that area: measured c h^2 l(l+1) relative with c = 0.11-0.12 at 1,500 and 4,000
+  // points (l <= 3; halving h^2 halves it). The tolerance is 0.3 h^2 l(l+1): 0.19% for l = 1, 1.1% for l = 3.
   const int k = 16;
   const mesh::TriMesh cloud = test::fibonacci_sphere(4000);
   for (bool with_normals : {true, false}) {
@@ -170,7 +172,11 @@ TEST_CASE("point-cloud Laplacian: a sampled sphere against 4 pi l(l+1) with mult
     CHECK(s.num_components == 1);
     CHECK(std::abs(s.eigenvalues(0)) < 1e-8);
     const Eigen::VectorXd expected = sphere_eigenvalues(k);
-    for (int i = 1; i < k; ++i) CHECK(s.eigenvalues(i) == Approx(expected(i)).epsilon(0.02));
+    const double h2 = 4 * M_PI / cloud.num_vertices();
+    for (int i = 1; i < k; ++i) {
+      const double l = std::floor(std::sqrt(double(i)));
+      CHECK(s.eigenvalues(i) == Approx(expected(i)).epsilon(0.3 * h2 * l * (l + 1)));
+    }
     // The multiplicities: the gaps between l-blocks are large, within a block small.
     CHECK(s.eigenvalues(4) / s.eigenvalues(3) > 2.5);
     CHECK(s.eigenvalues(9) / s.eigenvalues(8) > 1.6);
