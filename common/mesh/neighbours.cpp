@@ -59,21 +59,23 @@ Welding weld_coincident(const Vertices& points, double relative_tolerance) {
   std::vector<int> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), 0);
   if (n > 1 && relative_tolerance > 0) {
-    const double diagonal = (points.colwise().maxCoeff() - points.colwise().minCoeff()).norm();
-    const double radius = relative_tolerance * diagonal;
-    if (radius > 0) {
-      Adaptor adaptor{&points};
-      Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-      tree.buildIndex();
-      nanoflann::SearchParams params;
-      params.sorted = false;
-      std::vector<std::pair<size_t, double>> matches;
-      for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d q = points.row(i).transpose();
-        tree.radiusSearch(q.data(), radius * radius, matches, params);
-        for (const auto& m : matches) {
-          const int a = root_of(parent, i), b = root_of(parent, int(m.first));
-          if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
+    const Eigen::RowVector3d extent = points.colwise().maxCoeff() - points.colwise().minCoeff();
+    const double radius = relative_tolerance * extent.norm();
+    // A sweep along the longest axis: only points that close on that axis can be that close, which at any
+    // tolerance far below the spacing is a point's next one or none (a kd-tree radius search per point cost
+    // 10x more, measured at 52K vertices).
+    int axis = 0;
+    extent.maxCoeff(&axis);
+    std::vector<std::pair<double, int>> order(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) order[size_t(i)] = {points(i, axis), i};
+    std::sort(order.begin(), order.end());
+    for (int a = 0; a < n; ++a) {
+      const int i = order[size_t(a)].second;
+      for (int b = a + 1; b < n && order[size_t(b)].first - order[size_t(a)].first < radius; ++b) {
+        const int j = order[size_t(b)].second;
+        if ((points.row(i) - points.row(j)).squaredNorm() < radius * radius) {
+          const int ri = root_of(parent, i), rj = root_of(parent, j);
+          if (ri != rj) parent[size_t(std::max(ri, rj))] = std::min(ri, rj);
         }
       }
     }

@@ -1,5 +1,5 @@
 #pragma once
-// Neighbourhoods of points in R^3 (nanoflann kd-tree): the k nearest neighbours of every point (the
+// Neighbourhoods of points in R^3: the k nearest neighbours of every point (nanoflann kd-tree; the
 // point-cloud Laplacian's local triangulations) and groups of coincident points (duplicate vertices that
 // marching cubes and unwelded exports leave, which the robust Laplacian welds).
 #include <Eigen/Core>
