@@ -12,6 +12,7 @@
 #include "geodesic/internal.hpp"
 #include "geodesic/point_index.hpp"
 #include "geodesic/surface.hpp"
+#include "mesh/neighbours.hpp"
 #include "mesh/topology.hpp"
 
 namespace rfcorr::geodesic {
@@ -23,7 +24,9 @@ using ShortestPath = CGAL::Surface_mesh_shortest_path<ShortestPathTraits>;
 
 struct BoundedExact::Impl {
   const mesh::TriMesh* mesh = nullptr;
-  mesh::TriMesh copy;
+  mesh::TriMesh copy;              // coincident vertices welded (solver.hpp): no crack for a path to cross
+  std::vector<int> welded;         // input vertex -> vertex of `copy`; empty when nothing was welded
+  int num_input_vertices = 0;
   std::unique_ptr<PointIndex> points;
   mesh::VertexFaceAdjacency around;
   std::vector<int> edge_offsets, edge_target;  // undirected edge graph, both directions
@@ -39,10 +42,14 @@ struct BoundedExact::Impl {
                       std::vector<double>& best, int* piece_vertices) const;
 };
 
-BoundedExact::BoundedExact(const mesh::TriMesh& mesh) : impl_(std::make_unique<Impl>()) {
+BoundedExact::BoundedExact(const mesh::TriMesh& input) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  s.copy = mesh;
+  const mesh::Welding welding = mesh::weld_coincident(input.V, mesh::kDefaultWeldTolerance);
+  s.num_input_vertices = input.num_vertices();
+  s.copy = welding.num_merged() > 0 ? mesh::apply_welding(input, welding) : input;
+  if (welding.num_merged() > 0) s.welded = welding.welded;
   s.mesh = &s.copy;
+  const mesh::TriMesh& mesh = s.copy;
   const int n = mesh.num_vertices();
   s.points = std::make_unique<PointIndex>(PointIndex::Points(mesh.V));
   s.around = mesh::vertex_face_adjacency(mesh);
@@ -192,13 +199,19 @@ bool BoundedExact::Impl::solve_on_piece(int source, const std::vector<int>& targ
   return true;
 }
 
-std::vector<BoundedExact::Result> BoundedExact::distances(int source, const std::vector<int>& targets, double bound,
-                                                          int max_piece_vertices, int* piece_vertices,
+std::vector<BoundedExact::Result> BoundedExact::distances(int input_source, const std::vector<int>& input_targets,
+                                                          double bound, int max_piece_vertices, int* piece_vertices,
                                                           const std::vector<double>& hints) const {
   const Impl& s = *impl_;
   const mesh::TriMesh& m = *s.mesh;
-  internal::check_sources({source}, m.num_vertices());
-  internal::check_sources(targets, m.num_vertices());
+  internal::check_sources({input_source}, s.num_input_vertices);
+  internal::check_sources(input_targets, s.num_input_vertices);
+  // On the welded mesh: a copy is its welded vertex.
+  std::vector<int> welded_targets;
+  if (!s.welded.empty())
+    for (int t : input_targets) welded_targets.push_back(s.welded[size_t(t)]);
+  const std::vector<int>& targets = s.welded.empty() ? input_targets : welded_targets;
+  const int source = s.welded.empty() ? input_source : s.welded[size_t(input_source)];
   if (!hints.empty() && hints.size() != targets.size())
     throw std::invalid_argument("BoundedExact::distances: one hint per target");
   if (piece_vertices) *piece_vertices = 0;

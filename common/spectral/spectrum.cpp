@@ -42,16 +42,23 @@ void scale_to_unit_mass(LaplacianProblem& p, const std::string& name) {
   p.mass *= p.scale * p.scale;
 }
 
-// The welding of a robust operator as the problem keeps it, and the mesh vertex that names a massless
-// operator vertex (-1: none).
-int take_welding(LaplacianProblem& p, const RobustOperators& op) {
+// The problem of robust or point-cloud operators on `surface`, before scaling; `massless` is the first input
+// vertex whose operator vertex has no mass (-1: none).
+LaplacianProblem problem_of(mesh::TriMesh surface, RobustOperators& op, const std::string& laplacian, int& massless) {
+  LaplacianProblem p;
+  p.laplacian = laplacian;
+  p.mesh = std::move(surface);
+  p.W = std::move(op.W);
+  p.mass = op.mass;
+  p.num_components = op.num_components;
   if (op.welding.num_merged() > 0) {
     p.welded = op.welding.welded;
     p.group_size = op.welding.group_size;
   }
-  for (int i = 0; i < int(op.welding.welded.size()); ++i)
-    if (!(op.mass(op.welding.welded[size_t(i)]) > 0)) return i;
-  return -1;
+  massless = -1;
+  for (int i = 0; i < int(op.welding.welded.size()) && massless < 0; ++i)
+    if (!(op.mass(op.welding.welded[size_t(i)]) > 0)) massless = i;
+  return p;
 }
 
 std::string summary(const RobustOperators& op) {
@@ -64,14 +71,9 @@ std::string summary(const RobustOperators& op) {
 
 LaplacianProblem robust_problem(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
   mesh::check_mesh(mesh, name);  // errors (non-finite, out of range, no face); the rest is only reported
-  LaplacianProblem p;
-  p.laplacian = "robust";
   RobustOperators op = robust_laplacian(mesh, options.robust);
-  p.mesh = mesh;
-  p.W = std::move(op.W);
-  p.mass = op.mass;
-  p.num_components = op.num_components;
-  const int massless = take_welding(p, op);
+  int massless;
+  LaplacianProblem p = problem_of(mesh, op, "robust", massless);
   if (massless >= 0)
     throw InputError(name, "vertex " + std::to_string(massless),
                      "is in no face and coincides with no vertex that is, so its mass is zero and the Laplacian is "
@@ -89,15 +91,12 @@ LaplacianProblem point_cloud_problem(const mesh::TriMesh& cloud, const SpectrumO
   if (options.mass == MassType::kVoronoi)
     log::warn(name + ": spectrum.mass = voronoi does not apply to a point cloud: the mass is lumped from its "
                      "local triangles");
-  LaplacianProblem p;
-  p.laplacian = "point-cloud";
   RobustOperators op = point_cloud_laplacian(cloud, options.robust);
-  p.mesh.V = cloud.V;
-  p.mesh.F = op.surface;
-  p.W = std::move(op.W);
-  p.mass = op.mass;
-  p.num_components = op.num_components;
-  const int massless = take_welding(p, op);
+  mesh::TriMesh surface;
+  surface.V = cloud.V;
+  surface.F = op.surface;
+  int massless;
+  LaplacianProblem p = problem_of(std::move(surface), op, "point-cloud", massless);
   if (massless >= 0)
     throw InputError(name, "point " + std::to_string(massless),
                      "is in no local triangle (its " + std::to_string(options.robust.point_cloud_neighbours) +
