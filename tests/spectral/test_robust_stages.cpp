@@ -50,14 +50,14 @@ TEST_CASE("stages on a point cloud: each works (checked against the sphere) or r
   const auto err = dir / "err.txt";
   write_cloud(dir / "cloud.ply");
   const std::string spec = q(dir / "cloud.h5");
-  REQUIRE(stage("spectrum", "--mesh " + q(dir / "cloud.ply") + " --out " + spec + " --set spectrum.num_eigenpairs=20", err) == 0);
+  REQUIRE(stage("spectrum", "--mesh " + q(dir / "cloud.ply") + " --out " + spec + " --set spectrum.num_eigenpairs=60", err) == 0);
   const spectral::Spectrum s = spectral::read_spectrum((dir / "cloud.h5").string());
   CHECK(s.point_cloud());
   CHECK(spectral::is_point_cloud_artifact((dir / "cloud.h5").string()));
   CHECK(s.eigenvalues(1) == Approx(8 * M_PI).epsilon(0.03));
 
   // WKS with its orientation rows: per-face gradients on the local triangles, all finite.
-  REQUIRE(stage("wks", "--spectrum " + spec + " --out " + q(dir / "wks.h5"), err) == 0);
+  REQUIRE(stage("wks", "--spectrum " + spec + " --out " + q(dir / "wks.h5") + " --set 'wks.k_values=[5,9,17,30,54]'", err) == 0);
   {
     io::ArtifactReader w((dir / "wks.h5").string(), "wks");
     const Eigen::MatrixXf values = io::read_matrix<float>(w.root(), "values");
@@ -145,10 +145,10 @@ TEST_CASE("stages on a mesh with zero-area faces and cracks of duplicate vertice
   CHECK(stage("spectrum", "--mesh " + q(dir / "broken.off") + " --out " + spec + " --set spectrum.num_eigenpairs=20", err) == 2);
   CHECK_THAT(test::slurp(err), Catch::Contains("broken.off") && Catch::Contains("spectrum.laplacian = robust"));
   REQUIRE(stage("spectrum", "--mesh " + q(dir / "broken.off") + " --out " + spec +
-                                " --set spectrum.num_eigenpairs=20 --set spectrum.laplacian=robust", err) == 0);
+                                " --set spectrum.num_eigenpairs=60 --set spectrum.laplacian=robust", err) == 0);
   REQUIRE(stage("spectrum", "--mesh " + q(dir / "clean.off") + " --out " + q(dir / "clean.h5") +
-                                " --set spectrum.num_eigenpairs=20 --set spectrum.laplacian=robust", err) == 0);
-  REQUIRE(stage("wks", "--spectrum " + spec + " --out " + q(dir / "wks.h5"), err) == 0);
+                                " --set spectrum.num_eigenpairs=60 --set spectrum.laplacian=robust", err) == 0);
+  REQUIRE(stage("wks", "--spectrum " + spec + " --out " + q(dir / "wks.h5") + " --set 'wks.k_values=[5,9,17,30,54]'", err) == 0);
   {
     io::ArtifactReader w((dir / "wks.h5").string(), "wks");
     CHECK(io::read_matrix<float>(w.root(), "values").allFinite());  // orientation rows included
