@@ -168,9 +168,11 @@ TEST_CASE("stages on a mesh with zero-area faces and cracks of duplicate vertice
     const Eigen::MatrixXf dc = io::read_matrix<float>(c.root(), "distances", 3, clean.num_vertices());
     CHECK(io::read_vector<int64_t>(b.root(), "unreachable").sum() == 0);
     CHECK(db.allFinite());
-    // The same surface once welded, the zero-area faces left out: equal up to the unit-area scales, which
-    // differ by the mollification (1e-5 of the mean edge on every length of the broken mesh).
-    const double tolerance = 1e-4 * dc.maxCoeff();
+    // The same surface once welded, the zero-area faces left out: exact distances equal up to the unit-area
+    // scales, which differ by the mollification (1e-5 of the mean edge on every length of the broken mesh);
+    // the heat method's time step h^2 also counts the degenerate faces' sides in the mean h (measured 2.6e-4 of
+    // the diameter).
+    const double tolerance = (method == "exact" ? 1e-4 : 1e-3) * dc.maxCoeff();
     CHECK((db.leftCols(clean.num_vertices()) - dc).cwiseAbs().maxCoeff() <= tolerance);
   }
   REQUIRE(stage("fps", "--mesh " + spec + " --out " + q(dir / "fps.h5") + " --set fps.num_samples=8 --set fps.metric=geodesic", err) == 0);
