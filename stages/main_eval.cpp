@@ -7,6 +7,7 @@
 #include "eval/inputs.hpp"
 #include "eval/output.hpp"
 #include "geodesic/mesh_input.hpp"
+#include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -106,6 +107,8 @@ int main(int argc, char** argv) {
     // The CSV names derive from the prefix: each is checked like a declared output before anything runs.
     if (!csv_path.empty())
       for (const auto& path : eval::eval_csv_paths(csv_path)) cli.check_output(path, "--csv");
+    if (options.method == eval::DistanceMethod::kExact)
+      spectral::refuse_point_cloud(target_path, "eval.method = exact (CGAL shortest paths)", "use eval.method = heat");
     mesh::TriMesh target = geodesic::load_mesh(target_path);
     const int n = target.num_vertices();
     std::vector<eval::VertexMap> maps;

@@ -90,13 +90,16 @@ void fill_unmapped(const MatchingProblem& p, std::vector<int>& map) {
   const Eigen::MatrixXd C = predicted_fmap(p);
   const Eigen::Index kR = C.rows(), kM = C.cols();
   const Eigen::MatrixXd targets = p.R.eigenvectors.leftCols(kR) * C;  // |R| x k_M
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 16)
-  for (size_t i = 0; i < missing.size(); ++i) {
-    const Eigen::RowVectorXd query = p.M.eigenvectors.row(missing[i]).head(kM);
-    Eigen::Index best = 0;
-    (targets.rowwise() - query).rowwise().squaredNorm().minCoeff(&best);
-    map[size_t(missing[i])] = int(best);
-  }
+  for (size_t i = 0; i < missing.size(); ++i)
+    errors.run([&] {
+      const Eigen::RowVectorXd query = p.M.eigenvectors.row(missing[i]).head(kM);
+      Eigen::Index best = 0;
+      (targets.rowwise() - query).rowwise().squaredNorm().minCoeff(&best);
+      map[size_t(missing[i])] = int(best);
+    });
+  errors.rethrow();
 }
 }  // namespace
 
