@@ -90,13 +90,22 @@ foreach(src ${RFCORR_STAGE_SOURCES})
   list(APPEND RFCORR_STAGES rfcorr-${name})
 endforeach()
 
-# Experiment tools (experiments/*/main_*.cpp): not part of the normal build or CI, built on demand by name,
-# e.g. cmake --build build --target rfcorr-remesh-dataset (experiments/remesh/README.md).
-add_executable(rfcorr-remesh-dataset EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/experiments/remesh/main_remesh_dataset.cpp)
-target_link_libraries(rfcorr-remesh-dataset PRIVATE rfcorr_common)
-target_compile_options(rfcorr-remesh-dataset PRIVATE -Wall -Wextra)
-# Beside, not in, bin/: bin/ holds the stages, and the tests run every rfcorr-* found there as a stage.
-set_target_properties(rfcorr-remesh-dataset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/experiments)
+# Experiment tools (experiments/*/main_*.cpp): not part of the normal build, built on demand by name, e.g.
+# cmake --build build --target rfcorr-remesh-dataset (experiments/remesh/README.md); the pieces they share
+# (experiments/tools) and the discretisation variants form one library. The test suite builds
+# rfcorr-discretise-dataset, which its end-to-end discretisation test runs.
+add_library(rfcorr_experiment_tools STATIC EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/experiments/tools/dataset_tools.cpp
+            ${CMAKE_SOURCE_DIR}/experiments/discretise/variants.cpp)
+target_include_directories(rfcorr_experiment_tools PUBLIC ${CMAKE_SOURCE_DIR}/experiments)
+target_link_libraries(rfcorr_experiment_tools PUBLIC rfcorr_common)
+target_compile_options(rfcorr_experiment_tools PRIVATE -Wall -Wextra)
+foreach(tool remesh discretise)
+  add_executable(rfcorr-${tool}-dataset EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/experiments/${tool}/main_${tool}_dataset.cpp)
+  target_link_libraries(rfcorr-${tool}-dataset PRIVATE rfcorr_experiment_tools)
+  target_compile_options(rfcorr-${tool}-dataset PRIVATE -Wall -Wextra)
+  # Beside, not in, bin/: bin/ holds the stages, and the tests run every rfcorr-* found there as a stage.
+  set_target_properties(rfcorr-${tool}-dataset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/experiments)
+endforeach()
 
 if(RFCORR_BUILD_TESTS)
   enable_testing()
@@ -104,16 +113,18 @@ if(RFCORR_BUILD_TESTS)
   include(Catch)
   file(GLOB_RECURSE RFCORR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(rfcorr_tests ${RFCORR_TEST_SOURCES})
-  target_link_libraries(rfcorr_tests PRIVATE rfcorr_common Catch2::Catch2)
+  target_link_libraries(rfcorr_tests PRIVATE rfcorr_common rfcorr_experiment_tools Catch2::Catch2)
   target_include_directories(rfcorr_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(rfcorr_tests PRIVATE
     RFCORR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     RFCORR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    RFCORR_EXPERIMENTS_DIR="${CMAKE_BINARY_DIR}/experiments"
     RFCORR_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/data"
     RFCORR_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
   if(RFCORR_STAGES)
     add_dependencies(rfcorr_tests ${RFCORR_STAGES})
   endif()
+  add_dependencies(rfcorr_tests rfcorr-discretise-dataset)
   # Real shapes come from the shared datasets, unpacked into the build folder once (the shared copy may be
   # read-only); without them the tests that need them print RFCORR-SKIP and ctest counts them as skipped.
   add_test(NAME data.unpack

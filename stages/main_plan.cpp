@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 
 #include "api/sections.hpp"
 #include "eval/colorize_html.hpp"
@@ -85,6 +86,10 @@ int main(int argc, char** argv) {
   cli.add_value("--stage-threads", &stage_threads, "snakemake format: OpenMP threads per stage call (default 1)");
   cli.add_path("--defaults", &defaults_file, "the default configuration (default configs/default.json)", false);
   cli.add_path("--bin", &bin_dir, "folder of the rfcorr-* executables (default build/bin)", false);
+  std::vector<std::string> only_runs;
+  cli.add_values("--runs", &only_runs,
+                 "only these runs of the pipeline (their ids; default all): the experiment without runs that cannot be "
+                 "made yet, its summary with their curves left out");
   // rfcorr-plan prints the defaults because it is the program that reads them (--defaults): the one place
   // where every stage's sections come together.
   cli.add_action("--print-default-config",
@@ -115,6 +120,7 @@ int main(int argc, char** argv) {
         throw UsageError("--stage-threads '" + stage_threads + "': expected a positive integer");
     }
     auto plan = pipeline::make_plan(pipeline, data.string(), read_json(defaults_file), pipeline_file);
+    if (!only_runs.empty()) pipeline::keep_runs(plan, only_runs);
     pipeline::MakefileOptions options{bin_dir, out_dir, pipeline_file};
     // rfcorr-colorize inlines three.js into each page: without it in this build, the exports are PLY pairs only.
     options.viewer_pages = !eval::default_three_js_path().empty() && fs::exists(eval::default_three_js_path());
@@ -131,8 +137,13 @@ int main(int argc, char** argv) {
       pipeline::write_if_changed(makefile_path, pipeline::makefile(plan, options));
     }
     size_t tests = 0;
-    for (const auto& r : plan.runs) tests += r.tests.size() + r.pairs.size();
-    log::info(plan.name + ": " + std::to_string(plan.runs.size()) + " forests, " + std::to_string(tests) +
+    std::set<std::string> forests;  // runs of one training share a forest
+    for (const auto& r : plan.runs) {
+      tests += r.tests.size() + r.pairs.size();
+      forests.insert(pipeline::training_of(plan, r));
+    }
+    log::info(plan.name + ": " + std::to_string(plan.runs.size()) + " runs, " + std::to_string(forests.size()) +
+              " forests, " + std::to_string(tests) +
               " matchings, methods " + nlohmann::json(plan.methods).dump() + " -> " + makefile_path);
   });
 }

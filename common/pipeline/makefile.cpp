@@ -131,6 +131,10 @@ nlohmann::json run_section(const Plan& plan, const Run& r, const std::string& na
   return section;
 }
 
+std::string training_of(const Plan& plan, const Run& r) {
+  return nlohmann::json{r.train, r.reference, run_section(plan, r, "train"), run_section(plan, r, "labels")}.dump();
+}
+
 bool write_if_changed(const std::string& path, const std::string& text) {
   {
     std::ifstream in(path, std::ios::binary);
@@ -273,62 +277,68 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
     pending.clear();
   };
 
+  // Runs with the same training share one forest, the first such run's (an experiment that maps several sets of
+  // tests with one forest, each set its own curve, trains it once).
+  std::map<std::string, std::string> forests;  // training_of(run) -> its forest file
   for (const auto& r : plan.runs) {
-    std::vector<std::string> train_wks;
-    const std::string forest = w.run_file(r, "forest.h5");
-    // The training set: the WKS tables and, for shapes with their own meshes, the labellings derived from
-    // their correspondence files.
-    std::vector<std::string> train_deps;
-    std::string train_args;
-    if (corr.identity()) {
-      for (const auto& t : r.train) train_wks.push_back(w.shape_file(t, "wks"));
-      train_deps = train_wks;
-      train_args = "--wks " + join(train_wks);
-    } else {
-      // Labels are the reference's vertices: the reference first (it sets the label count) with the identity
-      // labelling, every other training shape with the labels its correspondence files give.
-      std::vector<std::string> order = {r.reference}, labels = {"identity"}, deps;
-      for (const auto& t : r.train)
-        if (t != r.reference) order.push_back(t);
-      const Shape& ref = plan.shape(r.reference);
-      for (const auto& t : order) {
-        train_wks.push_back(w.shape_file(t, "wks"));
-        if (t == r.reference) continue;
-        const Shape& s = plan.shape(t);
-        const std::string file = w.run_file(r, "labels/" + t + ".labels.txt");
-        std::string args = "--mesh " + quote(s.path) + " --reference " + quote(ref.path);
-        std::vector<std::string> ldeps = {s.path, ref.path};
-        if (corr.kind == "common_points") {
-          args += " --points " + quote(s.points) + " --reference-points " + quote(ref.points);
-          ldeps.insert(ldeps.end(), {s.points, ref.points});
-        } else {
-          const std::string pairs = quote((fs::path(plan.dataset_dir) / corr.pair_file(t, r.reference)).string());
-          args += " --pairs " + pairs;
-          ldeps.push_back(pairs);
+    const auto [known, fresh] = forests.emplace(training_of(plan, r), w.run_file(r, "forest.h5"));
+    const std::string forest = known->second;
+    if (fresh) {
+      std::vector<std::string> train_wks;
+      // The training set: the WKS tables and, for shapes with their own meshes, the labellings derived from
+      // their correspondence files.
+      std::vector<std::string> train_deps;
+      std::string train_args;
+      if (corr.identity()) {
+        for (const auto& t : r.train) train_wks.push_back(w.shape_file(t, "wks"));
+        train_deps = train_wks;
+        train_args = "--wks " + join(train_wks);
+      } else {
+        // Labels are the reference's vertices: the reference first (it sets the label count) with the identity
+        // labelling, every other training shape with the labels its correspondence files give.
+        std::vector<std::string> order = {r.reference}, labels = {"identity"}, deps;
+        for (const auto& t : r.train)
+          if (t != r.reference) order.push_back(t);
+        const Shape& ref = plan.shape(r.reference);
+        for (const auto& t : order) {
+          train_wks.push_back(w.shape_file(t, "wks"));
+          if (t == r.reference) continue;
+          const Shape& s = plan.shape(t);
+          const std::string file = w.run_file(r, "labels/" + t + ".labels.txt");
+          std::string args = "--mesh " + quote(s.path) + " --reference " + quote(ref.path);
+          std::vector<std::string> ldeps = {s.path, ref.path};
+          if (corr.kind == "common_points") {
+            args += " --points " + quote(s.points) + " --reference-points " + quote(ref.points);
+            ldeps.insert(ldeps.end(), {s.points, ref.points});
+          } else {
+            const std::string pairs = quote((fs::path(plan.dataset_dir) / corr.pair_file(t, r.reference)).string());
+            args += " --pairs " + pairs;
+            ldeps.push_back(pairs);
+          }
+          w.rule(file, ldeps, "labels", args, &r);
+          labels.push_back(file);
+          deps.push_back(file);
         }
-        w.rule(file, ldeps, "labels", args, &r);
-        labels.push_back(file);
-        deps.push_back(file);
+        deps.insert(deps.begin(), train_wks.begin(), train_wks.end());
+        train_deps = deps;
+        train_args = "--wks " + join(train_wks) + " --labels " + join(labels);
       }
-      deps.insert(deps.begin(), train_wks.begin(), train_wks.end());
-      train_deps = deps;
-      train_args = "--wks " + join(train_wks) + " --labels " + join(labels);
-    }
-    // train.pieces > 1: the trees train in that many calls (on several machines), joined by --merge.
-    const nlohmann::json train = run_section(plan, r, "train");
-    const int trees = train.value("num_trees", 15), pieces = std::min(train.value("pieces", 1), trees);
-    if (pieces <= 1) {
-      w.rule(forest, train_deps, "train", train_args, &r);
-    } else {
-      std::vector<std::string> piece_files;
-      for (int p = 0, first = 0; p < pieces; ++p) {
-        const int count = trees / pieces + (p < trees % pieces ? 1 : 0);
-        piece_files.push_back(w.run_file(r, "forest.piece" + std::to_string(p) + ".h5"));
-        w.rule(piece_files.back(), train_deps, "train",
-               train_args + " --trees " + std::to_string(first) + ":" + std::to_string(count), &r);
-        first += count;
+      // train.pieces > 1: the trees train in that many calls (on several machines), joined by --merge.
+      const nlohmann::json train = run_section(plan, r, "train");
+      const int trees = train.value("num_trees", 15), pieces = std::min(train.value("pieces", 1), trees);
+      if (pieces <= 1) {
+        w.rule(forest, train_deps, "train", train_args, &r);
+      } else {
+        std::vector<std::string> piece_files;
+        for (int p = 0, first = 0; p < pieces; ++p) {
+          const int count = trees / pieces + (p < trees % pieces ? 1 : 0);
+          piece_files.push_back(w.run_file(r, "forest.piece" + std::to_string(p) + ".h5"));
+          w.rule(piece_files.back(), train_deps, "train",
+                 train_args + " --trees " + std::to_string(first) + ":" + std::to_string(count), &r);
+          first += count;
+        }
+        w.rule(forest, piece_files, "train", "--merge " + join(piece_files), &r);
       }
-      w.rule(forest, piece_files, "train", "--merge " + join(piece_files), &r);
     }
     const std::string R = w.shape_file(r.reference, "spectrum");
     // The rules of the maps of a shape m to the reference, by method: (artifact, dataset).

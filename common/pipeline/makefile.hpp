@@ -36,6 +36,10 @@ struct Rule {
 /// The config section `name` as run `r` sees it: the plan's, updated by the run's overrides.
 nlohmann::json run_section(const Plan& plan, const Run& r, const std::string& name);
 
+/// What run `r`'s forest is trained on: its shapes, reference and train and labels sections, as text. Runs
+/// with the same training share one forest, the first such run's.
+std::string training_of(const Plan& plan, const Run& r);
+
 /// The rules of a plan, in the order they were made, and the targets of `all`.
 struct PlanRules {
   std::vector<std::string> all;

@@ -183,6 +183,20 @@ bool natural_less(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
+void keep_runs(Plan& plan, const std::vector<std::string>& ids) {
+  for (const auto& id : ids)
+    if (std::none_of(plan.runs.begin(), plan.runs.end(), [&](const Run& r) { return r.id == id; })) {
+      std::string known;
+      for (const auto& r : plan.runs) known += (known.empty() ? "" : ", ") + r.id;
+      throw UsageError("pipeline " + plan.name + ": no run called '" + id + "' (the runs: " + known + ")");
+    }
+  auto kept = [&](const std::string& id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
+  plan.runs.erase(std::remove_if(plan.runs.begin(), plan.runs.end(), [&](const Run& r) { return !kept(r.id); }),
+                  plan.runs.end());
+  plan.exports.erase(std::remove_if(plan.exports.begin(), plan.exports.end(), [&](const Export& e) { return !kept(e.run); }),
+                     plan.exports.end());
+}
+
 std::string class_of(const std::string& name) {
   size_t end = name.size();
   while (end > 0 && std::isdigit((unsigned char)name[end - 1])) --end;

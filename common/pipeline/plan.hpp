@@ -88,6 +88,13 @@ struct Plan {
 Plan make_plan(const nlohmann::json& pipeline, const std::string& data_dir, const nlohmann::json& defaults,
                const std::string& file = "");
 
+/// Keeps only the runs named, in the plan's order, and the exports of those runs (rfcorr-plan --runs: the
+/// runs of an experiment that can be made while others cannot yet).
+/// @param[in,out] plan  an expanded plan
+/// @param[in] ids       run ids, each a run of the plan
+/// @throws UsageError naming an id that is no run of the plan, and listing the runs
+void keep_runs(Plan& plan, const std::vector<std::string>& ids);
+
 /// The class of a shape file name: the name without its trailing digits ("cat10" -> "cat").
 std::string class_of(const std::string& name);
 

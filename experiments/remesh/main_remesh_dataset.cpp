@@ -2,16 +2,9 @@
 // (TOSCA): every shape is remeshed on its own by CGAL's isotropic remeshing, and the correspondence is carried
 // to the new meshes by closest point, as common-point files (docs/correspondence.md). README.md beside this
 // file says what it does, why, and how the figures of issue 13 were made with it.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
-#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
-#include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
-#include <array>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -19,12 +12,10 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "eval/inputs.hpp"
@@ -35,13 +26,11 @@
 #include "mesh/read.hpp"
 #include "mesh/write.hpp"
 #include "pipeline/plan.hpp"
+#include "tools/dataset_tools.hpp"
 #include "util/error.hpp"
 
 namespace fs = std::filesystem;
 namespace PMP = CGAL::Polygon_mesh_processing;
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using SurfaceMesh = CGAL::Surface_mesh<Point>;
 
 namespace rfcorr {
 namespace {
@@ -90,30 +79,6 @@ struct Options {
   std::string sampling = "stride";
 };
 
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-template <class T>
-T parse_number(const std::string& flag, const std::string& text) {
-  try {
-    size_t used = 0;
-    T v;
-    if constexpr (std::is_floating_point_v<T>)
-      v = T(std::stod(text, &used));
-    else
-      v = T(std::stoull(text, &used));
-    if (used != text.size()) throw std::invalid_argument("");
-    if constexpr (std::is_floating_point_v<T>)
-      if (!std::isfinite(v)) throw std::invalid_argument("");
-    return v;
-  } catch (const std::exception&) {
-    throw UsageError(flag + ": '" + text + "' is not a number");
-  }
-}
-
 Options parse_args(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -131,20 +96,13 @@ Options parse_args(int argc, char** argv) {
     if (a == "--input") o.input = v;
     else if (a == "--out") o.out = v;
     else if (a == "--symmetry") o.symmetry = v;
-    else if (a == "--classes") {
-      size_t start = 0;
-      while (start <= v.size()) {
-        size_t end = v.find(',', start);
-        if (end == std::string::npos) end = v.size();
-        if (end > start) o.classes.push_back(v.substr(start, end - start));
-        start = end + 1;
-      }
-    } else if (a == "--min-class-size") o.min_class_size = parse_number<size_t>(a, v);
-    else if (a == "--edge-length") o.edge_length = parse_number<double>(a, v);
-    else if (a == "--jitter") o.jitter = parse_number<double>(a, v);
-    else if (a == "--seed") o.seed = parse_number<uint64_t>(a, v);
-    else if (a == "--iterations") o.iterations = parse_number<unsigned>(a, v);
-    else if (a == "--points") o.points = int(parse_number<unsigned>(a, v));
+    else if (a == "--classes") o.classes = experiments::split_list(v);
+    else if (a == "--min-class-size") o.min_class_size = size_t(experiments::parse_unsigned(a, v));
+    else if (a == "--edge-length") o.edge_length = experiments::parse_double(a, v);
+    else if (a == "--jitter") o.jitter = experiments::parse_double(a, v);
+    else if (a == "--seed") o.seed = experiments::parse_unsigned(a, v);
+    else if (a == "--iterations") o.iterations = unsigned(experiments::parse_unsigned(a, v));
+    else if (a == "--points") o.points = int(experiments::parse_unsigned(a, v));
     else if (a == "--sampling") o.sampling = v;
     else throw UsageError("unknown argument '" + a + "' (--help)");
   }
@@ -159,67 +117,6 @@ Options parse_args(int argc, char** argv) {
   if (o.sampling != "stride" && o.sampling != "remeshed")
     throw UsageError("--sampling: '" + o.sampling + "' (stride, remeshed)");
   return o;
-}
-
-// The mesh as a CGAL Surface_mesh: the triangles oriented consistently (rfcorr's orient_faces, then CGAL's
-// soup orientation, which also splits non-manifold vertices so that the soup becomes a polygon mesh).
-SurfaceMesh to_surface_mesh(mesh::TriMesh m, const std::string& file) {
-  mesh::orient_faces(m);
-  std::vector<Point> points(size_t(m.num_vertices()));
-  for (int v = 0; v < m.num_vertices(); ++v) points[size_t(v)] = Point(m.V(v, 0), m.V(v, 1), m.V(v, 2));
-  std::vector<std::array<size_t, 3>> faces;
-  faces.reserve(size_t(m.num_faces()));
-  for (int f = 0; f < m.num_faces(); ++f) {
-    const size_t a = size_t(m.F(f, 0)), b = size_t(m.F(f, 1)), c = size_t(m.F(f, 2));
-    if (a == b || b == c || a == c) continue;  // a face with a repeated vertex has no surface to remesh
-    faces.push_back({a, b, c});
-  }
-  if (!PMP::is_polygon_soup_a_polygon_mesh(faces)) {
-    PMP::orient_polygon_soup(points, faces);
-    if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
-      throw InputError(file, "", "CGAL could not make its triangles a polygon mesh (non-manifold beyond repair)");
-  }
-  SurfaceMesh sm;
-  PMP::polygon_soup_to_polygon_mesh(points, faces, sm);
-  return sm;
-}
-
-mesh::TriMesh to_trimesh(const SurfaceMesh& sm) {
-  mesh::TriMesh m;
-  std::map<SurfaceMesh::Vertex_index, int> index;
-  m.V.resize(long(sm.number_of_vertices()), 3);
-  int n = 0;
-  for (auto v : sm.vertices()) {
-    const Point& p = sm.point(v);
-    m.V.row(n) << p.x(), p.y(), p.z();
-    index[v] = n++;
-  }
-  m.F.resize(long(sm.number_of_faces()), 3);
-  int f = 0;
-  for (auto face : sm.faces()) {
-    int k = 0;
-    for (auto v : CGAL::vertices_around_face(sm.halfedge(face), sm)) {
-      if (k == 3) throw std::logic_error("remeshing produced a face with more than 3 vertices");
-      m.F(f, k++) = index.at(v);
-    }
-    if (k != 3) throw std::logic_error("remeshing produced a face with fewer than 3 vertices");
-    ++f;
-  }
-  return m;
-}
-
-void write_indices(const std::string& path, const std::vector<int>& idx) {
-  const std::string tmp = path + ".tmp.remesh";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw IoError(tmp + ": cannot open for writing");
-    for (int i : idx) out << (i + 1) << '\n';
-    out.flush();
-    if (!out) throw IoError(tmp + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw IoError(path + ": cannot rename " + tmp + " into place: " + ec.message());
 }
 
 struct Shape {
@@ -301,14 +198,14 @@ int run(const Options& o) {
                                              " has " + std::to_string(nv) + " (a class must share its vertex order)");
       const double sqrt_area = std::sqrt(mesh::surface_area(orig));
       if (!(sqrt_area > 0) || !std::isfinite(sqrt_area)) throw InputError(shape.path, "", "zero or non-finite surface area");
-      std::mt19937_64 rng(o.seed ^ fnv1a(shape.name));
+      std::mt19937_64 rng(o.seed ^ experiments::fnv1a(shape.name));
       const double factor = std::uniform_real_distribution<double>(1 - o.jitter, 1 + o.jitter)(rng);
       const double target = o.edge_length * factor * sqrt_area;
 
-      SurfaceMesh sm = to_surface_mesh(orig, shape.path);
+      experiments::SurfaceMesh sm = experiments::to_surface_mesh(orig, shape.path);
       PMP::isotropic_remeshing(faces(sm), target, sm, CGAL::parameters::number_of_iterations(o.iterations));
       sm.collect_garbage();
-      mesh::TriMesh re = to_trimesh(sm);
+      mesh::TriMesh re = experiments::to_trimesh(sm);
       if (re.num_vertices() < 4 || re.num_faces() < 4)
         throw NumericalError(shape.path + ": remeshing left " + std::to_string(re.num_vertices()) + " vertices");
       mesh::orient_faces(re);
@@ -346,13 +243,7 @@ int run(const Options& o) {
       }
       long covered = 0;
       for (char c : named) covered += c;
-      double esum = 0;
-      long ecount = 0;
-      for (auto e : sm.edges()) {
-        esum += std::sqrt(CGAL::squared_distance(sm.point(sm.source(sm.halfedge(e))), sm.point(sm.target(sm.halfedge(e)))));
-        ++ecount;
-      }
-      const double mean_edge = esum / double(std::max(1L, ecount)) / sqrt_area;
+      const double mean_edge = experiments::mean_edge_length(sm) / sqrt_area;
 
       for (const auto& [other, F] : class_faces)
         if (F.rows() == re.F.rows() && F == re.F)
@@ -361,8 +252,8 @@ int run(const Options& o) {
 
       const std::string base = (fs::path(o.out) / shape.name).string();
       mesh::write_off(base + ".off", re);
-      write_indices((fs::path(o.out) / "corres" / (shape.name + ".vts")).string(), vts);
-      write_indices((fs::path(o.out) / "corres" / (shape.name + ".sym.vts")).string(), svts);
+      experiments::write_indices((fs::path(o.out) / "corres" / (shape.name + ".vts")).string(), vts);
+      experiments::write_indices((fs::path(o.out) / "corres" / (shape.name + ".sym.vts")).string(), svts);
 
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
       std::fprintf(stderr,

@@ -331,3 +331,46 @@ TEST_CASE("the TOSCA pipelines of pipelines/ plan against the shipped defaults",
     CHECK(!plan.runs.empty());
   }
 }
+
+TEST_CASE("runs of one training share its forest; runs of another training have their own", "[pipeline]") {
+  auto data = fake_dataset("plan_shared_forest", {{"cat", 6}});
+  nlohmann::json p = {{"name", "x"},
+                      {"dataset", "tosca"},
+                      {"runs",
+                       {{{"id", "a"}, {"group", "a"}, {"train", {"cat0", "cat1"}}, {"tests", {"cat2"}}},
+                        {{"id", "b"}, {"group", "b"}, {"train", {"cat0", "cat1"}}, {"tests", {"cat3"}}},
+                        {{"id", "c"}, {"train", {"cat0", "cat1"}}, {"tests", {"cat4"}}, {"config", {{"train", {{"num_trees", 3}}}}}},
+                        {{"id", "d"}, {"train", {"cat1", "cat0"}}, {"reference", "cat1"}, {"tests", {"cat5"}}}}}};
+  auto plan = pipeline::make_plan(p, data.string(), nlohmann::json::object());
+  const pipeline::PlanRules rules = pipeline::plan_rules(plan, {"BIN", "OUT", "p.json"});
+  std::set<std::string> forests;
+  std::map<std::string, std::string> forest_of_prediction;
+  for (const auto& r : rules.rules) {
+    if (r.stage == "train") forests.insert(r.targets.front());
+    if (r.stage == "predict") forest_of_prediction[r.targets.front()] = r.deps.front();
+  }
+  // b trains as a does; c has other training options, d another reference.
+  CHECK(forests == std::set<std::string>{"OUT/work/runs/a/forest.h5", "OUT/work/runs/c/forest.h5", "OUT/work/runs/d/forest.h5"});
+  CHECK(forest_of_prediction.at("OUT/work/runs/a/cat2.pred.h5") == "OUT/work/runs/a/forest.h5");
+  CHECK(forest_of_prediction.at("OUT/work/runs/b/cat3.pred.h5") == "OUT/work/runs/a/forest.h5");
+  CHECK(forest_of_prediction.at("OUT/work/runs/c/cat4.pred.h5") == "OUT/work/runs/c/forest.h5");
+  CHECK(forest_of_prediction.at("OUT/work/runs/d/cat5.pred.h5") == "OUT/work/runs/d/forest.h5");
+  // Each run's evaluations still make their own curves.
+  std::set<std::string> labels;
+  for (const auto& r : rules.rules)
+    if (r.stage == "eval")
+      for (const auto& label : arguments(r.recipe.back(), "--label")) labels.insert(label);
+  CHECK(labels.count("a/regularized"));
+  CHECK(labels.count("b/regularized"));
+
+  // --runs: the runs kept in the plan's order, without their forest's first run if that is left out.
+  pipeline::keep_runs(plan, {"d", "b"});
+  REQUIRE(plan.runs.size() == 2);
+  CHECK(plan.runs[0].id == "b");
+  CHECK(plan.runs[1].id == "d");
+  int trains = 0;
+  for (const auto& r : pipeline::plan_rules(plan, {"BIN", "OUT", "p.json"}).rules)
+    if (r.stage == "train") ++trains, CHECK(r.targets.front() != "OUT/work/runs/a/forest.h5");
+  CHECK(trains == 2);
+  CHECK_THROWS_WITH(pipeline::keep_runs(plan, {"a"}), Catch::Contains("no run called 'a' (the runs: b, d)"));
+}
