@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,10 +17,10 @@
 #include "correspondence/correspondence.hpp"
 #include "discretise/variants.hpp"
 #include "geodesic/point_index.hpp"
-#include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/read.hpp"
 #include "mesh/write.hpp"
+#include "pipeline/makefile.hpp"
 #include "tools/dataset_tools.hpp"
 #include "util/error.hpp"
 
@@ -36,8 +37,9 @@ corres/NAME.sym.vts, 1-based) in other ways, each variant V of shape NAME into i
   OUT/corres/NAME.V.vts      line k = the 1-based vertex of NAME.V closest to the vertex corres/NAME.vts names
   OUT/corres/NAME.V.sym.vts  the same for corres/NAME.sym.vts
 and links every shape of the input (NAME.off and its corres files) into OUT, so that OUT holds all a pipeline
-reads. Last it writes OUT/variants.csv (per shape and variant: vertices, faces, zero-area faces, duplicate
-vertices, how near the common points' vertices are), which marks the dataset complete.
+reads. Last it writes OUT/variants.csv (per shape and variant, and the shape's own mesh as variant "orig":
+vertices, faces, zero-area faces, duplicate vertices, how near the common points' vertices are), which marks
+the dataset complete.
 
 variants (--variants):
   isoNN    CGAL isotropic remeshing to about NN/10 times the vertices (iso13, iso30)
@@ -52,7 +54,8 @@ variants (--variants):
 
 arguments:
   --input DIR            the dataset (NAME.off and corres/NAME.vts, corres/NAME.sym.vts)
-  --out DIR              output folder (created; files of the same names are replaced)
+  --out DIR              output folder (created; a file of the same name is replaced unless it holds the same
+                         bytes already, which keeps its time: made again, the dataset leaves make nothing to do)
 options:
   --shapes LIST          shapes to mesh again, names or ranges A..B of one prefix (default tr_reg_080..tr_reg_099)
   --variants LIST        default iso13,iso30,uneven,decim04,mc,cloud
@@ -61,7 +64,7 @@ options:
   --iterations N         isotropic remeshing iterations (default 5)
   --uneven-seeds N       default 4
   --uneven-radius R      x sqrt(area) (default 0.15)
-  --uneven-factor F      default 3
+  --uneven-factor F      default 2.5
   --mc-vertices N        default 12500
   --mc-quantum Q         quantisation step of the distance, x the grid spacing (default 0.03125; 0: none)
   --cloud-points N       default 6000
@@ -219,7 +222,7 @@ mesh::Vertices make_variant(const Options& o, const Variant& variant, const mesh
     }
     case Variant::Kind::kCloud: {
       const PointCloud cloud = sample_cloud(orig, o.cloud_points, seed);
-      write_cloud_ply(base.string() + ".ply", cloud);
+      write_if_changed(base.string() + ".ply", [&](const std::string& file) { write_cloud_ply(file, cloud); });
       out.V = cloud.points;
       row.vertices = out.num_vertices();
       row.degeneracies = count_degeneracies(out);
@@ -228,7 +231,7 @@ mesh::Vertices make_variant(const Options& o, const Variant& variant, const mesh
   }
   if (out.num_vertices() < 4 || out.num_faces() < 4)
     throw NumericalError(file + ": variant " + variant.name + " left " + std::to_string(out.num_vertices()) + " vertices");
-  mesh::write_off(base.string() + ".off", out);
+  write_if_changed(base.string() + ".off", [&](const std::string& file) { mesh::write_off(file, out); });
   row.vertices = out.num_vertices();
   row.faces = out.num_faces();
   row.degeneracies = count_degeneracies(out);
@@ -257,8 +260,15 @@ int run(const Options& o) {
     const auto mirrored = correspondence::read_common_points(sym_file, orig.num_vertices(), 1, long(points.size()));
     const double sqrt_area = std::sqrt(mesh::surface_area(orig));
     if (!(sqrt_area > 0) || !std::isfinite(sqrt_area)) throw InputError(file, "", "zero or non-finite surface area");
-    std::fprintf(stderr, "%s: %d vertices, %d faces, %zu common points\n", name.c_str(), orig.num_vertices(),
-                 orig.num_faces(), points.size());
+    Row own;  // the shape's own mesh, the "orig" row: its common points are its vertices
+    own.shape = name, own.variant = "orig";
+    own.vertices = orig.num_vertices(), own.faces = orig.num_faces();
+    own.degeneracies = count_degeneracies(orig);
+    own.named = long(std::set<int>(points.begin(), points.end()).size());
+    rows.push_back(own);
+    std::fprintf(stderr, "%s: %d vertices, %d faces, %zu common points; %ld zero-area faces, %ld duplicate vertices\n",
+                 name.c_str(), orig.num_vertices(), orig.num_faces(), points.size(), own.degeneracies.zero_area_faces,
+                 own.degeneracies.duplicate_vertices);
     for (const auto& variant : o.variants) {
       const auto ts = std::chrono::steady_clock::now();
       Row row;
@@ -295,9 +305,9 @@ int run(const Options& o) {
   }
 
   // variants.csv last: its presence says the dataset is complete.
-  io::TextOutput csv((fs::path(o.out) / "variants.csv").string());
-  csv << "shape,variant,vertices,faces,zero_area_faces,repeated_index_faces,duplicate_vertices,boundary_edges,"
-         "nonmanifold_edges,components,named_vertices,point_to_vertex_mean,point_to_vertex_max,detail\n";
+  std::string csv =
+      "shape,variant,vertices,faces,zero_area_faces,repeated_index_faces,duplicate_vertices,boundary_edges,"
+      "nonmanifold_edges,components,named_vertices,point_to_vertex_mean,point_to_vertex_max,detail\n";
   for (const auto& r : rows) {
     const Degeneracies& d = r.degeneracies;
     char buf[512];
@@ -305,18 +315,20 @@ int run(const Options& o) {
                   r.variant.c_str(), r.vertices, r.faces, d.zero_area_faces, d.repeated_index_faces, d.duplicate_vertices,
                   d.boundary_edges, d.nonmanifold_edges, d.components, r.named, r.mean_distance, r.max_distance,
                   r.detail.c_str());
-    csv << buf;
+    csv += buf;
   }
-  csv.commit();
+  pipeline::write_if_changed((fs::path(o.out) / "variants.csv").string(), csv);
 
   std::fprintf(stderr, "per variant over %zu shapes (vertices min / mean / max; zero-area faces and duplicate vertices "
                        "in all, shapes with any):\n", o.shapes.size());
-  for (const auto& variant : o.variants) {
+  std::vector<std::string> names = {"orig"};
+  for (const auto& variant : o.variants) names.push_back(variant.name);
+  for (const auto& variant : names) {
     long vmin = -1, vmax = 0, zero = 0, dup = 0, with_zero = 0, with_dup = 0;
     double vsum = 0;
     int n = 0;
     for (const auto& r : rows) {
-      if (r.variant != variant.name) continue;
+      if (r.variant != variant) continue;
       vmin = vmin < 0 ? r.vertices : std::min(vmin, r.vertices);
       vmax = std::max(vmax, r.vertices);
       vsum += double(r.vertices), ++n;
@@ -324,7 +336,7 @@ int run(const Options& o) {
       dup += r.degeneracies.duplicate_vertices, with_dup += r.degeneracies.duplicate_vertices > 0;
     }
     std::fprintf(stderr, "  %-8s vertices %ld / %.0f / %ld; zero-area faces %ld (%ld shapes); duplicate vertices %ld (%ld shapes)\n",
-                 variant.name.c_str(), vmin, vsum / std::max(1, n), vmax, zero, with_zero, dup, with_dup);
+                 variant.c_str(), vmin, vsum / std::max(1, n), vmax, zero, with_zero, dup, with_dup);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "%zu shapes x %zu variants into %s in %.0f s\n", o.shapes.size(), o.variants.size(), o.out.c_str(), secs);

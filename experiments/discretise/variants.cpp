@@ -7,6 +7,7 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_ratio_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -71,7 +72,7 @@ double density(const mesh::TriMesh& m, In in) {
   return a > 0 ? double(count) / a : 0;
 }
 
-// --- marching cubes: the case table, derived from the cube's faces -------------------------------------------
+// --- marching cubes: each cube's triangles from its level lines on its faces ----------------------------------
 
 // Corner c of the unit cube is (c & 1, c >> 1 & 1, c >> 2 & 1).
 Eigen::Vector3d corner(int c) { return Eigen::Vector3d(c & 1, (c >> 1) & 1, (c >> 2) & 1); }
@@ -120,67 +121,122 @@ std::array<std::array<int, 4>, 6> cube_faces() {
   return faces;
 }
 
-// For every inside-mask (bit c: corner c inside), its triangles as triples of cube edges, facing outside.
-using CaseTable = std::array<std::vector<std::array<int, 3>>, 256>;
+// The 6 faces as corners, and for each cube edge the faces it lies on.
+struct CubeFaces {
+  std::array<std::array<int, 4>, 6> corners;
+  std::array<std::array<int, 2>, 12> faces_of_edge;
+};
 
-const CaseTable& case_table() {
-  static const CaseTable table = [] {
-    CaseTable t;
-    const auto faces = cube_faces();
-    const auto& edges = cube_edges();
-    for (int mask = 1; mask < 255; ++mask) {
-      auto inside = [&](int c) { return (mask >> c & 1) != 0; };
-      // On each face: from every crossing where the walk (counter-clockwise from outside) leaves the inside,
-      // back to the crossing where it entered it; this cuts off each inside corner of an ambiguous face on its
-      // own and leaves the inside on the segment's left seen from outside.
-      std::array<int, 12> next;
-      next.fill(-1);
-      for (const auto& f : faces)
-        for (int i = 0; i < 4; ++i) {
-          const int p = f[size_t(i)], q = f[size_t((i + 1) % 4)];
-          if (!(inside(p) && !inside(q))) continue;
-          for (int back = 1; back < 4; ++back) {
-            const int j = (i + 4 - back) % 4;
-            const int r = f[size_t(j)], s = f[size_t((j + 1) % 4)];
-            if (!inside(r) && inside(s)) {
-              next[size_t(edge_between(p, q))] = edge_between(r, s);
-              break;
-            }
-          }
+const CubeFaces& cube_faces_and_edges() {
+  static const CubeFaces cf = [] {
+    CubeFaces c;
+    c.corners = cube_faces();
+    std::array<int, 12> n{};
+    for (int f = 0; f < 6; ++f)
+      for (int i = 0; i < 4; ++i) {
+        const int e = edge_between(c.corners[size_t(f)][size_t(i)], c.corners[size_t(f)][size_t((i + 1) % 4)]);
+        c.faces_of_edge[size_t(e)][size_t(n[size_t(e)]++)] = f;
+      }
+    return c;
+  }();
+  return cf;
+}
+
+bool share_a_face(int e1, int e2) {
+  const auto& fe = cube_faces_and_edges().faces_of_edge;
+  for (int f : fe[size_t(e1)])
+    if (f == fe[size_t(e2)][0] || f == fe[size_t(e2)][1]) return true;
+  return false;
+}
+
+// The triangles (triples of cube edges, facing outside) of one cube, from its 8 corner values, inside where
+// negative. On each face the level line runs between the face's crossings, leaving the inside on its left seen
+// from outside the cube; where two diagonal corners of a face are inside, the bilinear interpolant's saddle
+// decides whether they are joined across the face or each cut off (the asymptotic decider), which depends on
+// the face's four values alone, so both cubes of a face draw the same line and the surface closes. Each closed
+// line becomes a fan, its apex chosen so that no diagonal of the fan joins two vertices of one cube face (the
+// neighbouring cube could draw the same diagonal, and the edge would have four faces); a line with no such
+// apex (it crosses one face twice) becomes a fan about an added vertex at its centre, inside the cube.
+struct CubeSurface {
+  /// Triangles facing outside; an index below 12 is the vertex on that cube edge, 12 + c the centre of
+  /// centres[c] (the mean of the vertices on those edges).
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<std::vector<int>> centres;
+};
+
+void cube_triangles(const std::array<double, 8>& value, CubeSurface& out) {
+  const CubeFaces& cf = cube_faces_and_edges();
+  auto inside = [&](int c) { return value[size_t(c)] < 0; };
+  std::array<int, 12> next;
+  next.fill(-1);
+  for (const auto& f : cf.corners) {
+    // Diagonal inside corners joined when the saddle value is negative: (a c - b d) / (a + c - b - d) < 0 with
+    // a, c the inside values (the denominator is negative), i.e. a c > b d; the products are the same in
+    // both cubes of the face.
+    bool join = false;
+    if (inside(f[0]) == inside(f[2]) && inside(f[1]) == inside(f[3]) && inside(f[0]) != inside(f[1])) {
+      const int in = inside(f[0]) ? 0 : 1;
+      join = value[size_t(f[size_t(in)])] * value[size_t(f[size_t(in + 2)])] >
+             value[size_t(f[size_t(in + 1)])] * value[size_t(f[size_t((in + 3) % 4)])];
+    }
+    for (int i = 0; i < 4; ++i) {
+      const int p = f[size_t(i)], q = f[size_t((i + 1) % 4)];
+      if (!(inside(p) && !inside(q))) continue;
+      // From where the walk (counter-clockwise from outside) leaves the inside to where it enters it again:
+      // backwards cuts off the inside corner, forwards cuts off the outside one (joining the inside).
+      for (int step = 1; step < 4; ++step) {
+        const int j = join ? (i + step) % 4 : (i + 4 - step) % 4;
+        const int r = f[size_t(j)], t = f[size_t((j + 1) % 4)];
+        if (!inside(r) && inside(t)) {
+          next[size_t(edge_between(p, q))] = edge_between(r, t);
+          break;
         }
-      std::array<char, 12> used{};
-      for (int start = 0; start < 12; ++start) {
-        if (next[size_t(start)] < 0 || used[size_t(start)]) continue;
-        std::vector<int> loop;
-        for (int e = start; !used[size_t(e)]; e = next[size_t(e)]) {
-          if (e < 0) throw std::logic_error("marching cubes table: an open level line in case " + std::to_string(mask));
-          used[size_t(e)] = 1;
-          loop.push_back(e);
-        }
-        // The loop runs counter-clockwise about the inside seen from outside the cube, so its fan faces the
-        // inside: reversed, it faces the outside. Checked: the fan's area vector points along the crossing
-        // edges from their inside corner to their outside one.
-        Eigen::Vector3d normal = Eigen::Vector3d::Zero(), along = Eigen::Vector3d::Zero();
-        auto mid = [&](int e) { return 0.5 * (corner(edges[size_t(e)].a) + corner(edges[size_t(e)].b)); };
-        for (size_t k = 1; k + 1 < loop.size(); ++k) {
-          t[size_t(mask)].push_back({loop[0], loop[k + 1], loop[k]});
-          normal += (mid(loop[k + 1]) - mid(loop[0])).cross(mid(loop[k]) - mid(loop[0]));
-        }
-        for (int e : loop) {
-          const auto& ce = edges[size_t(e)];
-          along += inside(ce.a) ? corner(ce.b) - corner(ce.a) : corner(ce.a) - corner(ce.b);
-        }
-        if (!(normal.dot(along) > 0))
-          throw std::logic_error("marching cubes table: case " + std::to_string(mask) + " faces the inside");
       }
     }
-    return t;
-  }();
-  return table;
+  }
+  std::array<char, 12> used{};
+  for (int start = 0; start < 12; ++start) {
+    if (next[size_t(start)] < 0 || used[size_t(start)]) continue;
+    std::vector<int> loop;
+    for (int e = start; !used[size_t(e)]; e = next[size_t(e)]) {
+      if (next[size_t(e)] < 0) throw std::logic_error("marching cubes: an open level line in a cube");
+      used[size_t(e)] = 1;
+      loop.push_back(e);
+    }
+    const size_t n = loop.size();
+    int apex = -1;
+    for (size_t a = 0; a < n && apex < 0; ++a) {
+      bool clean = true;
+      for (size_t k = 2; k + 1 < n && clean; ++k) clean = !share_a_face(loop[a], loop[(a + k) % n]);
+      if (clean) apex = int(a);
+    }
+    // The loop runs counter-clockwise about the inside seen from outside the cube, so its fan faces the
+    // inside: reversed, it faces the outside.
+    if (apex >= 0) {
+      const size_t a = size_t(apex);
+      for (size_t k = 1; k + 1 < n; ++k) out.triangles.push_back({loop[a], loop[(a + k + 1) % n], loop[(a + k) % n]});
+    } else {
+      const int centre = 12 + int(out.centres.size());
+      out.centres.push_back(loop);
+      for (size_t k = 0; k < n; ++k) out.triangles.push_back({centre, loop[(k + 1) % n], loop[k]});
+    }
+  }
 }
 
 using Triangle = Kernel::Triangle_3;
 using TriangleTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, std::vector<Triangle>::const_iterator>>>;
+
+// The mesh's triangles of non-zero area, for an AABB tree.
+std::vector<Triangle> triangles_of(const mesh::TriMesh& m) {
+  std::vector<Triangle> triangles;
+  triangles.reserve(size_t(m.num_faces()));
+  auto point = [&](int v) { return Point(m.V(v, 0), m.V(v, 1), m.V(v, 2)); };
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Triangle t(point(m.F(f, 0)), point(m.F(f, 1)), point(m.F(f, 2)));
+    if (!t.is_degenerate()) triangles.push_back(t);
+  }
+  return triangles;
+}
 
 }  // namespace
 
@@ -207,15 +263,19 @@ Variant parse_variant(const std::string& name) {
 mesh::TriMesh isotropic(const mesh::TriMesh& m, double ratio, unsigned iterations, const std::string& file) {
   const SurfaceMesh input = to_surface_mesh(m, file);
   const double wanted = ratio * double(m.num_vertices());
-  double edge = mean_edge_length(input) / std::sqrt(ratio);
-  mesh::TriMesh out;
-  for (int pass = 0; pass < 3; ++pass) {
-    out = remesh_once(input, edge, iterations);
+  // The count is a step function of the length (edges split above 4/3 of it, collapsed below 4/5): a corrected
+  // length until within 3%, bisected (geometrically) once the wanted count is bracketed; the nearest pass kept.
+  double edge = mean_edge_length(input) / std::sqrt(ratio), too_short = 0, too_long = 0;
+  mesh::TriMesh best;
+  for (int pass = 0; pass < 6; ++pass) {
+    mesh::TriMesh out = remesh_once(input, edge, iterations);
     const double error = double(out.num_vertices()) / wanted;
+    if (best.num_vertices() == 0 || std::abs(error - 1) < std::abs(best.num_vertices() / wanted - 1)) best = std::move(out);
     if (std::abs(error - 1) < 0.03) break;
-    edge *= std::sqrt(error);
+    (error > 1 ? too_short : too_long) = edge;
+    edge = too_short > 0 && too_long > 0 ? std::sqrt(too_short * too_long) : edge * std::sqrt(error);
   }
-  return oriented(std::move(out));
+  return oriented(std::move(best));
 }
 
 mesh::TriMesh uneven(const mesh::TriMesh& m, const UnevenOptions& o, uint64_t seed, const std::string& file,
@@ -242,11 +302,17 @@ mesh::TriMesh uneven(const mesh::TriMesh& m, const UnevenOptions& o, uint64_t se
     return chosen;
   };
   // Outer regions first at the intermediate length, then their inner halves at the finest: two steps of
-  // about factor each in density rather than one jump of factor^2.
-  PMP::isotropic_remeshing(near(radius), edge / std::sqrt(o.factor), sm, CGAL::parameters::number_of_iterations(o.iterations));
-  sm.collect_garbage();
-  PMP::isotropic_remeshing(near(radius / 2), edge / o.factor, sm, CGAL::parameters::number_of_iterations(o.iterations));
-  sm.collect_garbage();
+  // about factor each in density rather than one jump of factor^2. Both project onto the input's surface
+  // (the second would otherwise project onto the first's).
+  const std::vector<Triangle> triangles = triangles_of(m);
+  TriangleTree surface(triangles.cbegin(), triangles.cend());
+  surface.accelerate_distance_queries();
+  auto onto_input = [&](SurfaceMesh::Vertex_index v) { return surface.closest_point(sm.point(v)); };
+  for (const auto& [r, length] : {std::pair{radius, edge / std::sqrt(o.factor)}, std::pair{radius / 2, edge / o.factor}}) {
+    PMP::isotropic_remeshing(near(r), length, sm,
+                             CGAL::parameters::number_of_iterations(o.iterations).projection_functor(onto_input));
+    sm.collect_garbage();
+  }
   mesh::TriMesh out = oriented(to_trimesh(sm));
   if (report) {
     report->seed_faces = seeds;
@@ -319,13 +385,7 @@ Grid signed_distance_grid(const mesh::TriMesh& m, double h, const MarchingCubesO
 
   // Distances where marching cubes reads them: at the ends of grid edges whose ends lie on different sides
   // (every such point is within one spacing of the surface); elsewhere the clamped value.
-  std::vector<Triangle> triangles;
-  triangles.reserve(size_t(m.num_faces()));
-  auto point = [&](int v) { return Point(m.V(v, 0), m.V(v, 1), m.V(v, 2)); };
-  for (int f = 0; f < m.num_faces(); ++f) {
-    const Triangle t(point(m.F(f, 0)), point(m.F(f, 1)), point(m.F(f, 2)));
-    if (!t.is_degenerate()) triangles.push_back(t);
-  }
+  const std::vector<Triangle> triangles = triangles_of(m);
   TriangleTree tree(triangles.cbegin(), triangles.cend());
   // Built before the parallel loop: the queries only read the tree then.
   tree.build();
@@ -364,7 +424,6 @@ Grid signed_distance_grid(const mesh::TriMesh& m, double h, const MarchingCubesO
 
 mesh::TriMesh marching_cubes(const Grid& g) {
   if (g.nx < 2 || g.ny < 2 || g.nz < 2) throw std::logic_error("marching cubes: a grid needs 2 points along each axis");
-  const CaseTable& table = case_table();
   const auto& edges = cube_edges();
   std::vector<int> vertex_of(3 * g.values.size(), -1);  // per grid point and axis: the vertex on that grid edge
   std::vector<Eigen::RowVector3d> vertices;
@@ -382,14 +441,32 @@ mesh::TriMesh marching_cubes(const Grid& g) {
     }
     return id;
   };
+  std::array<double, 8> value;
+  CubeSurface surface;
+  std::vector<int> ids;
   for (int k = 0; k + 1 < g.nz; ++k)
     for (int j = 0; j + 1 < g.ny; ++j)
       for (int i = 0; i + 1 < g.nx; ++i) {
-        int mask = 0;
-        for (int c = 0; c < 8; ++c)
-          if (g.at(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)) < 0) mask |= 1 << c;
-        for (const auto& tri : table[size_t(mask)])
-          faces.push_back({vertex(i, j, k, tri[0]), vertex(i, j, k, tri[1]), vertex(i, j, k, tri[2])});
+        int in = 0;
+        for (int c = 0; c < 8; ++c) {
+          value[size_t(c)] = g.at(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1));
+          in += value[size_t(c)] < 0;
+        }
+        if (in == 0 || in == 8) continue;
+        surface.triangles.clear();
+        surface.centres.clear();
+        cube_triangles(value, surface);
+        ids.assign(12 + surface.centres.size(), -1);
+        for (const auto& tri : surface.triangles)
+          for (int v : tri)
+            if (v < 12 && ids[size_t(v)] < 0) ids[size_t(v)] = vertex(i, j, k, v);
+        for (size_t c = 0; c < surface.centres.size(); ++c) {
+          Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+          for (int e : surface.centres[c]) centre += vertices[size_t(ids[size_t(e)])];
+          ids[12 + c] = int(vertices.size());
+          vertices.push_back(centre / double(surface.centres[c].size()));
+        }
+        for (const auto& tri : surface.triangles) faces.push_back({ids[size_t(tri[0])], ids[size_t(tri[1])], ids[size_t(tri[2])]});
       }
   mesh::TriMesh out;
   out.V.resize(long(vertices.size()), 3);

@@ -26,8 +26,9 @@ Variant parse_variant(const std::string& name);
 
 /// Isotropic remeshing (CGAL 5.5 Polygon_mesh_processing::isotropic_remeshing, vertices projected back onto
 /// the input surface) with a target edge length set so that the result has about `ratio` times the input's
-/// vertices: a first pass at the length the input's mean edge suggests, then up to two more with the length
-/// corrected by the square root of the vertex count's error (each from the input), until within 3%.
+/// vertices: a first pass at the length the input's mean edge suggests, then (each from the input, at most six
+/// in all) the length corrected by the square root of the vertex count's error, or bisected once the count is
+/// bracketed, until within 3%; the pass nearest to the count is kept.
 /// @param[in] m           closed or open triangle mesh
 /// @param[in] ratio       wanted vertex count / input's
 /// @param[in] iterations  remeshing iterations per pass
@@ -39,7 +40,7 @@ mesh::TriMesh isotropic(const mesh::TriMesh& m, double ratio, unsigned iteration
 struct UnevenOptions {
   int seeds = 4;           ///< faces drawn at random (uniformly among the faces), the centres of refinement
   double radius = 0.15;    ///< outer radius of each refined region, x sqrt(area) (Euclidean, about the face centroid)
-  double factor = 3;       ///< edge length inside the inner half of the radius = the input's mean edge / factor
+  double factor = 2.5;     ///< edge length inside the inner half of the radius = the input's mean edge / factor
   unsigned iterations = 5;
 };
 
@@ -52,7 +53,8 @@ struct UnevenReport {
 
 /// Local refinement: faces whose centroid lies within `radius` of a seed face's centroid are remeshed
 /// isotropically at the input's mean edge / sqrt(factor), then those within radius / 2 at the mean edge /
-/// factor (CGAL isotropic remeshing of those faces only, vertices projected onto the input surface); every other
+/// factor (CGAL isotropic remeshing of those faces only, vertices projected onto the input's surface, an AABB
+/// tree of its triangles); every other
 /// face stays as it was. The density therefore rises by about factor^2 towards each seed, in two steps.
 /// @param[in] m     closed triangle mesh
 /// @param[in] o     options
@@ -81,10 +83,12 @@ struct Grid {
 /// outside). One vertex per grid edge whose ends lie on different sides, at the linear interpolation
 /// (1 - t) p0 + t p1, shared by the cubes around that edge; nothing is merged or removed afterwards, so a
 /// grid point whose value is exactly 0 gives coincident vertices (one per crossing edge at it) and faces of
-/// zero area among them, as marching cubes produce them. The case table is derived from the cube's faces: on
-/// each face the level line cuts off each inside corner separately (the ambiguous faces' choice), which is
-/// the same on both cubes sharing the face, so the surface is closed. Triangles face the outside (increasing
-/// values).
+/// zero area among them, as marching cubes produce them. Each cube's triangles come from its level lines on
+/// its six faces, where a face with two diagonal inside corners joins or separates them as the bilinear
+/// interpolant's saddle says (the asymptotic decider): the same on both cubes of a face, so the surface is
+/// closed. A closed line becomes a fan whose diagonals avoid the cube's faces, or, where no apex allows that,
+/// a fan about an added vertex at its centre; so every edge has two faces. Triangles face the outside
+/// (increasing values).
 /// @param[in] grid  at least 2 points along each axis
 mesh::TriMesh marching_cubes(const Grid& grid);
 

@@ -6,14 +6,18 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
-#include "io/output.hpp"
 #include "mesh/orient.hpp"
+#include "pipeline/makefile.hpp"
 #include "util/error.hpp"
 
 namespace PMP = CGAL::Polygon_mesh_processing;
+namespace fs = std::filesystem;
 
 namespace rfcorr::experiments {
 
@@ -113,9 +117,31 @@ double mean_edge_length(const SurfaceMesh& sm) {
 }
 
 void write_indices(const std::string& path, const std::vector<int>& idx) {
-  io::TextOutput out(path);
-  for (int i : idx) out << (i + 1) << '\n';
-  out.commit();
+  std::string text;
+  for (int i : idx) text += std::to_string(i + 1) + '\n';
+  pipeline::write_if_changed(path, text);
+}
+
+bool write_if_changed(const std::string& path, const std::function<void(const std::string&)>& write) {
+  const std::string candidate = path + ".candidate";
+  write(candidate);
+  auto bytes = [](const std::string& file, std::string& content) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream s;
+    s << in.rdbuf();
+    content = s.str();
+    return true;
+  };
+  std::string now, before;
+  std::error_code ec;
+  if (bytes(candidate, now) && bytes(path, before) && now == before) {
+    fs::remove(candidate, ec);
+    return false;
+  }
+  fs::rename(candidate, path, ec);
+  if (ec) throw IoError(path + ": cannot move " + candidate + " into place: " + ec.message());
+  return true;
 }
 
 }  // namespace rfcorr::experiments

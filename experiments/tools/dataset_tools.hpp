@@ -6,6 +6,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,11 +46,20 @@ mesh::TriMesh to_trimesh(const SurfaceMesh& sm);
 /// Mean edge length of a Surface_mesh.
 double mean_edge_length(const SurfaceMesh& sm);
 
-/// Writes a common-point file: one 1-based vertex index per line, through io::TextOutput (a temporary
-/// renamed into place when complete).
+/// Writes a common-point file: one 1-based vertex index per line, unless the file already holds exactly that
+/// (pipeline::write_if_changed: a temporary renamed into place).
 /// @param[in] path  the file
 /// @param[in] idx   0-based vertex indices
 /// @throws IoError when it cannot be written
 void write_indices(const std::string& path, const std::vector<int>& idx);
+
+/// Writes a file through `write` (which writes a whole file, atomically, at the path it is given) unless the
+/// file already holds exactly those bytes: then it is left as it was, with its modification time, so that a
+/// dataset made again with the same options makes make redo nothing.
+/// @param[in] path   the file
+/// @param[in] write  writes the content to the path it is given (here a candidate beside `path`)
+/// @return whether the file changed
+/// @throws IoError when it cannot be written or renamed
+bool write_if_changed(const std::string& path, const std::function<void(const std::string&)>& write);
 
 }  // namespace rfcorr::experiments

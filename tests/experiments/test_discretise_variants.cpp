@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 
@@ -66,14 +67,15 @@ TEST_CASE("marching cubes of a sphere's distance: closed, facing out, on the sph
   CHECK(inward == 0);
 }
 
-TEST_CASE("marching cubes of random fields: every case of the table closes up with its neighbours", "[experiments][discretise]") {
+TEST_CASE("marching cubes of random fields: ambiguous faces and cubes close up with their neighbours, every edge of two faces",
+          "[experiments][discretise]") {
   std::mt19937_64 rng(7);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 300; ++trial) {
     // Random values inside, positive on the border so that every surface is closed; many ambiguous faces.
-    Grid g = field(8, 1.0, [](const Eigen::Vector3d&) { return 1.0; });
-    for (int k = 1; k < 7; ++k)
-      for (int j = 1; j < 7; ++j)
-        for (int i = 1; i < 7; ++i) g.at(i, j, k) = double(rng() % 2001) / 1000.0 - 1.1;
+    Grid g = field(7, 1.0, [](const Eigen::Vector3d&) { return 1.0; });
+    for (int k = 1; k < 6; ++k)
+      for (int j = 1; j < 6; ++j)
+        for (int i = 1; i < 6; ++i) g.at(i, j, k) = double(rng() % 2001) / 1000.0 - 1.1;
     const mesh::TriMesh m = marching_cubes(g);
     INFO("trial " << trial);
     REQUIRE(m.num_faces() > 0);

@@ -370,7 +370,10 @@ TEST_CASE("runs of one training share its forest; runs of another training have 
   CHECK(plan.runs[1].id == "d");
   int trains = 0;
   for (const auto& r : pipeline::plan_rules(plan, {"BIN", "OUT", "p.json"}).rules)
-    if (r.stage == "train") ++trains, CHECK(r.targets.front() != "OUT/work/runs/a/forest.h5");
+    if (r.stage == "train") {
+      ++trains;
+      CHECK(r.targets.front() != "OUT/work/runs/a/forest.h5");
+    }
   CHECK(trains == 2);
   CHECK_THROWS_WITH(pipeline::keep_runs(plan, {"a"}), Catch::Contains("no run called 'a' (the runs: b, d)"));
 }
