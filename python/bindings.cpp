@@ -128,7 +128,9 @@ nlohmann::json to_json(py::handle v, const std::string& what) {
   if (v.is_none()) throw UsageError(what + ": None is not a value");
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
   if (py::isinstance<py::int_>(v)) {
-    const long long x = v.cast<long long>();
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+    if (overflow != 0) throw UsageError(what + ": " + std::string(py::str(v)) + " is out of range");
     return x < 0 ? nlohmann::json(int64_t(x)) : nlohmann::json(uint64_t(x));
   }
   if (py::isinstance<py::float_>(v)) return v.cast<double>();
@@ -161,8 +163,14 @@ class Sections {
   }
   /// Keywords: a key of the primary section (e.g. num_trees=10), or a section's name with a dict of its keys
   /// (e.g. refine={"k_end": 60}). Anything else is the UsageError of the primary section's unknown key.
+  /// A key of the primary section given as a named argument of its own (rfcorr.spectrum's k): checked as the
+  /// keyword and the config file are, by the option's declaration. None leaves the default.
+  Sections& set(const std::string& key, py::handle value, const std::string& argument) {
+    if (!value.is_none()) pending_[key] = to_json(value, function_ + "(" + argument + "=...)");
+    return *this;
+  }
   void apply(const py::kwargs& kwargs) {
-    nlohmann::json primary = nlohmann::json::object();
+    nlohmann::json primary = pending_;
     for (auto item : kwargs) {
       const std::string key = py::str(item.first);
       config::OptionSet* section = find(key);
@@ -192,6 +200,7 @@ class Sections {
     return nullptr;
   }
   std::string function_;
+  nlohmann::json pending_ = nlohmann::json::object();
   std::vector<std::unique_ptr<config::OptionSet>> sets_;
   int primary_ = -1;
 };
@@ -253,6 +262,8 @@ mesh::TriMesh to_mesh(py::handle V, py::handle F, const std::string& name) {
 
 std::vector<int> to_index_list(py::handle h, const std::string& what) {
   py::array a = as_array(h, what);
+  // An empty Python list becomes a float64 array: no index of any type, so no type to complain about.
+  if (a.size() == 0 && a.ndim() == 1) return {};
   const char kind = a.dtype().kind();
   if (kind != 'i' && kind != 'u')
     throw InputError(what, "", "expected integer indices, got dtype " + std::string(py::str(a.dtype())));
@@ -473,7 +484,17 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
     }
     const auto problem = api::make_problem(test->get_spectrum(), reference->get_spectrum(), std::move(X),
                                            std::move(label_of_R), test->name, reference->name, std::move(X_R));
-    r = api::match_to_reference(problem, method, options);
+    r = api::match_to_reference(problem, method, options, test->name + " -> " + reference->name);
+  }
+  // The stages warn on stderr, which Python's quiet default silences: a map that is probably wrong says so
+  // here through Python's warnings, which a caller can catch, filter or turn into errors.
+  const fmap::ConfidenceOptions& confidence =
+      method == api::MatchMethod::kZoomOut ? options.refine.confidence : options.fmap.confidence;
+  if (r.confidence.value < confidence.warn_below) {
+    const std::string message = test->name + " -> " + reference->name + ": the map is probably wrong: " +
+                                fmap::describe(r.confidence) + " is below confidence_warn_below = " +
+                                std::to_string(confidence.warn_below);
+    if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1) != 0) throw py::error_already_set();
   }
   py::array_t<int32_t> map = to_numpy(r.map);
   if (!return_details) return map;
@@ -488,6 +509,10 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
                           "weight"_a = py::array_t<double>(py::ssize_t(r.matches.weight.size()), r.matches.weight.data()));
   d["C_pred"] = to_numpy(r.C_pred);
   d["C"] = to_numpy(r.C);
+  d["confidence"] = py::dict("value"_a = r.confidence.value, "consistency"_a = r.confidence.consistency,
+                             "pair_agreement"_a = r.confidence.pair_agreement,
+                             "distortion"_a = r.confidence.distortion, "orientation"_a = r.confidence.orientation,
+                             "samples"_a = r.confidence.num_samples);
   d["seconds"] = py::dict("matching"_a = r.seconds_matching, "regularization"_a = r.seconds_regularization,
                           "zoomout"_a = r.seconds_zoomout);
   d["config"] = py::module_::import("json").attr("loads")(sections.resolved().dump());
@@ -567,8 +592,7 @@ PYBIND11_MODULE(_rfcorr, m) {
     spectral::SpectrumOptions options;
     Sections sections("rfcorr.spectrum");
     sections.add("spectrum", &options, true);
-    sections.apply(kwargs);
-    if (!k.is_none()) options.num_eigenpairs = k.cast<int>();
+    sections.set("num_eigenpairs", k, "k").apply(kwargs);
     mesh::TriMesh mesh = to_mesh(V, F, "mesh");
     spectral::Spectrum s;
     {
@@ -604,6 +628,14 @@ PYBIND11_MODULE(_rfcorr, m) {
     s.eigenvectors = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
         v.data(), v.shape(0), v.shape(1));
     s.num_components = num_components;
+    if (!V.is_none() && F.is_none())
+      throw UsageError("rfcorr.wks: V without F: the orientation rows need V, F and mass (the third result of "
+                       "rfcorr.spectrum); give all three, or none for the WKS rows alone");
+    if (!mass.is_none() && F.is_none()) {
+      auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(mass);
+      if (!a || a.ndim() != 1) throw InputError("mass", "", "expected a 1-D array of one mass per vertex");
+      s.mass = Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
+    }
     if (!F.is_none()) {
       // The orientation rows need the surface the spectrum was computed on: the mesh as rfcorr.spectrum
       // takes it, oriented and scaled to unit area as the spectrum stage does before its eigenproblem.
@@ -620,6 +652,8 @@ PYBIND11_MODULE(_rfcorr, m) {
         throw InputError("mass", "", "expected a 1-D array of one mass per vertex");
       s.mass = Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
     }
+    // The checks a spectrum artifact passes when a stage reads it.
+    spectral::validate_spectrum(s, "rfcorr.wks", {"evals", "evecs", "mass", "num_components"});
     LongCall call;
     return api::wks_table(s, options, "spectrum");
   }, "evals"_a, "evecs"_a, "num_components"_a = 1, "V"_a = py::none(), "F"_a = py::none(), "mass"_a = py::none());
@@ -628,8 +662,7 @@ PYBIND11_MODULE(_rfcorr, m) {
     sampling::FpsOptions options;
     Sections sections("rfcorr.fps");
     sections.add("fps", &options, true);
-    sections.apply(kwargs);
-    if (!n.is_none()) options.num_samples = n.cast<int>();
+    sections.set("num_samples", n, "n").apply(kwargs);
     mesh::TriMesh mesh = to_mesh(V, F, "mesh");
     sampling::FpsResult r;
     {
@@ -645,19 +678,19 @@ PYBIND11_MODULE(_rfcorr, m) {
     geodesic::GeodesicsOptions options;
     Sections sections("rfcorr.geodesics");
     sections.add("geodesics", &options, true);
-    sections.apply(kwargs);
-    if (!method.is_none()) options.method = geodesic::parse_method(method.cast<std::string>(), "geodesics.method");
+    sections.set("method", method, "method").apply(kwargs);
     const geodesic::Method m = options.method;
     mesh::TriMesh mesh = to_mesh(V, F, "mesh");
     std::vector<int> sources;
     if (sources_h.is_none()) {
       sources.resize(size_t(mesh.num_vertices()));
       for (int i = 0; i < mesh.num_vertices(); ++i) sources[size_t(i)] = i;
-    } else if (py::isinstance<py::int_>(sources_h)) {
-      sources = {sources_h.cast<int>()};
+    } else if (py::isinstance<py::int_>(sources_h) && !py::isinstance<py::bool_>(sources_h)) {
+      sources = to_index_list(py::make_tuple(sources_h), "sources");
     } else {
       sources = to_index_list(sources_h, "sources");
     }
+    if (sources.empty()) throw InputError("sources", "", "an empty list: give at least one vertex (or None for all)");
     for (size_t i = 0; i < sources.size(); ++i)
       if (sources[i] < 0 || sources[i] >= mesh.num_vertices())
         throw InputError("sources", "entry " + std::to_string(i), "vertex " + std::to_string(sources[i]) +

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   cli.add_section("spectrum", &options);
   return stage::run(cli, argc, argv, [&] {
     mesh::TriMesh mesh = mesh::read_mesh(mesh_path);
+    options.laplacian = spectral::resolve_laplacian(mesh, options, mesh_path);
     mesh::OrientationReport oriented;
     if (options.orient) {
       oriented = spectral::orient_input(mesh, options);

@@ -8,7 +8,8 @@
 namespace rfcorr::spectral {
 
 const config::EnumNames<LaplacianType>& laplacian_type_names() {
-  static const config::EnumNames<LaplacianType> names = {{"cotangent", LaplacianType::kCotangent},
+  static const config::EnumNames<LaplacianType> names = {{"auto", LaplacianType::kAuto},
+                                                         {"cotangent", LaplacianType::kCotangent},
                                                          {"robust", LaplacianType::kRobust}};
   return names;
 }

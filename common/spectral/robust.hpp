@@ -29,9 +29,10 @@ namespace rfcorr::spectral {
 enum class LaplacianType {
   kCotangent,  ///< the cotangent Laplacian of the mesh as it is (refuses degenerate faces)
   kRobust,     ///< the tufted-cover intrinsic Delaunay Laplacian with mollification (any triangle input)
+  kAuto,       ///< cotangent on a clean mesh, robust where the cotangent Laplacian is undefined or cut by cracks
 };
 
-/// "cotangent", "robust".
+/// "auto", "cotangent", "robust".
 const config::EnumNames<LaplacianType>& laplacian_type_names();
 
 /// The robust Laplacian's settings (keys of the spectrum section).

@@ -122,16 +122,46 @@ void check_residual(double residual, const std::string& name) {
   if (!(residual <= kResidualRefused))
     throw NumericalError(m.str() + " is far above " + std::to_string(kResidualRefused) +
                          ": the eigenpairs do not solve the mesh's eigenproblem; W - shift A is too ill-conditioned, "
-                         "typically from faces of nearly zero area (slivers): repair or remesh them");
+                         "typically from faces of nearly zero area (slivers): repair or remesh them, or use spectrum.laplacian = "
+                         "robust (its intrinsic Delaunay flips and mollification take them)");
   if (residual > kResidualWarning)
     log::warn(m.str() + " exceeds " + std::to_string(kResidualWarning) +
               ": W - shift A may be ill-conditioned (nearly degenerate triangles?)");
 }
 
+LaplacianType resolve_laplacian(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
+  if (options.laplacian != LaplacianType::kAuto || mesh.is_point_cloud()) return options.laplacian;
+  const mesh::MeshReport report = mesh::validate_mesh(mesh);
+  if (!mesh::is_usable(report)) return LaplacianType::kCotangent;  // its checks name the errors
+  std::vector<std::string> why;
+  auto count = [&why](long long n, const std::string& what) {
+    if (n > 0) why.push_back(std::to_string(n) + " " + what);
+  };
+  count(report.zero_area_faces.count, "zero-area faces");
+  count(report.repeated_index_faces.count, "faces naming a vertex twice");
+  count(report.nonmanifold_edges.count, "non-manifold edges");
+  count(report.nonmanifold_vertices.count, "non-manifold vertices");
+  if (report.boundary_edges.count > 0) {
+    // A crack: copies of one point on the boundary, where the surface was meant to continue.
+    const mesh::Welding welding = mesh::weld_coincident(mesh.V, options.robust.weld_tolerance);
+    count(welding.num_merged(), "coincident vertices on a mesh with boundary edges");
+  }
+  if (why.empty()) return LaplacianType::kCotangent;
+  std::string list;
+  for (size_t i = 0; i < why.size(); ++i) list += (i ? ", " : "") + why[i];
+  if (options.mass == MassType::kVoronoi)
+    throw InputError(name, "", list + ": the cotangent Laplacian does not apply, and spectrum.mass = voronoi needs "
+                                      "it (use spectrum.mass = barycentric, or repair the mesh)");
+  log::info(name + ": spectrum.laplacian = auto: the robust Laplacian (" + list + ")");
+  return LaplacianType::kRobust;
+}
+
 LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const SpectrumOptions& options,
                                         const std::string& name) {
   if (mesh.is_point_cloud()) return point_cloud_problem(mesh, options, name);
-  if (options.laplacian == LaplacianType::kRobust) return robust_problem(mesh, options, name);
+  LaplacianType type = options.laplacian;
+  if (type == LaplacianType::kAuto) type = resolve_laplacian(mesh, options, name);
+  if (type == LaplacianType::kRobust) return robust_problem(mesh, options, name);
   return make_laplacian_problem(mesh, options.mass, name);
 }
 
@@ -180,7 +210,7 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
     std::ostringstream m;
     m << name << ": eigenvalue " << d.values(0) << " is negative (the Laplacian has none below 0; the largest is "
       << d.values(d.values.size() - 1) << "): W - shift A is too ill-conditioned for the solves, typically from faces "
-      << "of nearly zero area (slivers): repair or remesh them";
+      << "of nearly zero area (slivers): repair or remesh them, or use spectrum.laplacian = robust";
     throw NumericalError(m.str());
   }
   Spectrum s;
@@ -224,9 +254,11 @@ mesh::OrientationReport orient_input(mesh::TriMesh& mesh, const SpectrumOptions&
 }
 
 Spectrum compute_spectrum(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name) {
+  SpectrumOptions resolved = options;
+  resolved.laplacian = resolve_laplacian(mesh, options, name);
   mesh::TriMesh oriented = mesh;
-  orient_input(oriented, options);
-  return solve_spectrum(make_laplacian_problem(oriented, options, name), options, name);
+  orient_input(oriented, resolved);
+  return solve_spectrum(make_laplacian_problem(oriented, resolved, name), resolved, name);
 }
 
 void write_spectrum(const io::Group& root, const Spectrum& s) {
@@ -276,14 +308,27 @@ Spectrum read_spectrum(const std::string& path) {
   const long k = long(s.eigenvalues.size());
   s.eigenvectors = io::read_matrix<float>(root, "eigenvectors", n, k).cast<double>();
   s.mass = io::read_vector<double>(root, "mass", n);
-  require(s.eigenvalues.allFinite(), path, "/eigenvalues", "non-finite values");
-  for (long i = 1; i < k; ++i)
-    require(s.eigenvalues(i) >= s.eigenvalues(i - 1), path, "/eigenvalues", "not in ascending order at " + std::to_string(i));
-  require(s.eigenvectors.allFinite(), path, "/eigenvectors", "non-finite values");
-  require((s.mass.array() > 0).all() && s.mass.allFinite(), path, "/mass", "entries must be positive and finite");
+  validate_spectrum(s, path);
   require(std::isfinite(s.scale) && s.scale > 0, path, "scale", "must be positive");
-  require(s.num_components >= 1, path, "num_components", "must be at least 1");
   return s;
+}
+
+void validate_spectrum(const Spectrum& s, const std::string& name, const SpectrumParts& parts) {
+  const Eigen::Index k = s.eigenvalues.size();
+  require(s.eigenvalues.allFinite(), name, parts.eigenvalues, "non-finite values");
+  for (Eigen::Index i = 1; i < k; ++i)
+    require(s.eigenvalues(i) >= s.eigenvalues(i - 1), name, parts.eigenvalues,
+            "not in ascending order at " + std::to_string(i) + " (" + std::to_string(s.eigenvalues(i - 1)) + " then " +
+                std::to_string(s.eigenvalues(i)) + ")");
+  require(s.eigenvectors.cols() == k, name, parts.eigenvectors,
+          std::to_string(s.eigenvectors.cols()) + " columns for " + std::to_string(k) + " eigenvalues");
+  require(s.eigenvectors.allFinite(), name, parts.eigenvectors, "non-finite values");
+  if (s.mass.size() > 0) {
+    require(s.mass.size() == s.eigenvectors.rows(), name, parts.mass,
+            std::to_string(s.mass.size()) + " entries for " + std::to_string(s.eigenvectors.rows()) + " vertices");
+    require((s.mass.array() > 0).all() && s.mass.allFinite(), name, parts.mass, "entries must be positive and finite");
+  }
+  require(s.num_components >= 1, name, parts.num_components, "must be at least 1");
 }
 
 bool is_point_cloud_artifact(const std::string& path) {

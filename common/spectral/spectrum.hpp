@@ -33,7 +33,7 @@ struct SpectrumOptions {
   Factorization factorization = Factorization::kCholmodSimplicial;
   Disconnected disconnected = Disconnected::kWarn;
   bool orient = true;
-  LaplacianType laplacian = LaplacianType::kCotangent;
+  LaplacianType laplacian = LaplacianType::kAuto;
   RobustOptions robust;
 
   void declare(config::OptionSet& s) {
@@ -51,13 +51,15 @@ struct SpectrumOptions {
     s.add("max_restarts", &max_restarts, "implicit restarts before giving up").at_least(0);
     s.add_enum("mass", &mass, mass_type_names(), "lumped mass: barycentric | voronoi (mixed Voronoi, Meyer et al. 2003)");
     s.add_enum("laplacian", &laplacian, laplacian_type_names(),
-               "cotangent (the mesh as it is; refuses degenerate faces) | robust (tufted-cover intrinsic Delaunay "
-               "Laplacian of Sharp and Crane 2020: any triangle input, coincident vertices welded); a point cloud "
-               "always gets the point-cloud Laplacian of the same paper");
+               "auto (cotangent on a clean mesh; robust on one with zero-area faces, faces naming a vertex twice, "
+               "non-manifold edges or vertices, or cracks of coincident vertices) | cotangent (the mesh as it is; "
+               "refuses degenerate faces) | robust (tufted-cover intrinsic Delaunay Laplacian of Sharp and Crane "
+               "2020: any triangle input, coincident vertices welded); a point cloud always gets the point-cloud "
+               "Laplacian of the same paper");
     s.relation("mass = voronoi needs laplacian = cotangent", [this]() -> std::string {
-      if (mass != MassType::kVoronoi || laplacian == LaplacianType::kCotangent) return "";
-      return "spectrum.mass = voronoi needs spectrum.laplacian = cotangent (the robust Laplacian lumps the mass of "
-             "its intrinsic Delaunay triangles: barycentric)";
+      if (mass != MassType::kVoronoi || laplacian != LaplacianType::kRobust) return "";
+      return "spectrum.mass = voronoi needs spectrum.laplacian = cotangent or auto (the robust Laplacian lumps the "
+             "mass of its intrinsic Delaunay triangles: barycentric)";
     });
     s.add("mollify_factor", &robust.mollify_factor,
           "robust Laplacian: every triangle satisfies the triangle inequality by this times the mean edge length "
@@ -147,6 +149,17 @@ LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const Spectru
 ///         eigenvalue is below zero (W is positive semi-definite: rounding gone wrong, typically sliver faces)
 Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name);
 
+/// What spectrum.laplacian = auto makes of a mesh: kRobust when the cotangent Laplacian is undefined on it
+/// (zero-area faces, faces naming a vertex twice) or sees another surface than the one meant (non-manifold
+/// edges or vertices; coincident vertices on boundary edges, the cracks marching cubes and unwelded exports
+/// leave), kCotangent otherwise; cotangent and robust are returned as they are. Says what it chose and why.
+/// @param[in] mesh     the mesh as read
+/// @param[in] options  the "spectrum" section
+/// @param[in] name     the mesh's file name, for messages
+/// @return kCotangent or kRobust
+/// @throws InputError when auto would need the robust Laplacian but spectrum.mass = voronoi
+LaplacianType resolve_laplacian(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name);
+
 /// Orients the faces as the spectrum stage does (mesh::orient_faces, when options.orient): on the surface the
 /// Laplacian sees, i.e. with coincident vertices welded for the robust Laplacian, so that patches separated
 /// only by cracks of duplicate vertices are oriented as one; the vertex indices do not change.
@@ -155,11 +168,27 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
 /// @return what orient_faces changed (all zero when options.orient is off)
 mesh::OrientationReport orient_input(mesh::TriMesh& mesh, const SpectrumOptions& options);
 
-/// orient_input, make_laplacian_problem, then solve_spectrum.
+/// resolve_laplacian, orient_input, make_laplacian_problem, then solve_spectrum.
 Spectrum compute_spectrum(const mesh::TriMesh& mesh, const SpectrumOptions& options, const std::string& name);
 
 /// Writes the datasets and attributes of docs/artifacts.md "spectrum" into `root`.
 void write_spectrum(const io::Group& root, const Spectrum& spectrum);
+
+/// Where each part of a spectrum comes from, for validate_spectrum's messages: the artifact's datasets, or the
+/// arguments a caller was given (rfcorr.wks in Python: "evals", "evecs", "mass").
+struct SpectrumParts {
+  std::string eigenvalues = "/eigenvalues", eigenvectors = "/eigenvectors", mass = "/mass",
+              num_components = "num_components";
+};
+
+/// The checks every spectrum passes before a stage uses it, read from an artifact or given in memory: finite
+/// eigenvalues in ascending order, finite eigenvectors with one column per eigenvalue, a positive finite mass
+/// per eigenvector row (when `s.mass` is not empty), at least one component.
+/// @param[in] s      the spectrum
+/// @param[in] name   the file or call, for messages
+/// @param[in] parts  the names of its parts, for messages
+/// @throws InputError naming `name` and the part
+void validate_spectrum(const Spectrum& s, const std::string& name, const SpectrumParts& parts = {});
 
 /// Reads a spectrum artifact, checking its kind, shapes and that its values are finite.
 /// @throws IoError when the file cannot be read, InputError naming the file and dataset when it is not a

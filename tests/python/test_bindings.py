@@ -213,3 +213,50 @@ def test_defaults_are_the_stages(tmp):
         if section in printed:
             assert printed[section] == config[section], section
     assert sorted(printed) == ["fmap", "fps", "geodesics", "gtmatch", "predict", "refine", "spectrum", "train", "wks"]
+
+
+def test_arguments_are_checked_as_the_stages_check_them(wolves, wolf0):
+    """The Python entry points run the option declarations and the spectrum artifact's checks: every bad
+    argument is an rfcorr error naming the argument, never a cast error, a MemoryError or a silent result."""
+    V, F = wolf0
+    spectrum = wolves["wolf0"][1]
+    evals, evecs, mass = read(spectrum, "eigenvalues"), read(spectrum, "eigenvectors").astype(np.float64), read(spectrum, "mass")
+    # k is spectrum.num_eigenpairs, checked by its declaration (at least 2, an integer).
+    for k in (1, 0, -3):
+        with pytest.raises(rfcorr.UsageError, match="spectrum.num_eigenpairs"):
+            rfcorr.spectrum(V, F, k=k)
+    for k in (True, "abc", 20.5, float("nan"), 2 ** 40, 2 ** 100):
+        with pytest.raises(rfcorr.UsageError, match="num_eigenpairs|k=") as e:
+            rfcorr.spectrum(V, F, k=k)
+        assert "Unable to cast" not in str(e.value)
+    with pytest.raises(rfcorr.UsageError, match="fps.num_samples"):
+        rfcorr.fps(V, F, "many")
+    with pytest.raises(rfcorr.UsageError, match="geodesics.method"):
+        rfcorr.geodesics(V, F, 0, method=3)
+    with pytest.raises(rfcorr.InputError, match="sources: an empty list"):
+        rfcorr.geodesics(V, F, [])
+    with pytest.raises(rfcorr.InputError, match="out of range|outside"):
+        rfcorr.geodesics(V, F, 2 ** 40)
+    # rfcorr.wks: the checks of a spectrum artifact, naming the argument.
+    bad = evals.copy()
+    bad[3] = np.nan
+    with pytest.raises(rfcorr.InputError, match="evals: non-finite"):
+        rfcorr.wks(bad, evecs)
+    with pytest.raises(rfcorr.InputError, match="evals: not in ascending order"):
+        rfcorr.wks(evals[::-1].copy(), evecs)
+    bad = evecs.copy()
+    bad[10, 4] = np.inf
+    with pytest.raises(rfcorr.InputError, match="evecs: non-finite"):
+        rfcorr.wks(evals, bad)
+    with pytest.raises(rfcorr.InputError, match="num_components: must be at least 1"):
+        rfcorr.wks(evals, evecs, num_components=0)
+    with pytest.raises(rfcorr.InputError, match="mass: entries must be positive"):
+        rfcorr.wks(evals, evecs, mass=-mass)
+    with pytest.raises(rfcorr.UsageError, match="V without F"):
+        rfcorr.wks(evals, evecs, V=V)
+    # The size limit holds without a mesh too: refused before anything is allocated.
+    for n in (10 ** 6, 10 ** 7):
+        with pytest.raises(rfcorr.Error, match="wks.num_energies"):
+            rfcorr.wks(evals, evecs, num_energies=n)
+    # What is accepted still gives the stage's table.
+    assert rfcorr.wks(evals, evecs).values.shape[1] == 4344

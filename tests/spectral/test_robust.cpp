@@ -101,8 +101,16 @@ TEST_CASE("robust Laplacian: a mesh with zero-area faces and duplicate vertices 
   const mesh::TriMesh broken = test::damaged(clean, 7, 25);
   REQUIRE(broken.num_vertices() > clean.num_vertices() + 100);
   // The cotangent Laplacian refuses it, naming the option that accepts it.
-  CHECK_THROWS_WITH(spectral::compute_spectrum(broken, spectral::SpectrumOptions{}, "broken.off"),
+  spectral::SpectrumOptions cotangent;
+  cotangent.laplacian = spectral::LaplacianType::kCotangent;
+  CHECK_THROWS_WITH(spectral::compute_spectrum(broken, cotangent, "broken.off"),
                     Catch::Contains("broken.off") && Catch::Contains("spectrum.laplacian = robust"));
+  // auto (the default) takes the robust Laplacian for it, and the cotangent one for the clean mesh.
+  CHECK(spectral::resolve_laplacian(broken, spectral::SpectrumOptions{}, "broken.off") == spectral::LaplacianType::kRobust);
+  CHECK(spectral::resolve_laplacian(clean, spectral::SpectrumOptions{}, "clean.off") == spectral::LaplacianType::kCotangent);
+  CHECK(spectral::resolve_laplacian(test::damaged(clean, 7, 25, false), spectral::SpectrumOptions{}, "cracked.off") ==
+        spectral::LaplacianType::kRobust);
+  CHECK(spectral::resolve_laplacian(broken, cotangent, "broken.off") == spectral::LaplacianType::kCotangent);
   const int k = 16;
   const spectral::Spectrum a = spectral::compute_spectrum(clean, robust_options(k), "clean.off");
   const spectral::Spectrum b = spectral::compute_spectrum(broken, robust_options(k), "broken.off");
@@ -228,4 +236,9 @@ TEST_CASE("spectrum.laplacian parses, and voronoi mass needs the cotangent Lapla
   CHECK_THROWS_AS(set.apply_text("laplacian", "tufted", "--set"), UsageError);
   set.apply_text("mass", "voronoi", "--set");
   CHECK_THROWS_WITH(set.check_relations("--set"), Catch::Contains("spectrum.laplacian = cotangent"));
+  set.apply_text("laplacian", "auto", "--set");
+  CHECK_NOTHROW(set.check_relations("--set"));
+  // auto with voronoi mass on a mesh that needs the robust Laplacian: refused, naming what to change.
+  CHECK_THROWS_WITH(spectral::resolve_laplacian(test::damaged(test::icosphere(2), 7, 5), o, "broken.off"),
+                    Catch::Contains("broken.off") && Catch::Contains("spectrum.mass = barycentric"));
 }

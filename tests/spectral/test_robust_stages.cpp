@@ -141,9 +141,21 @@ TEST_CASE("stages on a mesh with zero-area faces and cracks of duplicate vertice
   mesh::write_off((dir / "broken.off").string(), broken);
   mesh::write_off((dir / "clean.off").string(), clean);
   const std::string spec = q(dir / "broken.h5");
-  // The cotangent Laplacian refuses it and names the option; the robust one takes it.
-  CHECK(stage("spectrum", "--mesh " + q(dir / "broken.off") + " --out " + spec + " --set spectrum.num_eigenpairs=20", err) == 2);
+  // The cotangent Laplacian refuses it and names the option; the robust one takes it, and so does auto (the
+  // default), with the same eigenvalues.
+  CHECK(stage("spectrum", "--mesh " + q(dir / "broken.off") + " --out " + spec +
+                  " --set spectrum.num_eigenpairs=20 --set spectrum.laplacian=cotangent", err) == 2);
   CHECK_THAT(test::slurp(err), Catch::Contains("broken.off") && Catch::Contains("spectrum.laplacian = robust"));
+  REQUIRE(stage("spectrum", "--mesh " + q(dir / "broken.off") + " --out " + q(dir / "auto.h5") +
+                                " --set spectrum.num_eigenpairs=20", err) == 0);
+  REQUIRE(stage("spectrum", "--mesh " + q(dir / "broken.off") + " --out " + q(dir / "robust20.h5") +
+                                " --set spectrum.num_eigenpairs=20 --set spectrum.laplacian=robust", err) == 0);
+  {
+    const spectral::Spectrum a = spectral::read_spectrum((dir / "auto.h5").string());
+    const spectral::Spectrum r = spectral::read_spectrum((dir / "robust20.h5").string());
+    CHECK(a.laplacian == "robust");
+    CHECK((a.eigenvalues - r.eigenvalues).cwiseAbs().maxCoeff() == 0);
+  }
   REQUIRE(stage("spectrum", "--mesh " + q(dir / "broken.off") + " --out " + spec +
                                 " --set spectrum.num_eigenpairs=60 --set spectrum.laplacian=robust", err) == 0);
   REQUIRE(stage("spectrum", "--mesh " + q(dir / "clean.off") + " --out " + q(dir / "clean.h5") +

@@ -155,8 +155,14 @@ TEST_CASE("bad meshes get their errors from compute_spectrum", "[spectral]") {
              Catch::Contains("inf.off"));
   mesh::TriMesh flat = sphere;
   flat.V.setZero();
-  CHECK_THAT(input_error_of([&] { spectral::compute_spectrum(flat, options_with_k(5), "flat.off"); }),
+  auto cotangent = options_with_k(5);
+  cotangent.laplacian = spectral::LaplacianType::kCotangent;
+  CHECK_THAT(input_error_of([&] { spectral::compute_spectrum(flat, cotangent, "flat.off"); }),
              Catch::Contains("flat.off") && Catch::Contains("zero area"));
+  // auto takes the robust Laplacian for zero-area faces, which still has nothing to stand on: every vertex
+  // is one point of no area.
+  CHECK_THAT(input_error_of([&] { spectral::compute_spectrum(flat, options_with_k(5), "flat.off"); }),
+             Catch::Contains("flat.off") && Catch::Contains("mass is zero"));
   const mesh::TriMesh two = test::two_copies(sphere, 3);
   auto o = options_with_k(5);
   const auto warned = spectral::compute_spectrum(two, o, "two.off");
