@@ -6,6 +6,7 @@
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
 #include "eval/output.hpp"
+#include "fmap/map_io.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
@@ -156,6 +157,13 @@ int main(int argc, char** argv) {
       info.truth = truth_name;
       info.symmetry = sym_path.empty() ? sym_points_path : sym_path;
       info.method = config::enum_name(eval::distance_method_names(), options.method);
+      fmap::MapConfidence confidence;
+      const std::string dataset = map_datasets.empty() ? "map" : map_datasets[map_datasets.size() == 1 ? 0 : i];
+      if (fmap::read_map_confidence(map_paths[i], dataset, confidence)) {
+        info.has_map_confidence = true;
+        info.map_confidence = confidence.value;
+        info.map_flagged = confidence.flagged;
+      }
       const std::string prefix = K > 1 ? info.label + ": " : "";
       report(prefix + "plain", results[i].summary);
       if (with_sym) report(prefix + "symmetry-aware", results[i].summary_sym);

@@ -1,5 +1,6 @@
 // rfcorr-fmap: the functional map induced by the prediction and its least-squares regularisation by the
 // sparse matches (paper Eqs. 8, 13-16), with the point maps before and after.
+#include "api/steps.hpp"
 #include "eval/inputs.hpp"
 #include "fmap/fmap_io.hpp"
 #include "fmap/orientation.hpp"
@@ -76,6 +77,8 @@ int main(int argc, char** argv) {
           fmap::orientation_score(problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh,
                                   result.map_reg, options.orientation.smoothing).global;
     const double seconds_side = side_timer.seconds();
+    const fmap::MapConfidence confidence = api::point_map_confidence(
+        problem.M, problem.R, result.map_reg, options.confidence, "fmap", test + " -> " + reference + ": the regularised map");
     log::info("C " + std::to_string(result.C_reg.rows()) + "x" + std::to_string(result.C_reg.cols()) + " from " +
               std::to_string(p.size()) + " matches in " + std::to_string(total.seconds()) + " s");
 
@@ -92,6 +95,7 @@ int main(int argc, char** argv) {
     record.side = side;
     record.side_decided = !sym_file.empty();
     record.seconds_orientation = seconds_side;
+    record.confidence = confidence;
     record.seconds_total = total.seconds();
     io::ArtifactWriter writer(out, cli.provenance("fmap", inputs));
     fmap::write_fmap(writer.root(), result, record);

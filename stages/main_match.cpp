@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 
+#include "fmap/map_io.hpp"
 #include "api/match.hpp"
 #include "api/work_cache.hpp"
 #include "forest/forest.hpp"
@@ -131,7 +132,8 @@ int main(int argc, char** argv) {
       match::PredictionFile X{std::move(p.X), std::move(p.label), std::move(p.probability)};
       const auto problem = api::make_problem(std::move(test.spectrum), reference.spectrum, std::move(X), label_of_R,
                                              test_path, reference_path, X_R);
-      const api::MatchResult r = api::match_to_reference(problem, method, match_options);
+      const api::MatchResult r =
+          api::match_to_reference(problem, method, match_options, test_path + " -> " + reference_path);
 
       const std::string stem = (fs::path(out_dir) / names[t]).string();
       fs::create_directories(fs::path(stem).parent_path(), ec);
@@ -149,6 +151,7 @@ int main(int argc, char** argv) {
       io::write_attr(w.root(), "test_spectrum", test.spectrum_path);
       io::write_attr(w.root(), "reference_spectrum", reference.spectrum_path);
       io::write_attr(w.root(), "forest", forest_path);
+      fmap::write_confidence(w.root(), r.confidence);
       w.commit();
       write_text_map(stem + ".map.txt", r.map);  // last: its presence means both files are complete
       log::info(test_path + " -> " + reference_path + " (" + api::method_name(method) + "): " + stem + ".map.txt, " +

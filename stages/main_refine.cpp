@@ -1,4 +1,5 @@
 // rfcorr-refine: ZoomOut refinement of a point map (Melzi et al. 2019), beyond the paper.
+#include "api/steps.hpp"
 #include "eval/inputs.hpp"
 #include "fmap/map_io.hpp"
 #include "fmap/orientation.hpp"
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
     fmap::RefinedMap refined;
     refined.map = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &refined.C, &R.mesh);
     if (orient && at != fmap::OrientationAt::kBefore) after = decide(refined.map, "after");
+    refined.confidence =
+        api::point_map_confidence(M, R, refined.map, options.confidence, "refine", test + " -> " + reference + ": the refined map");
     log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
               std::to_string(total.seconds()) + " s");
     std::vector<std::string> inputs = {test, reference, map_file};

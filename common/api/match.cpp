@@ -54,13 +54,18 @@ std::string seconds_text(double s) {
 }
 }  // namespace
 
-MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& o) {
+MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& o,
+                               const std::string& what) {
   MatchResult r;
   r.method = method;
   r.map_forest = match::forest_point_map(problem);
+  auto confident = [&](const fmap::ConfidenceOptions& c, const char* section) {
+    r.confidence = point_map_confidence(problem.M, problem.R, r.map, c, section, what);
+    return r;
+  };
   if (method == MatchMethod::kForest) {
     r.map = r.map_forest;
-    return r;
+    return confident(o.fmap.confidence, "fmap");
   }
   log::Timer total;
   // rfcorr-fps samples the spectrum artifact's (unit-area) mesh in the pipelines; so does this.
@@ -102,7 +107,7 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
             seconds_text(r.seconds_matching + left) + ")");
   if (method == MatchMethod::kRegularized) {
     r.map = r.map_regularized;
-    return r;
+    return confident(o.fmap.confidence, "fmap");
   }
   log::Timer zoom;
   r.map_zoomout = fmap::zoomout(r.map_regularized, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
@@ -111,7 +116,7 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   log::info("ZoomOut " + std::to_string(o.refine.k_start) + " -> " + std::to_string(o.refine.k_end) + " in " +
             seconds_text(r.seconds_zoomout));
   r.map = r.map_zoomout;
-  return r;
+  return confident(o.refine.confidence, "refine");
 }
 
 std::vector<std::string> map_output_names(const std::vector<std::string>& test_paths) {

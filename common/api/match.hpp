@@ -65,6 +65,7 @@ struct MatchResult {
   match::SparseMatches matches;      ///< the game's matches (p on M, q on R)
   Eigen::MatrixXd C_pred, C;         ///< functional maps before and after the regularisation
   Eigen::MatrixXd C_zoomout;         ///< ZoomOut's last pull-back map
+  fmap::MapConfidence confidence;    ///< of `map` (point_map_confidence)
   double seconds_matching = 0, seconds_regularization = 0, seconds_zoomout = 0;
 };
 
@@ -91,8 +92,11 @@ match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, 
 /// @param[in] problem  the shapes and the prediction(s)
 /// @param[in] method   the map to end with (later steps are skipped)
 /// @param[in] options  the sections
-/// @return the maps M -> R, one vertex of R per test vertex
-MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& options);
+/// @param[in] what     what the final map is called in the confidence's messages (e.g. "a.off -> r.off")
+/// @return the maps M -> R, one vertex of R per test vertex, and the final map's confidence (a warning on
+///         stderr when it is below the confidence_warn_below of the method's section: fmap, or refine for zoomout)
+MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& options,
+                               const std::string& what = "the map");
 
 /// The names rfcorr-match writes each test's maps under (OUT/NAME.map.txt and OUT/NAME.map.h5): the test mesh's
 /// stem; tests whose stems coincide are named by their path relative to the deepest folder holding all of them,

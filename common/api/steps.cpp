@@ -1,12 +1,14 @@
 #include "api/steps.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "fmap/orientation.hpp"
 #include "forest/labelling.hpp"
 #include "geodesic/solver.hpp"
 #include "io/output.hpp"
 #include "util/error.hpp"
+#include "util/log.hpp"
 
 namespace rfcorr::api {
 
@@ -26,10 +28,12 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
   const wks::EnergyGrid grid = wks::resolve_energy_grid(options, spectrum.eigenvalues, spectrum.num_components);
   const auto pairs = wks::resolve_orientation_pairs(options, int(grid.energies.size()));
   const double rows = double(ks.size()) * double(grid.energies.size()) + double(pairs.rows());
-  io::check_output_size(4.0 * rows * double(spectrum.num_vertices()),
+  // The eigenvectors' rows, not the mesh's: a spectrum given as bare eigenpairs (rfcorr.wks) has no mesh.
+  const double vertices = double(spectrum.eigenvectors.rows());
+  io::check_output_size(4.0 * rows * vertices,
                         "the WKS table (" + std::to_string(ks.size()) + " k x " + std::to_string(grid.energies.size()) +
                             " energies + " + std::to_string(pairs.rows()) + " orientation rows, x " +
-                            std::to_string(spectrum.num_vertices()) + " vertices, float32)",
+                            std::to_string(spectrum.eigenvectors.rows()) + " vertices, float32)",
                         "wks.num_energies, wks.k_values or wks.orientation_energies");
   wks::WksTable table = wks::compute_wks_table(spectrum.eigenvalues, spectrum.eigenvectors, spectrum.num_components,
                                                grid, ks, options.normalisation);
@@ -53,6 +57,29 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
   table.orientation_pairs = pairs;
   table.orientation_smoothing = smoothing;
   return table;
+}
+
+fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
+                                         const std::vector<int>& T, const fmap::ConfidenceOptions& options,
+                                         const std::string& section, const std::string& what) {
+  // The heat method whatever geodesics.method says: 2 x 64 sources need no exact distances, and it runs on
+  // point clouds' local triangles and on degenerate meshes alike.
+  const auto solver_M = geodesic::make_solver(M.mesh, geodesic::Method::kHeat);
+  const auto solver_R = geodesic::make_solver(R.mesh, geodesic::Method::kHeat);
+  fmap::MapConfidence c =
+      fmap::map_confidence(M.mesh, M.eigenvectors, M.mass, *solver_M, R.mesh, *solver_R, T, {}, options);
+  c.flagged = c.value < options.warn_below;
+  log::info(what + ": " + fmap::describe(c));
+  if (c.flagged) {
+    char threshold[32];
+    std::snprintf(threshold, sizeof threshold, "%.2f", options.warn_below);
+    log::warn(what + " is probably wrong: " + fmap::describe(c) + " is below " + section +
+              ".confidence_warn_below = " + threshold +
+              (c.orientation < options.orientation_good ? " (the map may be mirrored, in whole or in part)"
+                                                        : " (parts of it are placed inconsistently)") +
+              "; docs/confidence.md says what to try");
+  }
+  return c;
 }
 
 sampling::FpsResult farthest_points(const mesh::TriMesh& mesh, const sampling::FpsOptions& options) {

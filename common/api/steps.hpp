@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config/options.hpp"
+#include "fmap/confidence.hpp"
 #include "forest/forest.hpp"
 #include "mesh/mesh.hpp"
 #include "sampling/fps.hpp"
@@ -37,6 +38,18 @@ void round_as_stored(spectral::Spectrum& spectrum);
 /// @throws UsageError naming the key for options out of range or a table above the output size limit
 ///         (io::check_output_size), InputError for k values beyond the spectrum
 wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOptions& options, const std::string& name);
+
+/// How far a point map M -> R can be trusted without ground truth (fmap::map_confidence on heat-method
+/// distances among farthest point samples of M), logged as information, and a warning on stderr naming `what`
+/// when it is below options.warn_below: a map that is probably wrong says so.
+/// @param[in] M, R     the spectra of the test shape and of the target (their unit-area meshes and bases)
+/// @param[in] T        the map, one vertex of R per vertex of M
+/// @param[in] options  the confidence_* keys of `section`
+/// @param[in] section  the config section the keys belong to ("fmap", "refine"), for the warning
+/// @param[in] what     what the map is, for the messages (e.g. "M.spectrum.h5 -> R.spectrum.h5: the refined map")
+fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
+                                         const std::vector<int>& T, const fmap::ConfidenceOptions& options,
+                                         const std::string& section, const std::string& what);
 
 /// The farthest point samples rfcorr-fps computes (Euclidean or geodesic, as options.metric says).
 /// @param[in] mesh     the mesh (rfcorr-match and the pipelines sample the spectrum's unit-area mesh)

@@ -86,6 +86,10 @@ void write_eval(const std::string& path, const io::Provenance& provenance, const
   io::write_attr(g, "label", info.label);
   io::write_attr(g, "truth", info.truth);
   io::write_attr(g, "symmetry", info.symmetry);
+  if (info.has_map_confidence) {
+    io::write_attr(g, "map_confidence", info.map_confidence);
+    io::write_attr(g, "map_confidence_flagged", int64_t(info.map_flagged));
+  }
   io::write_attr(g, "method", config::enum_name(distance_method_names(), options.method));
   io::write_attr(g, "geodesics", geodesics_description(options));
   io::write_attr(g, "sampled", int64_t(r.sampled));
@@ -181,6 +185,8 @@ StoredEval read_eval(const std::string& path) {
     check_errors(path, "error_sym", s);
     e.error_sym.assign(s.data(), s.data() + s.size());
   }
+  if (io::has_attr(reader.root(), "map_confidence_flagged"))
+    e.map_flagged = io::read_attr_int(reader.root(), "map_confidence_flagged") != 0;
   return e;
 }
 
@@ -198,6 +204,16 @@ std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double 
     }
     CombinedCurve& c = curves[it->second];
     ++c.evaluations;
+    if (!e.error.empty()) {
+      long within = 0;
+      for (double x : e.error) within += x <= 0.05;
+      const bool failed = double(within) < kFailedBelow * double(e.error.size());
+      c.failed += failed;
+      if (e.map_flagged >= 0) {
+        c.flagged = std::max(c.flagged, 0) + e.map_flagged;
+        c.failed_flagged += failed && e.map_flagged == 1;
+      }
+    }
     c.error.insert(c.error.end(), e.error.begin(), e.error.end());
     c.has_sym = c.has_sym && !e.error_sym.empty();
     c.error_sym.insert(c.error_sym.end(), e.error_sym.begin(), e.error_sym.end());
@@ -266,11 +282,15 @@ void write_combined_csv(const std::string& path, const std::vector<CombinedCurve
 
 void write_combined_table(const std::string& path, const std::vector<CombinedCurve>& curves) {
   auto out = open_csv(path);
-  out << "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored\n";
+  out << "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored,failed,flagged,"
+         "failed_flagged\n";
   auto row = [&](const CombinedCurve& c, const char* kind, const Summary& s) {
     out << csv_label(c.label) << "," << kind << "," << c.evaluations << "," << s.count << "," << s.mean << ","
         << s.within_005 << "," << s.within_010 << "," << s.auc << ",";
     if (c.has_sym) out << c.flipped << "," << c.mirrored;
+    else out << ",";
+    out << "," << c.failed << ",";
+    if (c.flagged >= 0) out << c.flagged << "," << c.failed_flagged;
     else out << ",";
     out << "\n";
   };

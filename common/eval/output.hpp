@@ -15,6 +15,9 @@ struct EvalInfo {
   std::string truth;     ///< ground-truth file, or "identity"
   std::string symmetry;  ///< symmetry map file, or "" (no symmetry-aware error)
   std::string method;    ///< eval method: exact or heat
+  bool has_map_confidence = false;  ///< the map artifact carried a confidence (fmap::write_confidence)
+  double map_confidence = 0;        ///< its value
+  bool map_flagged = false;         ///< it was reported as probably wrong
 };
 
 /// One line naming the geodesics behind the numbers, e.g. "exact (CGAL Surface_mesh_shortest_path) up to
@@ -36,6 +39,7 @@ std::vector<std::string> eval_csv_paths(const std::string& prefix);
 struct StoredEval {
   std::string path, label;
   std::vector<double> error, error_sym;  ///< error_sym empty when the evaluation had no symmetry map
+  int map_flagged = -1;  ///< the map's confidence said it is probably wrong (1) or not (0); -1: no confidence
 };
 
 /// Reads what combining needs from an "eval" artifact. InputError for an error that is NaN or negative.
@@ -52,7 +56,13 @@ struct CombinedCurve {
   /// Matchings whose plain fraction within 0.05 is below the symmetric one by at least kFlipMargin (a region or
   /// all of the map on the mirror side), and by at least kMirrorMargin (most of it); 0 without symmetry maps.
   int flipped = 0, mirrored = 0;
+  /// Matchings whose plain fraction within 0.05 is below kFailedBelow (failed), those whose map's confidence
+  /// reported it as probably wrong (flagged; -1 when no matching's map carried a confidence), and both.
+  int failed = 0, flagged = -1, failed_flagged = 0;
 };
+
+/// A matching counts as failed below this plain fraction within 0.05.
+constexpr double kFailedBelow = 0.5;
 
 /// The margins of CombinedCurve::flipped and ::mirrored, in fractions of the matching's vertices.
 constexpr double kFlipMargin = 0.10, kMirrorMargin = 0.50;
@@ -61,8 +71,9 @@ constexpr double kFlipMargin = 0.10, kMirrorMargin = 0.50;
 std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double curve_max, int points);
 
 /// Writes the summary table of combined curves, one row per curve and kind of error:
-/// curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored (errors = plain |
-/// symmetric; the flip counts on both rows of a curve, empty without symmetry maps); rfcorr-plan summary reads it.
+/// curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored,failed,flagged,failed_flagged
+/// (errors = plain | symmetric; the flip counts on both rows of a curve, empty without symmetry maps; flagged and
+/// failed_flagged empty without confidences); rfcorr-plan summary reads it.
 void write_combined_table(const std::string& path, const std::vector<CombinedCurve>& curves);
 
 /// Writes an "eval-combined" artifact: per label a group /curves/<i> with attribute label and datasets x,

@@ -103,9 +103,9 @@ MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const E
 }
 
 std::string describe(const MapConfidence& c) {
-  char text[160];
-  std::snprintf(text, sizeof text, "confidence %.2f (consistent %.2f, orientation %+.2f)", c.value, c.consistency,
-                c.orientation);
+  char text[200];
+  std::snprintf(text, sizeof text, "confidence %.2f (consistent %.2f, orientation %+.2f, distortion %.3f)", c.value,
+                c.consistency, c.orientation, c.distortion);
   return text;
 }
 

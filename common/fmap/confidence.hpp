@@ -28,7 +28,7 @@ struct ConfidenceOptions {
   double relative_tolerance = 0.15;  ///< ... plus this fraction of the distance (non-isometric classes)
   double orientation_good = 0.3;     ///< orientation score at and above which the sides count as kept
   double orientation_bad = -0.1;     ///< score at and below which the map counts as mirrored (confidence 0)
-  double warn_below = 0.5;           ///< the stages warn on stderr when a map's confidence is lower
+  double warn_below = 0.7;           ///< the stages warn on stderr when a map's confidence is lower (docs/confidence.md)
   int orientation_smoothing = 30;    ///< eigenpairs the orientation score smooths the mapped positions on
   void declare(config::OptionSet& s);
 };
@@ -42,6 +42,7 @@ struct MapConfidence {
                                ///< fractions for telling two good maps of one pair apart)
   double orientation = 0;      ///< global orientation score of the map, in [-1, 1]
   int num_samples = 0;
+  bool flagged = false;        ///< value < the warn_below it was judged by: reported as probably wrong
 };
 
 /// The confidence of a point map.
@@ -63,7 +64,7 @@ MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const E
 MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
                                         const ConfidenceOptions& options);
 
-/// One line for logs and summaries: "confidence 0.93 (consistent 0.95, orientation 0.81)".
+/// One line for logs and summaries: "confidence 0.93 (consistent 0.95, orientation +0.81, distortion 0.021)".
 std::string describe(const MapConfidence& c);
 
 }  // namespace rfcorr::fmap

@@ -10,6 +10,7 @@ void write_fmap(const io::Group& root, const RegularizedMap& maps, const FmapRec
   write_point_map(root, "map", maps.map_reg);
   if (!maps.map_pred.empty()) write_point_map(root, "map_pred", maps.map_pred);
   write_point_map(root, "map_forest", r.map_forest);
+  write_confidence(root, r.confidence);
   io::write_attr(root, "num_matches", int64_t(r.num_matches));
   io::write_attr(root, "reference_free", int64_t(r.reference_free));
   io::write_attr(root, "seconds_solver_setup", r.seconds_solver_setup);

@@ -24,6 +24,7 @@ struct FmapRecord {
   SideDecision side;
   bool side_decided = false;
   double seconds_orientation = 0;
+  MapConfidence confidence;           ///< of the regularised map /map
   double seconds_total = 0;
 };
 

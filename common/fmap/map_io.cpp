@@ -1,5 +1,6 @@
 #include "fmap/map_io.hpp"
 
+#include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "util/error.hpp"
 
@@ -33,7 +34,38 @@ void write_refined_map(const io::Group& root, const RefinedMap& r) {
     io::write_attr(root, "orientation_mirrored_area_before", r.before.mirrored_area);
     io::write_attr(root, "orientation_mirrored_area_after", r.after.mirrored_area);
   }
+  write_confidence(root, r.confidence);
   io::write_attr(root, "seconds_total", r.seconds_total);
+}
+
+void write_confidence(const io::Group& root, const MapConfidence& c) {
+  io::write_attr(root, "confidence", c.value);
+  io::write_attr(root, "confidence_consistency", c.consistency);
+  io::write_attr(root, "confidence_pair_agreement", c.pair_agreement);
+  io::write_attr(root, "confidence_distortion", c.distortion);
+  io::write_attr(root, "confidence_orientation", c.orientation);
+  io::write_attr(root, "confidence_samples", int64_t(c.num_samples));
+  io::write_attr(root, "confidence_flagged", int64_t(c.flagged));
+}
+
+bool read_confidence(const io::Group& root, MapConfidence& c) {
+  if (!io::has_attr(root, "confidence")) return false;
+  c.value = io::read_attr_double(root, "confidence");
+  c.consistency = io::read_attr_double(root, "confidence_consistency");
+  c.pair_agreement = io::read_attr_double(root, "confidence_pair_agreement");
+  c.distortion = io::read_attr_double(root, "confidence_distortion");
+  c.orientation = io::read_attr_double(root, "confidence_orientation");
+  c.num_samples = int(io::read_attr_int(root, "confidence_samples"));
+  c.flagged = io::read_attr_int(root, "confidence_flagged") != 0;
+  return true;
+}
+
+bool read_map_confidence(const std::string& path, const std::string& dataset, MapConfidence& c) {
+  // Only /map carries the confidence (rfcorr-fmap's regularised map, rfcorr-refine's and rfcorr-match's
+  // final map); a text map or another dataset has none.
+  if (dataset != "map" || !geodesic::is_hdf5_path(path)) return false;
+  io::ArtifactReader in(path, "");
+  return read_confidence(in.root(), c);
 }
 
 }  // namespace rfcorr::fmap

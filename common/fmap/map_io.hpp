@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fmap/confidence.hpp"
 #include "fmap/orientation.hpp"
 #include "io/hdf5.hpp"
 
@@ -25,12 +26,26 @@ void write_point_map(const io::Group& root, const std::string& name, const std::
 std::vector<int> read_point_map(const std::string& path, const std::string& dataset, long num_source = -1,
                                 int num_target = -1);
 
+/// Writes a map's confidence as attributes of `root`: confidence (the value), confidence_consistency,
+/// confidence_pair_agreement, confidence_distortion, confidence_orientation, confidence_samples.
+void write_confidence(const io::Group& root, const MapConfidence& c);
+
+/// Reads what write_confidence wrote.
+/// @return false (and `c` untouched) when the artifact has no confidence (written before it existed, or by a
+///         stage that does not measure it)
+bool read_confidence(const io::Group& root, MapConfidence& c);
+
+/// The confidence of the point map `dataset` of the file `path`, when it has one.
+/// @return false for a text map, a dataset other than /map, or an artifact without a confidence
+bool read_map_confidence(const std::string& path, const std::string& dataset, MapConfidence& c);
+
 /// What rfcorr-refine writes: the refined map and how it was got.
 struct RefinedMap {
   std::vector<int> map;  ///< M -> R
   Eigen::MatrixXd C;     ///< ZoomOut's last pull-back functional map
   bool oriented = false;  ///< the side was decided (a symmetry map was given, refine.orientation not none)
   SideDecision before, after;  ///< the decisions before and after ZoomOut (zero when not taken)
+  MapConfidence confidence;    ///< of `map`
   double seconds_total = 0;
 };
 

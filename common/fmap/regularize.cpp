@@ -31,6 +31,7 @@ void RegularizeOptions::declare(config::OptionSet& s) {
       .at_least(0);
   s.add("orientation_eigenpairs", &orientation_eigenpairs, "the k_o x k_o block of C the orientation term acts on")
       .at_least(1);
+  confidence.declare(s);
 }
 
 namespace {

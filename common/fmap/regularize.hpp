@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fmap/confidence.hpp"
 #include "config/options.hpp"
 #include "fmap/functional_map.hpp"
 #include "fmap/orientation.hpp"
@@ -38,6 +39,7 @@ struct RegularizeOptions {
   /// rho of the orientation-preserving term (Ren et al. 2018) on the landmark functions' operators; 0 = off.
   double orientation_weight = 0;
   int orientation_eigenpairs = 40;  ///< k_o: the block of C the orientation term acts on
+  ConfidenceOptions confidence;  ///< how the regularised map's confidence is measured (keys confidence_*)
   void declare(config::OptionSet& s);
 };
 

@@ -41,6 +41,7 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
   orientation.declare(s, "");
   s.add_enum("orientation_at", &orientation_at, orientation_at_names(),
              "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it, or both");
+  confidence.declare(s);
 }
 
 namespace {

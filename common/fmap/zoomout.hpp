@@ -12,6 +12,7 @@
 // of 99.8%).
 #include <vector>
 
+#include "fmap/confidence.hpp"
 #include "config/options.hpp"
 #include "fmap/functional_map.hpp"
 #include "fmap/orientation.hpp"
@@ -51,6 +52,7 @@ struct ZoomOutOptions {
   uint64_t seed = 1;       ///< seed of the sample
   OrientationOptions orientation;  ///< side decision (with --sym; fmap/orientation.hpp)
   OrientationAt orientation_at = OrientationAt::kBoth;
+  ConfidenceOptions confidence;  ///< how the refined map's confidence is measured (keys confidence_*)
   void declare(config::OptionSet& s);
 };
 

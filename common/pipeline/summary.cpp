@@ -17,11 +17,12 @@ std::vector<CurveRow> read_curve_table(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path + ": cannot open");
   const std::string header = "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc";
-  const std::string flips = ",flipped,mirrored";
+  const std::string flips = ",flipped,mirrored", failures = ",failed,flagged,failed_flagged";
   std::string line;
-  if (!std::getline(in, line) || (line != header && line != header + flips))
-    throw InputError(path, "line 1", "expected the header '" + header + "' (or with '" + flips + "')");
-  const size_t fields = line == header ? 8 : 10;
+  if (!std::getline(in, line) || (line != header && line != header + flips && line != header + flips + failures))
+    throw InputError(path, "line 1", "expected the header '" + header + "' (or with '" + flips + "', then '" +
+                                         failures + "')");
+  const size_t fields = line == header ? 8 : line == header + flips ? 10 : 13;
   std::vector<CurveRow> rows;
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
@@ -35,9 +36,16 @@ std::vector<CurveRow> read_curve_table(const std::string& path) {
     try {
       rows.push_back({f[0], f[1], std::stol(f[2]), std::stol(f[3]), std::stod(f[4]), std::stod(f[5]), std::stod(f[6]),
                       std::stod(f[7])});
-      if (fields == 10 && !f[8].empty()) {
+      if (fields >= 10 && !f[8].empty()) {
         rows.back().flipped = std::stol(f[8]);
         rows.back().mirrored = std::stol(f[9]);
+      }
+      if (fields == 13) {
+        rows.back().failed = std::stol(f[10]);
+        if (!f[11].empty()) {
+          rows.back().flagged = std::stol(f[11]);
+          rows.back().failed_flagged = std::stol(f[12]);
+        }
       }
     } catch (const std::exception&) {
       throw InputError(path, "line " + std::to_string(n), "a number field does not parse");
@@ -73,9 +81,10 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
   }
   md << "\n\n";
   const bool flips = std::any_of(rows.begin(), rows.end(), [](const CurveRow& r) { return r.flipped >= 0; });
+  const bool confidence = std::any_of(rows.begin(), rows.end(), [](const CurveRow& r) { return r.flagged >= 0; });
   md << "| curve | errors | matchings | vertices | mean error | within 0.05 | within 0.10 | area under curve |"
-     << (flips ? " flipped / mirrored |" : "") << "\n"
-     << "|---|---|---:|---:|---:|---:|---:|---:|" << (flips ? "---:|" : "") << "\n";
+     << (flips ? " flipped / mirrored |" : "") << (confidence ? " failed / flagged / both |" : "") << "\n"
+     << "|---|---|---:|---:|---:|---:|---:|---:|" << (flips ? "---:|" : "") << (confidence ? "---:|" : "") << "\n";
   for (const auto& r : rows) {
     std::snprintf(buf, sizeof buf, "| %s | %s | %ld | %ld | %.4f | %.1f%% | %.1f%% | %.4f |", r.curve.c_str(),
                   r.errors.c_str(), r.evaluations, r.vertices, r.mean, 100 * r.within_005, 100 * r.within_010, r.auc);
@@ -88,6 +97,14 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
         md << " |";
       }
     }
+    if (confidence) {
+      if (r.flagged >= 0 && r.errors == "plain") {
+        std::snprintf(buf, sizeof buf, " %ld / %ld / %ld |", r.failed, r.flagged, r.failed_flagged);
+        md << buf;
+      } else {
+        md << " |";
+      }
+    }
     md << "\n";
   }
   if (flips) {
@@ -95,6 +112,15 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
                   "\n*Flipped*: matchings whose plain fraction within 0.05 is at least %.0f points below the symmetric "
                   "one (a region of the map on the mirror side); *mirrored*: at least %.0f points (most of it).\n",
                   100 * eval::kFlipMargin, 100 * eval::kMirrorMargin);
+    md << buf;
+  }
+  if (confidence) {
+    std::snprintf(buf, sizeof buf,
+                  "\n*Failed*: matchings whose plain fraction within 0.05 is below %.0f%%; *flagged*: those whose "
+                  "map's confidence (computed without ground truth, docs/confidence.md) reported it as probably "
+                  "wrong; *both*: failed and flagged. Curves without a confidence (the forest's labels) leave it "
+                  "empty.\n",
+                  100 * eval::kFailedBelow);
     md << buf;
   }
   if (report.contains("paper")) {

@@ -15,10 +15,13 @@ struct CurveRow {
   /// Matchings with a region (flipped) or most (mirrored) of the map on the mirror side (eval::kFlipMargin,
   /// eval::kMirrorMargin); -1 when the table has no such column or the curve no symmetry maps.
   long flipped = -1, mirrored = -1;
+  /// Matchings that failed (plain within 0.05 below eval::kFailedBelow), whose map's confidence flagged it, and
+  /// both; -1 when the table has no such column (flagged: or no map carried a confidence).
+  long failed = -1, flagged = -1, failed_flagged = -1;
 };
 
 /// Reads the table (header: curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc, optionally
-/// followed by flipped,mirrored).
+/// followed by flipped,mirrored and then by failed,flagged,failed_flagged).
 /// Throws InputError naming the file and line for a malformed table.
 std::vector<CurveRow> read_curve_table(const std::string& path);
 

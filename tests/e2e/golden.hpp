@@ -21,7 +21,7 @@ namespace rfcorr::test {
 constexpr double kGoldenFraction = 0.005, kGoldenMeanRelative = 0.02;
 
 /// Checks every row of `table` (rfcorr-eval combine --table) against the recorded one: the same curves and
-/// error kinds, the same counts of matchings, vertices and flips, the figures within the tolerances above.
+/// error kinds, the same counts of matchings, vertices, flips, failures and confidence flags, the figures within the tolerances above.
 /// @param[in] table   the table the run wrote
 /// @param[in] golden  the recorded table, e.g. source_file("tests/e2e/golden/demo.table.csv")
 inline void check_against_golden(const std::filesystem::path& table, const std::filesystem::path& golden) {
@@ -47,6 +47,9 @@ inline void check_against_golden(const std::filesystem::path& table, const std::
     CHECK(r.vertices == g.vertices);
     CHECK(r.flipped == g.flipped);
     CHECK(r.mirrored == g.mirrored);
+    if (g.failed >= 0) CHECK(r.failed == g.failed);
+    if (g.flagged >= 0) CHECK(r.flagged == g.flagged);
+    if (g.failed_flagged >= 0) CHECK(r.failed_flagged == g.failed_flagged);
     CHECK(std::abs(r.within_005 - g.within_005) <= kGoldenFraction);
     CHECK(std::abs(r.within_010 - g.within_010) <= kGoldenFraction);
     CHECK(std::abs(r.auc - g.auc) <= kGoldenFraction);

@@ -1,9 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <fstream>
 #include <numeric>
 #include <random>
 
 #include "fmap/confidence.hpp"
+#include "fmap/map_io.hpp"
+#include "io/artifact.hpp"
 #include "geodesic/solver.hpp"
 #include "mesh/read.hpp"
 #include "spectral/spectrum.hpp"
@@ -59,4 +62,35 @@ TEST_CASE("confidence from distances: a sample sent far away disagrees with its 
   CHECK(c.value == Approx(0.75));
   CHECK(fmap::confidence_from_distances(D_M, D_R, -1.0, o).value == 0);
   CHECK(fmap::confidence_from_distances(D_M, D_R, 0.1, o).value == Approx(0.75 * 0.5));
+}
+
+TEST_CASE("a map's confidence survives its artifact, and only /map carries it", "[fmap]") {
+  fmap::MapConfidence c;
+  c.value = 0.42;
+  c.consistency = 0.5;
+  c.pair_agreement = 0.6;
+  c.distortion = 0.07;
+  c.orientation = -0.2;
+  c.num_samples = 64;
+  c.flagged = true;
+  const auto dir = test::scratch_dir("confidence_io");
+  const std::string path = (dir / "m.map.h5").string();
+  {
+    io::ArtifactWriter w(path, io::Provenance{"map", "rfcorr-test", nlohmann::json::object(), {}});
+    fmap::write_point_map(w.root(), "map", {0, 1, 2});
+    fmap::write_confidence(w.root(), c);
+    w.commit();
+  }
+  fmap::MapConfidence r;
+  REQUIRE(fmap::read_map_confidence(path, "map", r));
+  CHECK(r.value == c.value);
+  CHECK(r.consistency == c.consistency);
+  CHECK(r.pair_agreement == c.pair_agreement);
+  CHECK(r.distortion == c.distortion);
+  CHECK(r.orientation == c.orientation);
+  CHECK(r.num_samples == 64);
+  CHECK(r.flagged);
+  CHECK_FALSE(fmap::read_map_confidence(path, "map_forest", r));  // another dataset of the file has none
+  std::ofstream(dir / "m.txt") << "0\n1\n2\n";
+  CHECK_FALSE(fmap::read_map_confidence((dir / "m.txt").string(), "map", r));
 }

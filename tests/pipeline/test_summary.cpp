@@ -62,6 +62,42 @@ TEST_CASE("the summary counts flipped and mirrored matchings beside plain and sy
   CHECK_THROWS_AS(pipeline::read_curve_table((dir / "bad.csv").string()), InputError);
 }
 
+TEST_CASE("the summary counts failed matchings and those the map's confidence flagged", "[pipeline][eval]") {
+  // Four matchings of 10 vertices: good and not flagged, good but flagged, failed and flagged, failed and not;
+  // and a curve whose maps carry no confidence (the forest's labels).
+  auto make = [](const std::string& label, int right, int flagged) {
+    eval::StoredEval e{label, label, {}, {}};
+    for (int i = 0; i < 10; ++i) e.error.push_back(i < right ? 0.01 : 0.3);
+    e.map_flagged = flagged;
+    return e;
+  };
+  const std::vector<eval::StoredEval> evals = {make("zoomout", 9, 0), make("zoomout", 6, 1), make("zoomout", 2, 1),
+                                               make("zoomout", 4, 0), make("forest", 3, -1)};
+  const auto curves = eval::combine(evals, 0.25, 6);
+  REQUIRE(curves.size() == 2);
+  CHECK(curves[0].failed == 2);
+  CHECK(curves[0].flagged == 2);
+  CHECK(curves[0].failed_flagged == 1);
+  CHECK(curves[1].failed == 1);
+  CHECK(curves[1].flagged == -1);
+
+  const auto dir = test::scratch_dir("summary_confidence");
+  const std::string table = (dir / "table.csv").string();
+  eval::write_combined_table(table, curves);
+  const auto rows = pipeline::read_curve_table(table);
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].failed == 2);
+  CHECK(rows[0].flagged == 2);
+  CHECK(rows[0].failed_flagged == 1);
+  CHECK(rows[1].failed == 1);
+  CHECK(rows[1].flagged == -1);
+  const std::string md = (dir / "summary.md").string();
+  pipeline::write_summary(nlohmann::json{{"name", "confidence"}}, "p.json", table, md);
+  const std::string text = test::slurp(md);
+  CHECK_THAT(text, Catch::Contains("failed / flagged / both"));
+  CHECK_THAT(text, Catch::Contains("| 2 / 2 / 1 |"));
+}
+
 TEST_CASE("the summary links the viewer page of every export, relative to itself", "[pipeline]") {
   const auto dir = test::scratch_dir("summary_pages");
   std::ofstream(dir / "table.csv") << "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\n"
