@@ -5,6 +5,8 @@
 #include <numeric>
 #include <utility>
 
+#include "util/parallel.hpp"
+
 namespace rfcorr::mesh {
 
 namespace {
@@ -35,8 +37,9 @@ std::vector<std::vector<int>> nearest_neighbours(const Vertices& points, int k) 
   // The point itself is among the results (distance 0), hence k + 1; each query is independent, so the
   // result does not depend on the thread count.
   const size_t wanted = size_t(std::min(k + 1, n));
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 256)
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i) errors.run([&, i] {
     std::vector<size_t> index(wanted);
     std::vector<double> d2(wanted);
     nanoflann::KNNResultSet<double, size_t> result(wanted);
@@ -50,7 +53,8 @@ std::vector<std::vector<int>> nearest_neighbours(const Vertices& points, int k) 
     if (int(found.size()) > k) found.resize(size_t(k));
     auto& row = out[size_t(i)];
     for (const auto& f : found) row.push_back(f.second);
-  }
+  });
+  errors.rethrow();
   return out;
 }
 

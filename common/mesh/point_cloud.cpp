@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "mesh/neighbours.hpp"
+#include "util/parallel.hpp"
 
 namespace rfcorr::mesh {
 
@@ -113,9 +114,12 @@ LocalTriangulation local_triangulations(const Vertices& points, const Vertices& 
     orient_normals(points, neighbours, out.normals);
   }
   std::vector<std::vector<std::array<int, 3>>> per_point(static_cast<size_t>(n));
+  util::ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 64)
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) errors.run([&, i] {
     per_point[size_t(i)] = triangles_at(points, i, neighbours[size_t(i)], out.normals.row(i).transpose());
+  });
+  errors.rethrow();
   size_t total = 0;
   for (const auto& t : per_point) {
     total += t.size();

@@ -197,8 +197,10 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
       // Shapes with their own meshes: the symmetry map of the target itself, shipped or computed on it.
       const Shape& s = plan.shape(shape);
       if (!s.symmetry.empty()) return s.symmetry;
-      const std::string file = w.work() + "/symmetry/" + shape + ".sym.h5";
-      w.rule(file, {s.path}, "symmetry", "--mesh " + quote(s.path));
+      // On the spectrum artifact's mesh: a point cloud has no faces of its own but its spectrum holds the
+      // points' local triangles, and the method is scale-covariant, so the unit-area copy gives the same map.
+      const std::string file = w.work() + "/symmetry/" + shape + ".sym.h5", spectrum = w.shape_file(shape, "spectrum");
+      w.rule(file, {spectrum}, "symmetry", "--mesh " + spectrum);
       return file;
     }
     std::string source = plan.symmetry_shape;

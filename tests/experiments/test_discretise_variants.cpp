@@ -120,7 +120,12 @@ TEST_CASE("the marching-cubes variant of a closed mesh: near the vertex target, 
 }
 
 TEST_CASE("isotropic remeshing and decimation reach the vertex ratios they are named after", "[experiments][discretise]") {
-  const mesh::TriMesh sphere = test::icosphere(4);  // 2,562 vertices
+  // Edges of unequal lengths, as a scan's or a remesher's are: on an icosphere, whose edges are all alike, the
+  // vertex count is a step function of the target length (no edge is split until all are).
+  mesh::TriMesh sphere = test::icosphere(4);  // 2,562 vertices
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> bump(0.9, 1.1);
+  for (int v = 0; v < sphere.num_vertices(); ++v) sphere.V.row(v) *= bump(rng);
   for (double ratio : {1.3, 3.0}) {
     const mesh::TriMesh m = isotropic(sphere, ratio, 5, "sphere");
     INFO("iso x" << ratio << ": " << m.num_vertices() << " vertices");
@@ -144,7 +149,14 @@ TEST_CASE("the uneven variant: its density rises several times near the seeds, i
   CHECK(report.inner_density > 4 * report.outer_density);
   CHECK(report.inner_density < 12 * report.outer_density);
   CHECK(closed_and_oriented(m));
-  // On the input's surface: no farther from the centre than its vertices, no nearer than its faces' planes.
+  // On the input's surface: no farther from the centre than its vertices, no nearer than its faces' planes
+  // less the sag of a chord of the finest length (edges that CGAL splits on a region's border are split at
+  // their midpoints, which stay on the chord).
+  double longest = 0;
+  for (int f = 0; f < sphere.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c)
+      longest = std::max(longest, (sphere.V.row(sphere.F(f, c)) - sphere.V.row(sphere.F(f, (c + 1) % 3))).norm());
+  const double sag = longest * longest / 8;
   double nearest_plane = 1;
   for (int f = 0; f < sphere.num_faces(); ++f) {
     const Eigen::RowVector3d a = sphere.V.row(sphere.F(f, 0)), b = sphere.V.row(sphere.F(f, 1)), c = sphere.V.row(sphere.F(f, 2));
@@ -152,7 +164,7 @@ TEST_CASE("the uneven variant: its density rises several times near the seeds, i
   }
   for (int v = 0; v < m.num_vertices(); ++v) {
     REQUIRE(m.V.row(v).norm() < 1 + 1e-9);
-    REQUIRE(m.V.row(v).norm() > nearest_plane - 1e-9);
+    REQUIRE(m.V.row(v).norm() > nearest_plane - sag);
   }
   // The same seed gives the same mesh.
   const mesh::TriMesh again = uneven(sphere, o, 11, "sphere");

@@ -134,7 +134,7 @@ TEST_CASE("ZoomOut keeps the ground truth between two poses of a real shape", "[
   CHECK(beside >= 0.97 * n);
 }
 
-TEST_CASE("ZoomOut keeping the input where it moved it little: all of it or none of it; a wrong region is mended",
+TEST_CASE("ZoomOut keeping the input where it moved it little: all of it or none of it, a wrong region is mended",
           "[fmap]") {
   spectral::SpectrumOptions so;
   so.num_eigenpairs = 40;

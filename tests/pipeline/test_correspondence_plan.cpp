@@ -133,8 +133,9 @@ TEST_CASE("common points: labels, ground truth and symmetric truth come from the
   for (std::string line; std::getline(lines, line);)
     if (line.find("rfcorr-eval --quiet") != std::string::npos && line.find("rfcorr-eval combine") == std::string::npos)
       CHECK(line.find(" --sym ") == std::string::npos);
+  // On the target's spectrum artifact (a point cloud's local triangles; the same map for a mesh).
   CHECK(mk.find("rfcorr-symmetry --quiet --config " + (out / "work/config/symmetry.json").string() + " --mesh " +
-                (data.dir / "sq4.off").string()) != std::string::npos);
+                (out / "work/shapes/sq4.spectrum.h5").string()) != std::string::npos);
 
   SECTION("the labels the plan's rule derives are those written by hand") {
     pipeline::write_config_files(plan, {test::stage("x").parent_path().string(), out.string(), "squares.json"});

@@ -332,7 +332,7 @@ TEST_CASE("the TOSCA pipelines of pipelines/ plan against the shipped defaults",
   }
 }
 
-TEST_CASE("runs of one training share its forest; runs of another training have their own", "[pipeline]") {
+TEST_CASE("runs of one training share its forest, runs of another training have their own", "[pipeline]") {
   auto data = fake_dataset("plan_shared_forest", {{"cat", 6}});
   nlohmann::json p = {{"name", "x"},
                       {"dataset", "tosca"},

@@ -1134,7 +1134,7 @@ TEST_CASE("rfcorr-plan --makefile with a bare file name writes it in the current
   CHECK(temporaries(d).empty());
 }
 
-TEST_CASE("fps artifacts written before they recorded their mesh are still read; whole .mat fixtures read back",
+TEST_CASE("fps artifacts written before they recorded their mesh are still read, whole .mat fixtures read back",
           "[reliability]") {
   const Fixtures& fx = fixtures();
   REQUIRE(fx.ok);

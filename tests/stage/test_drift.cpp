@@ -139,7 +139,7 @@ TEST_CASE("drift: every relative link of README.md and docs/*.md names a file of
         std::vector<std::string>{"x.md", "f/y.png", "z.md"});
 }
 
-TEST_CASE("drift: no test name holds a ';' (ctest would split it, and the halves run nothing)", "[drift][tests]") {
+TEST_CASE("drift: no test name holds a semicolon (ctest would split the name, and the halves run nothing)", "[drift][tests]") {
   const auto dir = test::scratch_dir("drift_names");
   const fs::path self = fs::read_symlink("/proc/self/exe");  // this test binary
   // Catch's exit code is the number of test cases listed.
