@@ -22,14 +22,6 @@ void SparseMatchingOptions::declare(config::OptionSet& s) {
   game.declare(s);
 }
 
-namespace {
-void require_finite(const Eigen::MatrixXd& d, const std::string& shape) {
-  for (Eigen::Index i = 0; i < d.size(); ++i)
-    if (!std::isfinite(d.data()[i]))
-      throw InputError(shape + ": two matched points lie on different connected components (no finite geodesic distance)");
-}
-}  // namespace
-
 SparseMatches sparse_matching(std::vector<Candidate> candidates, const std::vector<int>& samples,
                               const geodesic::DistanceSolver& solver_M, const geodesic::DistanceSolver& solver_R,
                               const SparseMatchingOptions& options) {
@@ -51,11 +43,13 @@ SparseMatches sparse_matching(std::vector<Candidate> candidates, const std::vect
   }
   Eigen::MatrixXd dist_M = geodesic::pairwise_distances(solver_M, samples, true);
   Eigen::MatrixXd dist_R = geodesic::pairwise_distances(solver_R, targets, true);
-  require_finite(dist_M, "test shape");
   out.seconds_distances = timer.seconds();
-  // Unreachable pairs on R (a candidate on a stray component) get no payoff rather than failing the stage.
-  for (Eigen::Index i = 0; i < dist_R.size(); ++i)
-    if (!std::isfinite(dist_R.data()[i])) dist_R.data()[i] = 1e30;
+  // Unreachable pairs (a sample or a candidate on a stray component: marching cubes' islands, scan debris) get
+  // no payoff rather than failing the stage: no distance can confirm them. The two shapes' stand-ins differ
+  // by far more than any distance, so that a pair unreachable on both is not taken for a kept distance.
+  for (auto [d, unreachable] : {std::pair{&dist_M, 1e30}, std::pair{&dist_R, 3e30}})
+    for (Eigen::Index i = 0; i < d->size(); ++i)
+      if (!std::isfinite(d->data()[i])) d->data()[i] = unreachable;
   timer.reset();
   Eigen::MatrixXd compat = distortion_compatibility(candidates, dist_M, dist_R, options.distortion_scale);
   Eigen::MatrixXd payoff = compat;

@@ -102,9 +102,15 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
   const int ne = int(grid.energies.size()), nk = int(k_values.size());
   if (eigenvectors.cols() != K) throw std::invalid_argument("compute_wks_table: eigenvalues and eigenvectors disagree");
   for (int ik = 0; ik < nk; ++ik)
-    if (k_values(ik) < c || k_values(ik) >= K || (ik > 0 && k_values(ik) <= k_values(ik - 1)))
-      throw std::invalid_argument("compute_wks_table: k_values must be ascending in num_zero_modes..K-1");
-  const int terms = nk ? k_values(nk - 1) - c + 1 : 0;
+    if (k_values(ik) < 1 || k_values(ik) >= K || (ik > 0 && k_values(ik) <= k_values(ik - 1)))
+      throw std::invalid_argument("compute_wks_table: k_values must be ascending in 1..K-1");
+  if (c < 1 || c >= K) throw std::invalid_argument("compute_wks_table: num_zero_modes must be in 1..K-1");
+  // k counts eigenpairs as on a connected shape: each further component's zero mode (marching cubes' islands,
+  // scan debris) shifts the sum by one, so that k = 5 still sums the first 5 non-constant modes, and the
+  // table's features (its recorded k values) are those a forest trained on connected shapes knows.
+  Eigen::VectorXi last(nk);
+  for (int ik = 0; ik < nk; ++ik) last(ik) = std::min(k_values(ik) + c - 1, K - 1);
+  const int terms = nk ? last(nk - 1) - c + 1 : 0;
 
   // Weights, one row per feature (ik, ie), one column per term i = c..k_max; zero beyond k. Normalised rows
   // are scaled by their largest weight first, so that no energy far from the spectrum underflows to 0 / 0.
@@ -113,8 +119,8 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
   for (int ik = 0; ik < nk; ++ik) {
     for (int ie = 0; ie < ne; ++ie) {
       const double log_e = std::log(grid.energies(ie));
-      Eigen::VectorXd exponent(k_values(ik) - c + 1);
-      for (int i = c; i <= k_values(ik); ++i) {
+      Eigen::VectorXd exponent(last(ik) - c + 1);
+      for (int i = c; i <= last(ik); ++i) {
         const double d = log_e - log_eigenvalue(eigenvalues(i));
         exponent(i - c) = -d * d / (2 * grid.sigma * grid.sigma);
       }
@@ -147,7 +153,7 @@ WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::Matr
       const Eigen::MatrixXd squares = eigenvectors.block(lo, c, len, terms).cwiseAbs2().transpose();  // terms x len
       Eigen::MatrixXd block(nk * ne, len);
       for (int ik = 0; ik < nk; ++ik) {
-        const int t = k_values(ik) - c + 1;
+        const int t = last(ik) - c + 1;
         block.middleRows(ik * ne, ne).noalias() = weights.block(ik * ne, 0, ne, t) * squares.topRows(t);
       }
       table.values.middleCols(lo, len) = block.cast<float>();
@@ -174,10 +180,7 @@ Eigen::VectorXi resolve_k_values(const WksOptions& options, int num_eigenpairs, 
     if (k >= num_eigenpairs)
       throw InputError(what, "", "wks.k_values holds " + std::to_string(k) + " but the spectrum has " +
                                      std::to_string(num_eigenpairs) + " eigenpairs (k must be below that)");
-  for (int k : ks)
-    if (k < num_zero_modes)
-      throw InputError(what, "", "wks.k_values holds " + std::to_string(k) + " but the shape has " +
-                                     std::to_string(num_zero_modes) + " zero eigenvalues to skip (k must be at least that)");
+  (void)num_zero_modes;  // a shape of several components: compute_wks_table shifts every k past its zero modes
   ks.push_back(num_eigenpairs - 1);
   std::sort(ks.begin(), ks.end());
   ks.erase(std::unique(ks.begin(), ks.end()), ks.end());

@@ -102,9 +102,11 @@ Eigen::VectorXd wks_signature(const Eigen::VectorXd& eigenvalues, const Eigen::M
 /// The table of p(x; e, k) over an energy grid and a k grid, in WksTable's feature-major layout.
 /// @param[in] eigenvalues     K, ascending
 /// @param[in] eigenvectors    #V x K, A-orthonormal
-/// @param[in] num_zero_modes  c >= 1
+/// @param[in] num_zero_modes  c >= 1 (the shape's connected components)
 /// @param[in] grid            energies and sigma
-/// @param[in] k_values        ascending, distinct, each in c..K-1
+/// @param[in] k_values        ascending, distinct, each in 1..K-1, counted as on a connected shape: the sum for
+///                            k runs over eigenpairs c..min(k + c - 1, K - 1), the first k non-constant modes
+///                            (on a connected shape, c = 1: eigenpairs 1..k); the table records k_values
 /// @param[in] normalisation   see Normalisation (kNone: energies far from the spectrum give 0)
 /// Deterministic: computed over fixed vertex blocks, whatever the number of threads.
 WksTable compute_wks_table(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,

@@ -235,11 +235,34 @@ TEST_CASE("k values are sorted, deduplicated, completed by the standard WKS and 
   CHECK_THAT(input_error_of([&] { wks::resolve_k_values(o, 100, 1, "s.h5"); }),
              Catch::Contains("s.h5") && Catch::Contains("100"));
   o.k_values = {1};
-  CHECK_THAT(input_error_of([&] { wks::resolve_k_values(o, 100, 2, "s.h5"); }), Catch::Contains("zero eigenvalues"));
+  CHECK(wks::resolve_k_values(o, 100, 2, "s.h5") == (Eigen::VectorXi(2) << 1, 99).finished());  // shifted when computed
   o.k_values = {0};
   CHECK_THROWS_AS(wks::resolve_k_values(o, 100, 1, "s.h5"), UsageError);
   o.log_energy_range = {1.0};
   CHECK_THROWS_AS(wks::resolve_energy_grid(o, Eigen::VectorXd::LinSpaced(10, 0, 9), 1), UsageError);
+}
+
+TEST_CASE("a shape with a stray component: k counts the modes after every zero mode, so the main part's WKS is its own",
+          "[wks]") {
+  // A sphere, and a small tetrahedron far from it (a marching-cubes island): the union's spectrum is the
+  // sphere's (its area grows by a ten-thousandth) with a second zero eigenvalue and the island's modes far above.
+  const mesh::TriMesh sphere = test::perturbed(test::icosphere(3), 0.05, 2);
+  mesh::TriMesh both = sphere;
+  const int n = sphere.num_vertices();
+  both.V.conservativeResize(n + 4, 3);
+  both.V.bottomRows(4) << 10, 0, 0, 10.01, 0, 0, 10, 0.01, 0, 10, 0, 0.01;
+  both.F.conservativeResize(sphere.num_faces() + 4, 3);
+  both.F.bottomRows(4) << n, n + 2, n + 1, n, n + 1, n + 3, n, n + 3, n + 2, n + 1, n + 2, n + 3;
+  const auto alone = spectrum_of(sphere, 40), with_island = spectrum_of(both, 40);
+  REQUIRE(with_island.num_components == 2);
+  const auto a = table_of(alone, {5, 9, 17}), b = table_of(with_island, {5, 9, 17});
+  CHECK(b.k_values == a.k_values);  // the features a forest of connected shapes knows
+  // Per feature, the sphere's vertices: equal up to the area's change (1e-4) and the last k's cap (39 -> 39).
+  for (int f = 0; f < 3 * 30; ++f) {
+    INFO("feature " << f);
+    const Eigen::VectorXf x = a.values.row(f).transpose(), y = b.values.row(f).head(n).transpose();
+    CHECK((x - y).cwiseAbs().maxCoeff() <= 2e-3 * x.cwiseAbs().maxCoeff());
+  }
 }
 
 TEST_CASE("a WKS table survives writing and reading, and malformed files are input errors", "[wks]") {
