@@ -78,7 +78,7 @@ int summary(int argc, char** argv) {
 int main(int argc, char** argv) {
   stage::tune_process(argv);
   if (argc > 1 && std::string(argv[1]) == "summary") return summary(argc - 1, argv + 1);
-  std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file = "configs/default.json", bin_dir = "build/bin";
+  std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file, bin_dir = "build/bin";
   std::string format = "make", stage_threads = "1";
   stage::Cli cli(stage::stage_info("plan"),
                  "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
@@ -94,7 +94,10 @@ int main(int argc, char** argv) {
                 "plan mode: 'make' (a Makefile, default) or 'snakemake' (a Snakefile of the same rules, with "
                 "threads and measured mem_mb/runtime per rule, for a cluster: docs/cluster.md)");
   cli.add_value("--stage-threads", &stage_threads, "snakemake format: OpenMP threads per stage call (default 1)");
-  cli.add_path("--defaults", &defaults_file, "the default configuration (default configs/default.json)", false);
+  cli.add_path("--defaults", &defaults_file,
+               "the default configuration (default: configs/default.json when run in the checkout, else the defaults "
+               "compiled in, which that file holds)",
+               false);
   cli.add_path("--bin", &bin_dir, "folder of the rfcorr-* executables (default build/bin)", false);
   std::vector<std::string> only_runs;
   cli.add_values("--runs", &only_runs,
@@ -131,7 +134,10 @@ int main(int argc, char** argv) {
       if (snake.threads < 1 || std::to_string(snake.threads) != stage_threads)
         throw UsageError("--stage-threads '" + stage_threads + "': expected a positive integer");
     }
-    const nlohmann::json defaults = read_json(defaults_file, "the defaults");
+    // Outside the checkout there is no configs/default.json: the code's declarations are the same defaults.
+    if (defaults_file.empty() && std::filesystem::exists("configs/default.json")) defaults_file = "configs/default.json";
+    const nlohmann::json defaults = defaults_file.empty() ? nlohmann::json::parse(api::default_config_text())
+                                                          : read_json(defaults_file, "the defaults");
     if (!defaults.is_object()) throw UsageError(defaults_file + ": the defaults are a JSON object of sections");
     auto plan = pipeline::make_plan(pipeline, data.string(), defaults, pipeline_file);
     if (!only_runs.empty()) pipeline::keep_runs(plan, only_runs);

@@ -1134,6 +1134,23 @@ TEST_CASE("rfcorr-plan --makefile with a bare file name writes it in the current
   CHECK(temporaries(d).empty());
 }
 
+TEST_CASE("rfcorr-plan outside the checkout takes the defaults compiled in, which are configs/default.json's",
+          "[reliability]") {
+  const fs::path d = test::scratch_dir("reliability_plan_elsewhere"), err = d / "err.txt";
+  const std::string with_file = plan_command(d, d / "with", 3);
+  const std::string defaults = " --defaults " + q(test::source_file("configs/default.json"));
+  std::string without = plan_command(d, d / "without", 3);
+  REQUIRE(without.find(defaults) != std::string::npos);
+  without.replace(without.find(defaults), defaults.size(), "");
+  REQUIRE(test::run("cd " + q(d) + " && " + with_file, err) == 0);
+  REQUIRE(test::run("cd " + q(d) + " && " + without, err) == 0);
+  INFO(test::slurp(err));
+  // The same config files.
+  for (const auto& section : {"train", "spectrum", "fmap", "refine", "eval"})
+    CHECK(test::slurp(d / "with" / "work" / "config" / (std::string(section) + ".json")) ==
+          test::slurp(d / "without" / "work" / "config" / (std::string(section) + ".json")));
+}
+
 TEST_CASE("fps artifacts written before they recorded their mesh are still read, whole .mat fixtures read back",
           "[reliability]") {
   const Fixtures& fx = fixtures();
