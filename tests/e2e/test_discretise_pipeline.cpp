@@ -84,8 +84,8 @@ std::vector<std::string> read_cloud(const fs::path& path, std::vector<std::array
 
 }  // namespace
 
-TEST_CASE("faust_r-discretisation in small: every variant made as the tool says, and each meshing the spectrum accepts "
-          "mapped, matched in pairs and evaluated", "[e2e][data]") {
+TEST_CASE("faust_r-discretisation in small: every variant made as the tool says, and every meshing mapped, matched in "
+          "pairs and evaluated", "[e2e][data]") {
   RFCORR_REQUIRE_DATA("faust_r/corres/tr_reg_081.sym.vts");
   auto dir = test::scratch_dir("e2e_discretise");
   INFO("see " << dir.string());
@@ -152,25 +152,14 @@ TEST_CASE("faust_r-discretisation in small: every variant made as the tool says,
   for (const std::string file : {"tr_reg_081.uneven.off", "tr_reg_081.cloud.ply", "corres/tr_reg_081.uneven.vts"})
     CHECK(test::slurp(again / "data" / "faust_r_discretised" / file) == test::slurp(data / file));
 
-  const std::vector<std::string> accepted = {"orig", "iso13", "iso30", "uneven", "decim04"};
-  REQUIRE(plan_and_make(dir, accepted) == 0);
-  check_curves(dir, accepted);
+  // Every meshing through one plan (one forest): the marching-cubes mesh (its degenerate faces and islands)
+  // and the point cloud too, through spectrum.laplacian = auto and the point-cloud Laplacian.
+  const std::vector<std::string> variants = {"orig", "iso13", "iso30", "uneven", "decim04", "mc", "cloud"};
+  REQUIRE(plan_and_make(dir, variants) == 0);
+  check_curves(dir, variants);
   // FAUST_r's own meshes with this small forest: ZoomOut finds most of the body (symmetric), as in
   // faust_r in small.
   auto rows = curves(dir);
   CHECK(rows["orig/zoomout symmetric"].within_010 >= 0.8);
   CHECK(rows["orig/zoomout symmetric"].mean < rows["orig/forest symmetric"].mean);
-}
-
-// The robust Laplacian is what lets these two run: until the spectrum accepts degenerate meshes and point clouds
-// they fail here (reported, not counted: !mayfail).
-TEST_CASE("faust_r-discretisation in small: the marching-cubes mesh and the point cloud mapped, matched and evaluated",
-          "[e2e][data][!mayfail]") {
-  RFCORR_REQUIRE_DATA("faust_r/corres/tr_reg_081.sym.vts");
-  auto dir = test::scratch_dir("e2e_discretise_mc_cloud");
-  INFO("see " << dir.string());
-  REQUIRE(make_dataset(dir, "mc,cloud") == 0);
-  const std::vector<std::string> variants = {"mc", "cloud"};
-  REQUIRE(plan_and_make(dir, variants) == 0);
-  check_curves(dir, variants);
 }
