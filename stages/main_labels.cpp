@@ -5,6 +5,7 @@
 #include "correspondence/correspondence.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "io/output.hpp"
+#include "mesh/read.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -46,8 +47,19 @@ int main(int argc, char** argv) {
       throw UsageError("give --points and --reference-points, or --pairs");
     if (points && (points_path.empty() || reference_points_path.empty()))
       throw UsageError("--points and --reference-points go together");
-    const mesh::TriMesh shape = geodesic::load_mesh(mesh_path);
-    const int num_reference = geodesic::load_mesh(reference_path).num_vertices();
+    // A shape may be a point cloud (a file without faces): its labels need its points only.
+    auto load_shape = [](const std::string& path) {
+      if (!geodesic::is_hdf5_path(path)) {
+        mesh::TriMesh m = mesh::read_mesh(path);
+        if (m.is_point_cloud()) {
+          if (!m.V.allFinite()) throw InputError(path, "", "a point cloud with non-finite coordinates");
+          return m;
+        }
+      }
+      return geodesic::load_mesh(path);
+    };
+    const mesh::TriMesh shape = load_shape(mesh_path);
+    const int num_reference = load_shape(reference_path).num_vertices();
     correspondence::PointPairs pairs;
     if (points) {
       const auto a = correspondence::read_common_points(points_path, shape.num_vertices(), section.base);

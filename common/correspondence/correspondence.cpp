@@ -6,6 +6,7 @@
 #include <queue>
 #include <tuple>
 
+#include "mesh/neighbours.hpp"
 #include "sampling/index_list.hpp"
 #include "util/error.hpp"
 
@@ -106,15 +107,21 @@ int fill_from_nearest(const mesh::TriMesh& mesh, std::vector<int>& labels) {
   if (int(labels.size()) != n)
     throw InputError("labelling", "", "has " + std::to_string(labels.size()) + " entries for a mesh of " +
                                           std::to_string(n) + " vertices");
-  // Undirected edge graph (each face's three edges; duplicates are harmless to Dijkstra).
+  // Undirected edge graph (each face's three edges; duplicates are harmless to Dijkstra); a point cloud's
+  // edges join each point to its nearest neighbours.
   std::vector<std::vector<std::pair<int, double>>> adj(static_cast<size_t>(n));
+  auto join = [&](int i, int j) {
+    const double w = (mesh.V.row(i) - mesh.V.row(j)).norm();
+    adj[size_t(i)].emplace_back(j, w);
+    adj[size_t(j)].emplace_back(i, w);
+  };
   for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int e = 0; e < 3; ++e) {
-      const int i = mesh.F(f, e), j = mesh.F(f, (e + 1) % 3);
-      const double w = (mesh.V.row(i) - mesh.V.row(j)).norm();
-      adj[size_t(i)].emplace_back(j, w);
-      adj[size_t(j)].emplace_back(i, w);
-    }
+    for (int e = 0; e < 3; ++e) join(mesh.F(f, e), mesh.F(f, (e + 1) % 3));
+  if (mesh.num_faces() == 0) {
+    const auto neighbours = mesh::nearest_neighbours(mesh.V, kPointCloudNeighbours);
+    for (int i = 0; i < n; ++i)
+      for (int j : neighbours[size_t(i)]) join(i, j);
+  }
   // (distance, origin vertex, vertex): the origin breaks ties deterministically.
   using Item = std::tuple<double, int, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;

@@ -64,9 +64,13 @@ PointPairs pair_common_points(const CommonPoints& a, const CommonPoints& b, cons
 /// @return one label per source vertex, -1 where no pair names the vertex
 std::vector<int> labels_from_pairs(const PointPairs& pairs, int num_source);
 
+/// The neighbours of each point that fill_from_nearest joins it to on a point cloud.
+constexpr int kPointCloudNeighbours = 8;
+
 /// Gives each unlabelled vertex (-1) the label of the labelled vertex nearest to it along the mesh's edges
-/// (multi-source Dijkstra on edge lengths; ties to the smaller vertex index). A component without any
-/// labelled vertex stays unlabelled.
+/// (multi-source Dijkstra on edge lengths; ties to the smaller vertex index); on a point cloud (no faces) along
+/// the graph joining each point to its kPointCloudNeighbours nearest. A component without any labelled vertex
+/// stays unlabelled.
 /// @param[in] mesh  the labelled shape
 /// @param[in,out] labels  one label per vertex, -1 = none
 /// @return the number of vertices that got a label

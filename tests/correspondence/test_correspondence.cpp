@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 
 #include "correspondence/correspondence.hpp"
 #include "test_support.hpp"
@@ -155,6 +156,28 @@ TEST_CASE("labels from pairs: the first pair of a vertex wins, and uncovered ver
     CHECK(correspondence::fill_from_nearest(both, l) == 3);
     CHECK(l == std::vector<int>{3, 3, 3, 3, -1, -1, -1, -1});
   }
+}
+
+TEST_CASE("labels of a point cloud: an unnamed point takes the label of the nearest named point", "[correspondence]") {
+  // 200 seeded points in the unit square, 12 of them named: with straight paths through the dense neighbour
+  // graph the nearest along it is, up to the graph's detours, the Euclidean nearest; brute force decides.
+  mesh::TriMesh cloud;
+  cloud.V.resize(200, 3);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 200; ++i) cloud.V.row(i) << u(rng), u(rng), 0;
+  std::vector<int> labels(200, -1);
+  for (int k = 0; k < 12; ++k) labels[size_t(17 * k)] = 100 + k;
+  auto filled = labels;
+  CHECK(correspondence::fill_from_nearest(cloud, filled) == 188);
+  int agree = 0;
+  for (int v = 0; v < 200; ++v) {
+    int best = -1;
+    for (int k = 0; k < 12; ++k)
+      if (best < 0 || (cloud.V.row(v) - cloud.V.row(17 * k)).norm() < (cloud.V.row(v) - cloud.V.row(best)).norm()) best = 17 * k;
+    agree += filled[size_t(v)] == labels[size_t(best)];
+  }
+  CHECK(agree >= 190);
 }
 
 TEST_CASE("composition through a reference inverts B -> R where it is onto and takes the nearest image elsewhere", "[correspondence]") {
