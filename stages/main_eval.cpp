@@ -151,15 +151,17 @@ int main(int argc, char** argv) {
     // Everything is computed before anything is written, and each artifact is written under a temporary name.
     for (size_t i = 0; i < K; ++i) {
       eval::EvalInfo info;
+      // Without a label, the map's file stem, and the dataset when it is not /map: one file's maps under
+      // --map-dataset (map_forest, map_regularized, ...) are then separate curves, not one pooled.
+      const std::string map_dataset = map_datasets.empty() ? "map" : map_datasets[map_datasets.size() == 1 ? 0 : i];
       info.label = !labels.empty() ? labels[i]
                    : !options.label.empty() ? options.label
-                                            : std::filesystem::path(map_paths[i]).stem().string();
+                   : std::filesystem::path(map_paths[i]).stem().string() + (map_dataset == "map" ? "" : "/" + map_dataset);
       info.truth = truth_name;
       info.symmetry = sym_path.empty() ? sym_points_path : sym_path;
       info.method = config::enum_name(eval::distance_method_names(), options.method);
       fmap::MapConfidence confidence;
-      const std::string dataset = map_datasets.empty() ? "map" : map_datasets[map_datasets.size() == 1 ? 0 : i];
-      if (fmap::read_map_confidence(map_paths[i], dataset, confidence)) {
+      if (fmap::read_map_confidence(map_paths[i], map_dataset, confidence)) {
         info.has_map_confidence = true;
         info.map_confidence = confidence.value;
         info.map_flagged = confidence.flagged;

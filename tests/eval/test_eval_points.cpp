@@ -6,6 +6,8 @@
 
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
+#include "eval/output.hpp"
+#include "fmap/map_io.hpp"
 #include "geodesic/shapes.hpp"
 #include "io/artifact.hpp"
 #include "io/hdf5.hpp"
@@ -132,6 +134,20 @@ TEST_CASE("rfcorr-eval on common points and on point pairs, and bad corresponden
     CHECK(sf.maxCoeff() < 1e-12);
     CHECK(ef.maxCoeff() > 0.25);
   }
+  // Two datasets of one artifact, no labels: two curves, named by the file and the dataset.
+  {
+    io::ArtifactWriter w((dir / "two.map.h5").string(), io::Provenance{"map", "rfcorr-test", nlohmann::json::object(), {}});
+    fmap::write_point_map(w.root(), "map", toy.map(false));
+    fmap::write_point_map(w.root(), "map_forest", toy.map(true));
+    w.commit();
+  }
+  const std::string two = test::q(test::stage("eval")) + " --quiet --set eval.num_samples=0 --target " +
+                          test::q(dir / "b.off") + " --map " + test::q(dir / "two.map.h5") + " " +
+                          test::q(dir / "two.map.h5") + " --map-dataset map map_forest --points " + toy.a_points + " " +
+                          toy.b_points + " --out " + test::q(dir / "m.eval.h5") + " " + test::q(dir / "mf.eval.h5");
+  REQUIRE(test::run(two, err) == 0);
+  CHECK(eval::read_eval((dir / "m.eval.h5").string()).label == "two.map");
+  CHECK(eval::read_eval((dir / "mf.eval.h5").string()).label == "two.map/map_forest");
   // The same truth as point pairs 'a b' (1-based), one line per common point.
   {
     std::ifstream pa(toy.a_points), pb(toy.b_points);
