@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
                                   result.map_reg, options.orientation.smoothing).global;
     const double seconds_side = side_timer.seconds();
     const fmap::MapConfidence confidence = api::point_map_confidence(
-        problem.M, problem.R, result.map_reg, options.confidence, "fmap", test + " -> " + reference + ": the regularised map");
+        problem.M, problem.R, result.map_reg, options.confidence, "fmap", test + " -> " + reference + ": the regularised map",
+        solver_M.get(), solver_R.get());
     log::info("C " + std::to_string(result.C_reg.rows()) + "x" + std::to_string(result.C_reg.cols()) + " from " +
               std::to_string(p.size()) + " matches in " + std::to_string(total.seconds()) + " s");
 

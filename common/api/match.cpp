@@ -59,8 +59,9 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   MatchResult r;
   r.method = method;
   r.map_forest = match::forest_point_map(problem);
+  std::unique_ptr<geodesic::DistanceSolver> solver_M, solver_R;  // set up for the game, reused by the confidence
   auto confident = [&](const fmap::ConfidenceOptions& c, const char* section) {
-    r.confidence = point_map_confidence(problem.M, problem.R, r.map, c, section, what);
+    r.confidence = point_map_confidence(problem.M, problem.R, r.map, c, section, what, solver_M.get(), solver_R.get());
     return r;
   };
   if (method == MatchMethod::kForest) {
@@ -76,8 +77,8 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   auto candidates = match::predicted_candidates(problem, C_pred, r.samples, o.gtmatch.max_candidates_per_sample,
                                                 o.gtmatch.min_probability);
   log::Timer setup;
-  auto solver_M = geodesic::make_solver(problem.M.mesh, o.geodesics.method, o.geodesics.heat);
-  auto solver_R = geodesic::make_solver(problem.R.mesh, o.geodesics.method, o.geodesics.heat);
+  solver_M = geodesic::make_solver(problem.M.mesh, o.geodesics.method, o.geodesics.heat);
+  solver_R = geodesic::make_solver(problem.R.mesh, o.geodesics.method, o.geodesics.heat);
   const double seconds_setup = setup.seconds();
   r.matches = match::sparse_matching(candidates, r.samples, *solver_M, *solver_R, o.gtmatch);
   r.seconds_matching = total.seconds();

@@ -61,13 +61,22 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
 
 fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
                                          const std::vector<int>& T, const fmap::ConfidenceOptions& options,
-                                         const std::string& section, const std::string& what) {
+                                         const std::string& section, const std::string& what,
+                                         const geodesic::DistanceSolver* heat_M,
+                                         const geodesic::DistanceSolver* heat_R) {
   // The heat method whatever geodesics.method says: 2 x 64 sources need no exact distances, and it runs on
-  // point clouds' local triangles and on degenerate meshes alike.
-  const auto solver_M = geodesic::make_solver(M.mesh, geodesic::Method::kHeat);
-  const auto solver_R = geodesic::make_solver(R.mesh, geodesic::Method::kHeat);
+  // point clouds' local triangles and on degenerate meshes alike. The caller's solvers when they are heat.
+  std::unique_ptr<geodesic::DistanceSolver> own_M, own_R;
+  auto heat = [](const geodesic::DistanceSolver* given, const mesh::TriMesh& mesh,
+                 std::unique_ptr<geodesic::DistanceSolver>& own) -> const geodesic::DistanceSolver& {
+    if (given && given->method() == geodesic::Method::kHeat) return *given;
+    own = geodesic::make_solver(mesh, geodesic::Method::kHeat);
+    return *own;
+  };
+  const geodesic::DistanceSolver& solver_M = heat(heat_M, M.mesh, own_M);
+  const geodesic::DistanceSolver& solver_R = heat(heat_R, R.mesh, own_R);
   fmap::MapConfidence c =
-      fmap::map_confidence(M.mesh, M.eigenvectors, M.mass, *solver_M, R.mesh, *solver_R, T, {}, options);
+      fmap::map_confidence(M.mesh, M.eigenvectors, M.mass, solver_M, R.mesh, solver_R, T, {}, options);
   c.flagged = c.value < options.warn_below;
   log::info(what + ": " + fmap::describe(c));
   if (c.flagged) {

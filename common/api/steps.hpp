@@ -10,6 +10,7 @@
 
 #include "config/options.hpp"
 #include "fmap/confidence.hpp"
+#include "geodesic/solver.hpp"
 #include "forest/forest.hpp"
 #include "mesh/mesh.hpp"
 #include "sampling/fps.hpp"
@@ -47,9 +48,13 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
 /// @param[in] options  the confidence_* keys of `section`
 /// @param[in] section  the config section the keys belong to ("fmap", "refine"), for the warning
 /// @param[in] what     what the map is, for the messages (e.g. "M.spectrum.h5 -> R.spectrum.h5: the refined map")
+/// @param[in] heat_M, heat_R  the caller's heat-method solvers of M and R, when it has them (otherwise, or
+///                            for solvers of another method, they are set up here)
 fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
                                          const std::vector<int>& T, const fmap::ConfidenceOptions& options,
-                                         const std::string& section, const std::string& what);
+                                         const std::string& section, const std::string& what,
+                                         const geodesic::DistanceSolver* heat_M = nullptr,
+                                         const geodesic::DistanceSolver* heat_R = nullptr);
 
 /// The farthest point samples rfcorr-fps computes (Euclidean or geodesic, as options.metric says).
 /// @param[in] mesh     the mesh (rfcorr-match and the pipelines sample the spectrum's unit-area mesh)
