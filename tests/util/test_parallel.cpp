@@ -5,8 +5,10 @@
 #include <omp.h>
 
 #include <atomic>
+#include <chrono>
 #include <new>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "util/parallel.hpp"
@@ -23,13 +25,19 @@ TEST_CASE("ParallelErrors: the first exception of a parallel loop is rethrown af
 #pragma omp parallel for schedule(dynamic, 1)
     for (int i = 0; i < n; ++i)
       errors.run([&] {
+        // Items after the failing one wait for the failure (bounded), so that on a loaded machine the other
+        // threads cannot finish the whole loop before the failing item's thread is scheduled.
+        if (i > 17) {
+          const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+          while (!errors.failed() && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
+        }
         ++ran;
         if (i == 17) throw std::runtime_error("item 17 failed");
       });
     CHECK(errors.failed());
     CHECK_THROWS_WITH(errors.rethrow(), "item 17 failed");
     CHECK(ran.load() >= 18 / threads);  // the failing item itself ran
-    CHECK(ran.load() < n);              // the rest was skipped once it failed
+    CHECK(ran.load() <= 18 + threads);  // the rest was skipped once it failed
   }
   omp_set_num_threads(omp_get_num_procs());
 }
