@@ -28,6 +28,19 @@ CommonPoints read_common_points(const std::string& path, int num_vertices, int b
   check_base(base);
   const sampling::IndexTable table = sampling::read_index_table(path);
   if (table.rows.empty()) throw InputError(path, "", "holds no common points");
+  // A partial shape's file says which number marks an absent point; it must be the one below the base.
+  bool absent_declared = false;
+  for (const std::string& c : table.comments) {
+    if (c.rfind("absent", 0) != 0) continue;
+    const auto eq = c.find('=');
+    const std::string value = eq == std::string::npos ? "" : c.substr(eq + 1);
+    const std::string expected_value = std::to_string(base - 1);
+    if (value.find_first_not_of(" \t") == std::string::npos ||
+        value.substr(value.find_first_not_of(" \t")) != expected_value)
+      throw InputError(path, "", "declares '# " + c + "', but read with base " + std::to_string(base) +
+                                     " an absent point is marked '# absent = " + expected_value + "'");
+    absent_declared = true;
+  }
   CommonPoints points;
   points.reserve(table.rows.size());
   for (size_t r = 0; r < table.rows.size(); ++r) {
@@ -36,6 +49,10 @@ CommonPoints read_common_points(const std::string& path, int num_vertices, int b
       throw InputError(path, where, "has " + std::to_string(table.rows[r].size()) +
                                         " numbers; a common-point file has one vertex index per line");
     const long long v = table.rows[r][0] - base;
+    if (absent_declared && v == -1) {
+      points.push_back(-1);
+      continue;
+    }
     if (v < 0 || v >= num_vertices)
       throw InputError(path, where, "vertex " + std::to_string(table.rows[r][0]) + " is outside " +
                                         range(base, num_vertices) + " (the shape has " +
@@ -81,11 +98,16 @@ PointPairs pair_common_points(const CommonPoints& a, const CommonPoints& b, cons
     throw InputError(b_mirror_name, "", "has " + std::to_string(b_mirror.size()) + " mirrored common points but " +
                                             b_name + " has " + std::to_string(b.size()));
   PointPairs pairs;
-  pairs.source = a;
-  pairs.target = b;
-  pairs.mirror = b_mirror;
   pairs.where.reserve(a.size());
-  for (size_t k = 0; k < a.size(); ++k) pairs.where.push_back("common point " + std::to_string(k + 1));
+  for (size_t k = 0; k < a.size(); ++k) {
+    if (a[k] < 0 || b[k] < 0) continue;  // absent from a partial shape
+    pairs.source.push_back(a[k]);
+    pairs.target.push_back(b[k]);
+    if (!b_mirror.empty()) pairs.mirror.push_back(b_mirror[k]);
+    pairs.where.push_back("common point " + std::to_string(k + 1));
+  }
+  if (pairs.source.empty())
+    throw InputError(a_name, "", "shares no common point with " + b_name + " (every point is absent from one of them)");
   return pairs;
 }
 

@@ -17,7 +17,8 @@
 
 namespace rfcorr::correspondence {
 
-/// The common points of one shape: entry k is the shape's vertex (0-based) at common point k.
+/// The common points of one shape: entry k is the shape's vertex (0-based) at common point k, -1 where the
+/// point is absent from the shape (a partial scan: the point lies on a part that was cut off).
 using CommonPoints = std::vector<int>;
 
 /// Point pairs between a source shape and a target shape: source[k] on the source corresponds to target[k]
@@ -29,7 +30,10 @@ struct PointPairs {
   size_t size() const { return source.size(); }
 };
 
-/// Reads a common-point file: one vertex index per line (blank lines and '#' comments skipped).
+/// Reads a common-point file: one vertex index per line (blank lines and '#' comments skipped). A partial
+/// shape's file may declare, in a comment line of its own, "# absent = B" with B = base - 1 (0 in a 1-based
+/// file, -1 in a 0-based one): lines holding B are then points the shape does not have (-1 in the result).
+/// Without the declaration B is out of range, so that a 0-based file read as 1-based is still refused.
 /// @param[in] path          the file
 /// @param[in] num_vertices  the shape's vertex count: indices must lie in base..num_vertices-1+base
 /// @param[in] base          1 (FAUST_r .vts) or 0
@@ -47,7 +51,8 @@ CommonPoints read_common_points(const std::string& path, int num_vertices, int b
 ///         "FILE: ..." for a file without pairs
 PointPairs read_vertex_pairs(const std::string& path, int num_source, int num_target, int base);
 
-/// The pairs of two shapes' common points: (a[k], b[k]) for every k, with mirror[k] = b_mirror[k] when given.
+/// The pairs of two shapes' common points: (a[k], b[k]) for every k present on both (a[k], b[k] >= 0), with
+/// mirror[k] = b_mirror[k] when given (-1: unknown).
 /// @param[in] a, b  common points of the source and the target (same count)
 /// @param[in] b_mirror  the target's mirrored common points (empty: none)
 /// @param[in] a_name, b_name, b_mirror_name  the files they came from, for messages

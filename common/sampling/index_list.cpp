@@ -27,7 +27,13 @@ IndexTable read_index_table(const std::string& path) {
   while (std::getline(in, text)) {
     ++number;
     auto hash = text.find('#');
-    if (hash != std::string::npos) text.resize(hash);
+    if (hash != std::string::npos) {
+      std::string comment = text.substr(hash + 1);
+      const auto first = comment.find_first_not_of(" \t\r");
+      const auto last = comment.find_last_not_of(" \t\r");
+      table.comments.push_back(first == std::string::npos ? std::string() : comment.substr(first, last - first + 1));
+      text.resize(hash);
+    }
     std::istringstream tokens(text);
     std::string token;
     std::vector<long long> row;

@@ -16,6 +16,9 @@ namespace rfcorr::sampling {
 struct IndexTable {
   std::vector<std::vector<long long>> rows;
   std::vector<int> line;  ///< source line (1-based) of each row, for messages
+  /// The text after '#' on each line that has one, without surrounding blanks (for declarations such as a
+  /// common-point file's "absent = 0").
+  std::vector<std::string> comments;
   /// All numbers in file order.
   std::vector<long long> flat() const;
 };

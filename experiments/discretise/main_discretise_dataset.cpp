@@ -51,6 +51,12 @@ variants (--variants):
            lines, the distance stored quantised like an 8-bit volume), spacing set for --mc-vertices; written as
            marching cubes produce it: coincident vertices and zero-area faces are kept
   cloud    --cloud-points area-uniform surface samples with unit outward normals, binary PLY without faces
+  cutNN    a part: the faces on one side of a plane (seeded random direction) holding NN% of the area, its
+           largest component; the input's vertices, not moved
+  holesNN  a part: --holes geodesic discs of NN% of the area in all removed (seeded centres), the largest
+           component of the rest
+The parts' common-point files name the part's own vertex of each point exactly, and mark the points that were
+cut off as absent ('# absent = 0' heads the file, 0 on their lines).
 
 arguments:
   --input DIR            the dataset (NAME.off and corres/NAME.vts, corres/NAME.sym.vts)
@@ -68,6 +74,7 @@ options:
   --mc-vertices N        default 12500
   --mc-quantum Q         quantisation step of the distance, x the grid spacing (default 0.03125; 0: none)
   --cloud-points N       default 6000
+  --holes N              discs of the holesNN variants (default 2)
   --help                 this text
 
 exit codes: 0 ok, 1 usage, 2 bad input, 3 numerical failure, 4 I/O failure, 5 internal error
@@ -82,6 +89,7 @@ struct Options {
   UnevenOptions uneven;
   MarchingCubesOptions mc;
   int cloud_points = 6000;
+  int holes = 2;
 };
 
 // "tr_reg_080..tr_reg_099": the names between, in the width of the first.
@@ -119,7 +127,7 @@ Options parse_args(int argc, char** argv) {
     }
     static const std::vector<std::string> flags = {"--input", "--out", "--shapes", "--variants", "--seed", "--iterations",
                                                    "--uneven-seeds", "--uneven-radius", "--uneven-factor", "--mc-vertices",
-                                                   "--mc-quantum", "--cloud-points"};
+                                                   "--mc-quantum", "--cloud-points", "--holes"};
     if (std::find(flags.begin(), flags.end(), a) == flags.end()) throw UsageError("unknown argument '" + a + "' (--help)");
     if (i + 1 >= argc) throw UsageError(a + ": needs a value (--help)");
     const std::string v = argv[++i];
@@ -135,6 +143,7 @@ Options parse_args(int argc, char** argv) {
     else if (a == "--mc-vertices") o.mc.target_vertices = int(parse_unsigned(a, v));
     else if (a == "--mc-quantum") o.mc.quantum = parse_double(a, v);
     else if (a == "--cloud-points") o.cloud_points = int(parse_unsigned(a, v));
+    else if (a == "--holes") o.holes = int(parse_unsigned(a, v));
   }
   if (o.input.empty() || o.out.empty()) throw UsageError("--input and --out are required (--help)");
   for (const auto& item : split_list(shapes))
@@ -152,6 +161,7 @@ Options parse_args(int argc, char** argv) {
   if (o.mc.target_vertices < 100) throw UsageError("--mc-vertices must be at least 100");
   if (!(o.mc.quantum >= 0 && o.mc.quantum <= 0.5)) throw UsageError("--mc-quantum must be in [0, 0.5]");
   if (o.cloud_points < 10) throw UsageError("--cloud-points must be at least 10");
+  if (o.holes < 1 || o.holes > 100) throw UsageError("--holes must be in 1..100");
   return o;
 }
 
@@ -191,8 +201,9 @@ struct Row {
 };
 
 // The variant of one shape: its file written, its vertex positions returned (where the common points go).
+// A part (cut, holes) also gives where each vertex of the input went (`part_index`; left empty otherwise).
 mesh::Vertices make_variant(const Options& o, const Variant& variant, const mesh::TriMesh& orig, const std::string& name,
-                            const std::string& file, Row& row) {
+                            const std::string& file, Row& row, std::vector<int>& part_index) {
   const uint64_t seed = o.seed ^ fnv1a(name + "." + variant.name);
   const fs::path base = fs::path(o.out) / (name + "." + variant.name);
   std::ostringstream detail;
@@ -218,6 +229,15 @@ mesh::Vertices make_variant(const Options& o, const Variant& variant, const mesh
       detail << "grid " << r.nx << "x" << r.ny << "x" << r.nz << ", spacing " << r.h << "; " << r.zero_points
              << " grid points at exactly 0";
       if (r.unbalanced_lines) detail << "; " << r.unbalanced_lines << " grid lines with unbalanced crossings (input not closed?)";
+      break;
+    }
+    case Variant::Kind::kCut:
+    case Variant::Kind::kHoles: {
+      Part part = variant.kind == Variant::Kind::kCut ? plane_cut(orig, variant.ratio, seed, file)
+                                                      : geodesic_holes(orig, variant.ratio, o.holes, seed, file);
+      out = std::move(part.mesh);
+      part_index = std::move(part.new_index);
+      detail << "area kept " << std::round(1000 * part.kept_area) / 10 << "%";
       break;
     }
     case Variant::Kind::kCloud: {
@@ -273,26 +293,39 @@ int run(const Options& o) {
       const auto ts = std::chrono::steady_clock::now();
       Row row;
       row.shape = name, row.variant = variant.name;
-      const mesh::Vertices V = make_variant(o, variant, orig, name, file, row);
-      // Closest variant vertex to each common point and to its mirror.
-      const geodesic::PointIndex tree{geodesic::PointIndex::Points(V)};
+      std::vector<int> part_index;
+      const mesh::Vertices V = make_variant(o, variant, orig, name, file, row, part_index);
       std::vector<int> vts(points.size()), svts(points.size());
       std::vector<char> named(size_t(V.rows()), 0);
       double sum = 0;
-      for (size_t k = 0; k < points.size(); ++k) {
-        const Eigen::RowVector3d p = orig.V.row(points[k]), q = orig.V.row(mirrored[k]);
-        const auto [a, da] = tree.nearest(p.data());
-        vts[k] = a;
-        svts[k] = tree.nearest(q.data()).first;
-        const double d = std::sqrt(da) / sqrt_area;
-        sum += d, row.max_distance = std::max(row.max_distance, d);
-        named[size_t(a)] = 1;
+      long present = 0;
+      if (!part_index.empty()) {
+        // A part keeps the input's vertices: a common point is where its vertex went, or absent with it.
+        for (size_t k = 0; k < points.size(); ++k) {
+          vts[k] = part_index[size_t(points[k])];
+          svts[k] = part_index[size_t(mirrored[k])];
+          if (vts[k] >= 0) named[size_t(vts[k])] = 1, ++present;
+        }
+      } else {
+        // Closest variant vertex to each common point and to its mirror.
+        const geodesic::PointIndex tree{geodesic::PointIndex::Points(V)};
+        for (size_t k = 0; k < points.size(); ++k) {
+          const Eigen::RowVector3d p = orig.V.row(points[k]), q = orig.V.row(mirrored[k]);
+          const auto [a, da] = tree.nearest(p.data());
+          vts[k] = a;
+          svts[k] = tree.nearest(q.data()).first;
+          const double d = std::sqrt(da) / sqrt_area;
+          sum += d, row.max_distance = std::max(row.max_distance, d);
+          named[size_t(a)] = 1;
+        }
+        present = long(points.size());
       }
-      row.mean_distance = sum / double(points.size());
+      row.mean_distance = sum / double(std::max<long>(present, 1));
       row.named = long(std::count(named.begin(), named.end(), 1));
       const std::string stem = (fs::path(o.out) / "corres" / (name + "." + variant.name)).string();
-      write_indices(stem + ".vts", vts);
-      write_indices(stem + ".sym.vts", svts);
+      const bool partial = !part_index.empty();
+      write_indices(stem + ".vts", vts, partial);
+      write_indices(stem + ".sym.vts", svts, partial);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
       const Degeneracies& d = row.degeneracies;
       std::fprintf(stderr,

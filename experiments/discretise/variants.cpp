@@ -14,12 +14,14 @@
 #include <cstring>
 #include <fstream>
 #include <numeric>
+#include <queue>
 #include <random>
 #include <stdexcept>
 
 #include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
+#include "mesh/topology.hpp"
 #include "mesh/validate.hpp"
 #include "tools/dataset_tools.hpp"
 #include "util/error.hpp"
@@ -252,12 +254,21 @@ Variant parse_variant(const std::string& name) {
   if (name == "mc") return {name, Variant::Kind::kMarchingCubes, 1};
   if (name == "cloud") return {name, Variant::Kind::kCloud, 1};
   if (name.rfind("iso", 0) == 0) return {name, Variant::Kind::kIsotropic, tenths("iso")};
+  auto percent = [&](const std::string& prefix) -> double {
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() != 2 || !std::all_of(digits.begin(), digits.end(), ::isdigit) || digits == "00")
+      throw UsageError("variant '" + name + "': " + prefix + " takes the area in percent, two digits, e.g. " + prefix +
+                       (prefix == "cut" ? "60" : "20"));
+    return std::stoi(digits) / 100.0;
+  };
+  if (name.rfind("cut", 0) == 0) return {name, Variant::Kind::kCut, percent("cut")};
+  if (name.rfind("holes", 0) == 0) return {name, Variant::Kind::kHoles, percent("holes")};
   if (name.rfind("decim", 0) == 0) {
     const double r = tenths("decim");
     if (r >= 1) throw UsageError("variant '" + name + "': a decimation keeps less than 10 tenths of the vertices");
     return {name, Variant::Kind::kDecimate, r};
   }
-  throw UsageError("unknown variant '" + name + "' (isoNN, uneven, decimNN, mc, cloud)");
+  throw UsageError("unknown variant '" + name + "' (isoNN, uneven, decimNN, mc, cloud, cutNN, holesNN)");
 }
 
 mesh::TriMesh isotropic(const mesh::TriMesh& m, double ratio, unsigned iterations, const std::string& file) {
@@ -569,6 +580,159 @@ Degeneracies count_degeneracies(const mesh::TriMesh& m) {
   d.nonmanifold_edges = long(r.nonmanifold_edges.count);
   d.components = r.num_components;
   return d;
+}
+
+Part keep_largest_part(const mesh::TriMesh& m, const std::vector<char>& keep) {
+  const Eigen::VectorXd area = mesh::face_areas(m);
+  const double total = area.sum();
+  mesh::TriMesh kept;
+  kept.V = m.V;
+  std::vector<int> faces;
+  for (int f = 0; f < m.num_faces(); ++f)
+    if (keep[size_t(f)]) faces.push_back(f);
+  kept.F.resize(Eigen::Index(faces.size()), 3);
+  for (size_t i = 0; i < faces.size(); ++i) kept.F.row(Eigen::Index(i)) = m.F.row(faces[i]);
+  Eigen::VectorXi component;
+  const int count = mesh::connected_components(kept, component);
+  std::vector<double> component_area(size_t(std::max(count, 1)), 0.0);
+  for (size_t i = 0; i < faces.size(); ++i) component_area[size_t(component(kept.F(Eigen::Index(i), 0)))] += area(faces[i]);
+  const int largest = int(std::max_element(component_area.begin(), component_area.end()) - component_area.begin());
+  Part part;
+  part.new_index.assign(size_t(m.num_vertices()), -1);
+  std::vector<int> old_of_new;
+  std::vector<Eigen::RowVector3i> rows;
+  double kept_area = 0;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const Eigen::RowVector3i f = kept.F.row(Eigen::Index(i));
+    if (count == 0 || component(f(0)) != largest) continue;
+    Eigen::RowVector3i g;
+    for (int c = 0; c < 3; ++c) {
+      int& n = part.new_index[size_t(f(c))];
+      if (n < 0) {
+        n = int(old_of_new.size());
+        old_of_new.push_back(f(c));
+      }
+      g(c) = n;
+    }
+    rows.push_back(g);
+    kept_area += area(faces[i]);
+  }
+  part.mesh.V.resize(Eigen::Index(old_of_new.size()), 3);
+  for (size_t v = 0; v < old_of_new.size(); ++v) part.mesh.V.row(Eigen::Index(v)) = m.V.row(old_of_new[v]);
+  part.mesh.F.resize(Eigen::Index(rows.size()), 3);
+  for (size_t f = 0; f < rows.size(); ++f) part.mesh.F.row(Eigen::Index(f)) = rows[f];
+  part.kept_area = total > 0 ? kept_area / total : 0;
+  return part;
+}
+
+Part plane_cut(const mesh::TriMesh& m, double keep, uint64_t seed, const std::string& file) {
+  if (!(keep > 0 && keep < 1)) throw UsageError("a cut keeps a fraction of the area in (0, 1)");
+  const Eigen::VectorXd area = mesh::face_areas(m);
+  const double total = area.sum();
+  std::mt19937_64 rng(seed);
+  Part best;
+  bool have = false;
+  for (int attempt = 0; attempt < 21; ++attempt) {
+    // A uniform direction: normalised Gaussian coordinates (Box-Muller on the generator's own bits).
+    Eigen::Vector3d n;
+    for (int c = 0; c < 3; ++c) {
+      const double u1 = std::max(uniform01(rng), 1e-300), u2 = uniform01(rng);
+      n(c) = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+    }
+    if (!(n.norm() > 1e-12)) continue;
+    n.normalize();
+    // Faces sorted by their centroid's height along n; keep the top `keep` of the area.
+    std::vector<std::pair<double, int>> height(size_t(m.num_faces()));
+    for (int f = 0; f < m.num_faces(); ++f) height[size_t(f)] = {centroid(m, f).dot(n.transpose()), f};
+    std::sort(height.begin(), height.end(), std::greater<>());
+    std::vector<char> flag(size_t(m.num_faces()), 0);
+    double sum = 0;
+    for (const auto& [h, f] : height) {
+      if (sum >= keep * total) break;
+      flag[size_t(f)] = 1;
+      sum += area(f);
+    }
+    Part part = keep_largest_part(m, flag);
+    if (!have || std::abs(part.kept_area - keep) < std::abs(best.kept_area - keep)) best = std::move(part), have = true;
+    if (best.kept_area >= 0.9 * keep) break;
+  }
+  if (!have || best.mesh.num_faces() < 4) throw NumericalError(file + ": no plane cut keeps a part of the shape");
+  return best;
+}
+
+Part geodesic_holes(const mesh::TriMesh& m, double remove, int holes, uint64_t seed, const std::string& file) {
+  if (!(remove > 0 && remove < 1)) throw UsageError("holes remove a fraction of the area in (0, 1)");
+  if (holes < 1) throw UsageError("at least one hole");
+  const Eigen::VectorXd area = mesh::face_areas(m);
+  const double total = area.sum();
+  const int n = m.num_vertices();
+  std::vector<std::vector<std::pair<int, double>>> adj(static_cast<size_t>(n));
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int e = 0; e < 3; ++e) {
+      const int i = m.F(f, e), j = m.F(f, (e + 1) % 3);
+      const double w = (m.V.row(i) - m.V.row(j)).norm();
+      adj[size_t(i)].emplace_back(j, w);
+      adj[size_t(j)].emplace_back(i, w);
+    }
+  auto distances_from = [&](int source) {
+    std::vector<double> d(size_t(n), INFINITY);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    d[size_t(source)] = 0;
+    queue.push({0, source});
+    while (!queue.empty()) {
+      const auto [dist, v] = queue.top();
+      queue.pop();
+      if (dist > d[size_t(v)]) continue;
+      for (const auto& [w, length] : adj[size_t(v)])
+        if (dist + length < d[size_t(w)]) d[size_t(w)] = dist + length, queue.push({dist + length, w});
+    }
+    return d;
+  };
+  // Centres drawn by area (a face by its area, its first vertex), each at least a disc's diameter from the
+  // others where 50 draws allow it; the radius of a disc of the area wanted on a flat surface sets "far".
+  const double radius_guess = std::sqrt(remove * total / holes / M_PI);
+  std::mt19937_64 rng(seed);
+  std::vector<double> cumulative(size_t(m.num_faces()));
+  std::partial_sum(area.data(), area.data() + area.size(), cumulative.begin());
+  std::vector<std::vector<double>> from;
+  for (int h = 0; h < holes; ++h) {
+    int centre = -1;
+    for (int draw = 0; draw < 50; ++draw) {
+      const double u = uniform01(rng) * total;
+      const int f = int(std::lower_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin());
+      const int v = m.F(std::min(f, m.num_faces() - 1), 0);
+      bool far = true;
+      for (const auto& d : from) far = far && d[size_t(v)] > 2 * radius_guess;
+      centre = v;
+      if (far) break;
+    }
+    from.push_back(distances_from(centre));
+  }
+  std::vector<double> nearest(size_t(n), INFINITY);
+  for (const auto& d : from)
+    for (int v = 0; v < n; ++v) nearest[size_t(v)] = std::min(nearest[size_t(v)], d[size_t(v)]);
+  auto removed_faces = [&](double r) {
+    std::vector<char> keep(size_t(m.num_faces()), 1);
+    for (int f = 0; f < m.num_faces(); ++f)
+      keep[size_t(f)] = !(nearest[size_t(m.F(f, 0))] < r && nearest[size_t(m.F(f, 1))] < r && nearest[size_t(m.F(f, 2))] < r);
+    return keep;
+  };
+  auto removed_area = [&](double r) {
+    const auto keep = removed_faces(r);
+    double a = 0;
+    for (int f = 0; f < m.num_faces(); ++f) a += keep[size_t(f)] ? 0 : area(f);
+    return a / total;
+  };
+  double lo = 0, hi = radius_guess;
+  for (int k = 0; k < 60 && removed_area(hi) < remove; ++k) hi *= 1.5;
+  for (int k = 0; k < 50; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (removed_area(mid) < remove ? lo : hi) = mid;
+  }
+  Part part = keep_largest_part(m, removed_faces(hi));
+  if (part.mesh.num_faces() < 4) throw NumericalError(file + ": the holes left nothing of the shape");
+  return part;
 }
 
 }  // namespace rfcorr::experiments::discretise

@@ -13,14 +13,16 @@ namespace rfcorr::experiments::discretise {
 
 /// A variant, as named on the command line and in the file names.
 struct Variant {
-  enum class Kind { kIsotropic, kUneven, kDecimate, kMarchingCubes, kCloud };
+  enum class Kind { kIsotropic, kUneven, kDecimate, kMarchingCubes, kCloud, kCut, kHoles };
   std::string name;  ///< e.g. "iso13"
   Kind kind = Kind::kIsotropic;
-  double ratio = 1;  ///< isotropic and decimate: the vertex count as a multiple of the input's
+  double ratio = 1;  ///< isotropic and decimate: the vertex count as a multiple of the input's; cut: the area
+                     ///< kept; holes: the area removed (fractions of the input's)
 };
 
 /// Parses a variant name: isoNN (isotropic remesh to NN/10 times the vertices: iso13, iso30), decimNN
-/// (edge-collapse decimation to NN/10 times: decim04), uneven, mc, cloud.
+/// (edge-collapse decimation to NN/10 times: decim04), uneven, mc, cloud, cutNN (a plane cut keeping NN% of
+/// the area: cut60), holesNN (geodesic discs removing NN% of the area: holes20).
 /// @throws UsageError for another name
 Variant parse_variant(const std::string& name);
 
@@ -140,6 +142,41 @@ PointCloud sample_cloud(const mesh::TriMesh& m, int n, uint64_t seed);
 /// Writes a point cloud as a binary little-endian PLY: one element vertex with float x, y, z, nx, ny, nz, no
 /// face element; through io::OutputFile (a temporary renamed into place when complete).
 void write_cloud_ply(const std::string& path, const PointCloud& cloud);
+
+/// A part of a shape: a subset of its faces and of the vertices they use, nothing moved or added.
+struct Part {
+  mesh::TriMesh mesh;
+  std::vector<int> new_index;  ///< per vertex of the input: its index in the part, -1 where it was removed
+  double kept_area = 0;        ///< the part's area / the input's
+};
+
+/// The part of `m` made of the faces `keep` marks, reduced to its largest connected component (by area), so
+/// that a cut through a thin limb leaves no stray piece.
+/// @param[in] m     the input
+/// @param[in] keep  one flag per face
+Part keep_largest_part(const mesh::TriMesh& m, const std::vector<char>& keep);
+
+/// A plane cut: the faces whose centroid lies on one side of a plane, the plane's offset set (bisection) so
+/// that they hold `keep` of the area, then the largest component. The normal is a seeded random direction;
+/// where the largest component holds less than 0.9 x `keep` (the plane cut a limb loose), up to 20 further
+/// directions are tried and the part whose area is nearest to `keep` is kept.
+/// @param[in] m     a triangle mesh
+/// @param[in] keep  the area fraction to keep, in (0, 1)
+/// @param[in] seed  seed of the directions
+/// @param[in] file  for messages
+/// @throws NumericalError when no direction leaves a part
+Part plane_cut(const mesh::TriMesh& m, double keep, uint64_t seed, const std::string& file);
+
+/// Holes: `holes` geodesic discs (distances along the mesh's edges from centres drawn by area, seeded, each
+/// at least the disc's diameter from the others where possible) of one radius, set by bisection so that the
+/// faces inside a disc (all three vertices within the radius) hold `remove` of the area; the largest component
+/// of the rest.
+/// @param[in] m       a connected triangle mesh
+/// @param[in] remove  the area fraction to remove, in (0, 1)
+/// @param[in] holes   number of discs
+/// @param[in] seed    seed of the centres
+/// @param[in] file    for messages
+Part geodesic_holes(const mesh::TriMesh& m, double remove, int holes, uint64_t seed, const std::string& file);
 
 /// What a meshing holds that a clean mesh does not.
 struct Degeneracies {

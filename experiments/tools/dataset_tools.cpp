@@ -116,8 +116,8 @@ double mean_edge_length(const SurfaceMesh& sm) {
   return sum / double(std::max(1L, count));
 }
 
-void write_indices(const std::string& path, const std::vector<int>& idx) {
-  std::string text;
+void write_indices(const std::string& path, const std::vector<int>& idx, bool declare_absent) {
+  std::string text = declare_absent ? "# absent = 0\n" : "";
   for (int i : idx) text += std::to_string(i + 1) + '\n';
   pipeline::write_if_changed(path, text);
 }

@@ -49,9 +49,10 @@ double mean_edge_length(const SurfaceMesh& sm);
 /// Writes a common-point file: one 1-based vertex index per line, unless the file already holds exactly that
 /// (pipeline::write_if_changed: a temporary renamed into place).
 /// @param[in] path  the file
-/// @param[in] idx   0-based vertex indices
+/// @param[in] idx   0-based vertex indices, -1 for a point absent from a partial shape (written 0)
+/// @param[in] declare_absent  head the file with "# absent = 0", so that readers take the 0s as absent points
 /// @throws IoError when it cannot be written
-void write_indices(const std::string& path, const std::vector<int>& idx);
+void write_indices(const std::string& path, const std::vector<int>& idx, bool declare_absent = false);
 
 /// Writes a file through `write` (which writes a whole file, atomically, at the path it is given) unless the
 /// file already holds exactly those bytes: then it is left as it was, with its modification time, so that a

@@ -97,6 +97,36 @@ TEST_CASE("two shapes' common points pair line by line, and differing counts nam
   CHECK(msg.find("b.sym.vts: has 1 mirrored common points but b.vts has 3") != std::string::npos);
 }
 
+TEST_CASE("a partial shape's common points: absent where its file declares it, and left out of the pairs", "[correspondence]") {
+  auto dir = test::scratch_dir("corr_absent");
+  // 4 common points; the part lacks points 2 and 4 (its file declares 0 = absent); the whole has them all.
+  auto part = write(dir, "part.vts", "# absent = 0\n3\n0\n1\n0\n");
+  auto whole = write(dir, "whole.vts", "1\n2\n3\n4\n");
+  const auto a = correspondence::read_common_points(part.string(), 3, 1);
+  CHECK(a == std::vector<int>{2, -1, 0, -1});
+  const auto b = correspondence::read_common_points(whole.string(), 4, 1, long(a.size()));
+  const auto mirror = std::vector<int>{3, 2, -1, 0};
+  auto pairs = correspondence::pair_common_points(a, b, mirror, "part.vts", "whole.vts", "whole.sym.vts");
+  CHECK(pairs.source == std::vector<int>{2, 0});
+  CHECK(pairs.target == std::vector<int>{0, 2});
+  CHECK(pairs.mirror == std::vector<int>{3, -1});
+  CHECK(pairs.where == std::vector<std::string>{"common point 1", "common point 3"});
+  // Absent on the target side too, and a part sharing nothing with the other shape.
+  pairs = correspondence::pair_common_points(b, a, {}, "whole.vts", "part.vts");
+  CHECK(pairs.source == std::vector<int>{0, 2});
+  CHECK(input_error([&] { correspondence::pair_common_points({-1, 0}, {1, -1}, {}, "p.vts", "q.vts"); })
+            .find("p.vts: shares no common point with q.vts") != std::string::npos);
+  // Without the declaration 0 stays out of range in a 1-based file (a 0-based file read as 1-based is caught);
+  // a declaration that does not fit the base is refused.
+  auto undeclared = write(dir, "undeclared.vts", "3\n0\n");
+  CHECK(input_error([&] { correspondence::read_common_points(undeclared.string(), 3, 1); }).find("line 2: vertex 0 is outside") !=
+        std::string::npos);
+  CHECK(input_error([&] { correspondence::read_common_points(part.string(), 3, 0); })
+            .find("declares '# absent = 0', but read with base 0 an absent point is marked '# absent = -1'") != std::string::npos);
+  auto zero_based = write(dir, "zero_based.vts", "# absent = -1\n2\n-1\n");
+  CHECK(correspondence::read_common_points(zero_based.string(), 3, 0) == std::vector<int>{2, -1});
+}
+
 TEST_CASE("vertex-pair files: 'a b' per line, a may repeat, bad lines named", "[correspondence]") {
   auto dir = test::scratch_dir("corr_pairs");
   auto f = write(dir, "ab.txt", "1 2\n1 3\n4 1\n");

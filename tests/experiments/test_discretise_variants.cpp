@@ -12,6 +12,7 @@
 #include "geodesic/shapes.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
+#include "mesh/topology.hpp"
 
 using namespace rfcorr;
 using namespace rfcorr::experiments::discretise;
@@ -198,6 +199,43 @@ TEST_CASE("the point cloud: area-uniform samples with unit outward normals, the 
   CHECK(other.points != cloud.points);
 }
 
+TEST_CASE("parts: a plane cut and geodesic holes keep the area asked, as a subset of the input's vertices", "[experiments][discretise]") {
+  const mesh::TriMesh sphere = test::icosphere(4);  // 2,562 vertices, closed
+  const double area = mesh::surface_area(sphere);
+  auto check_subset = [&](const Part& part) {
+    // Every kept vertex sits where it was in the input, and the part's faces are input faces.
+    int kept = 0;
+    for (int v = 0; v < sphere.num_vertices(); ++v) {
+      const int n = part.new_index[size_t(v)];
+      if (n < 0) continue;
+      ++kept;
+      REQUIRE(part.mesh.V.row(n) == sphere.V.row(v));
+    }
+    CHECK(kept == part.mesh.num_vertices());
+    CHECK(mesh::surface_area(part.mesh) / area == Approx(part.kept_area).epsilon(1e-9));
+    Eigen::VectorXi component;
+    CHECK(mesh::connected_components(part.mesh, component) == 1);
+  };
+  for (double keep : {0.4, 0.6, 0.8}) {
+    const Part cut = plane_cut(sphere, keep, 7, "sphere");
+    INFO("cut keeping " << keep << ": " << cut.kept_area);
+    check_subset(cut);
+    // On a sphere every plane leaves one cap: the area is the one asked, to a face's area.
+    CHECK(std::abs(cut.kept_area - keep) < 0.01);
+    // A cap: the kept vertices lie on one side of a plane, so their mean is off the centre along it.
+    CHECK(cut.mesh.V.colwise().mean().norm() > 0.05);
+  }
+  for (double remove : {0.1, 0.2}) {
+    const Part holed = geodesic_holes(sphere, remove, 2, 3, "sphere");
+    INFO("holes removing " << remove << ": " << holed.kept_area);
+    check_subset(holed);
+    CHECK(std::abs(1 - holed.kept_area - remove) < 0.01);
+  }
+  // The same seed, the same part; another seed, another one.
+  CHECK(plane_cut(sphere, 0.6, 7, "sphere").new_index == plane_cut(sphere, 0.6, 7, "sphere").new_index);
+  CHECK(plane_cut(sphere, 0.6, 8, "sphere").new_index != plane_cut(sphere, 0.6, 7, "sphere").new_index);
+}
+
 TEST_CASE("variant names: the ratio in tenths, unknown names refused", "[experiments][discretise]") {
   CHECK(parse_variant("iso13").ratio == Approx(1.3));
   CHECK(parse_variant("iso30").kind == Variant::Kind::kIsotropic);
@@ -206,4 +244,8 @@ TEST_CASE("variant names: the ratio in tenths, unknown names refused", "[experim
   CHECK_THROWS_WITH(parse_variant("decim12"), Catch::Contains("less than 10 tenths"));
   CHECK_THROWS_WITH(parse_variant("iso"), Catch::Contains("tenths"));
   CHECK_THROWS_WITH(parse_variant("voxels"), Catch::Contains("unknown variant 'voxels'"));
+  CHECK(parse_variant("cut60").kind == Variant::Kind::kCut);
+  CHECK(parse_variant("cut60").ratio == Approx(0.6));
+  CHECK(parse_variant("holes15").ratio == Approx(0.15));
+  CHECK_THROWS_WITH(parse_variant("cut6"), Catch::Contains("percent, two digits"));
 }
