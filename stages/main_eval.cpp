@@ -3,6 +3,7 @@
 // method, its table and plot.
 #include <filesystem>
 
+#include "eval/coverage.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
 #include "eval/output.hpp"
@@ -128,6 +129,7 @@ int main(int argc, char** argv) {
     if (!sym_points_path.empty() && point_paths.empty()) throw UsageError("--sym-points belongs to --points");
     if (!sym_points_path.empty() && !sym_path.empty()) throw UsageError("give --sym or --sym-points, not both");
     std::vector<eval::EvalResult> results;
+    std::vector<int> truth_image;  // every point's true image, sampled or not: the extent the maps should cover
     bool with_sym = !sym_path.empty() || !sym_points_path.empty();
     std::string truth_name = truth_path.empty() ? "identity" : truth_path;
     if (!point_paths.empty() || !truth_pairs_path.empty()) {
@@ -137,17 +139,20 @@ int main(int argc, char** argv) {
               : eval::read_truth_pairs(truth_pairs_path, num_source, n, options.truth_base);
       truth_name = !point_paths.empty() ? "common points " + point_paths[0] + " " + point_paths[1] : "pairs " + truth_pairs_path;
       if (!sym_path.empty()) eval::mirror_by_symmetry(points, eval::read_symmetry(sym_path, n, options.sym_base), n);
+      truth_image = points.target;
       results = eval::evaluate_points(target, maps, points, options);
     } else {
       eval::VertexMap truth = truth_path.empty() ? eval::identity_truth(num_source, n)
                                                  : eval::read_truth(truth_path, num_source, n, options.truth_base);
       eval::VertexMap sym = sym_path.empty() ? eval::VertexMap() : eval::read_symmetry(sym_path, n, options.sym_base);
+      truth_image = truth;
       results = eval::evaluate_many(target, maps, truth, sym, options);
     }
     log::info(std::to_string(results[0].vertices.size()) + " of " + std::to_string(results[0].candidates) +
               " vertices evaluated (" + (results[0].sampled ? "seeded sample" : "all") + ") for " + std::to_string(K) +
               (K > 1 ? " maps" : " map") + " in " + std::to_string(results[0].seconds) + " s; geodesics: " +
               eval::geodesics_description(options));
+    const double covered_truth = eval::covered_fraction(target, truth_image);
     // Everything is computed before anything is written, and each artifact is written under a temporary name.
     for (size_t i = 0; i < K; ++i) {
       eval::EvalInfo info;
@@ -166,8 +171,12 @@ int main(int argc, char** argv) {
         info.map_confidence = confidence.value;
         info.map_flagged = confidence.flagged;
       }
+      info.covered = eval::covered_fraction(target, maps[i]);
+      info.covered_truth = covered_truth;
       const std::string prefix = K > 1 ? info.label + ": " : "";
       report(prefix + "plain", results[i].summary);
+      log::info(prefix + "the map's image covers " + percent(info.covered) + " of the target's area, the truth's " +
+                percent(covered_truth));
       if (with_sym) report(prefix + "symmetry-aware", results[i].summary_sym);
       std::vector<std::string> inputs = {map_paths[i], target_path};
       for (const std::string& p : {truth_path, truth_pairs_path, sym_path, sym_points_path})

@@ -90,6 +90,8 @@ void write_eval(const std::string& path, const io::Provenance& provenance, const
     io::write_attr(g, "map_confidence", info.map_confidence);
     io::write_attr(g, "map_confidence_flagged", int64_t(info.map_flagged));
   }
+  if (info.covered >= 0) io::write_attr(g, "covered", info.covered);
+  if (info.covered_truth >= 0) io::write_attr(g, "covered_truth", info.covered_truth);
   io::write_attr(g, "method", config::enum_name(distance_method_names(), options.method));
   io::write_attr(g, "geodesics", geodesics_description(options));
   io::write_attr(g, "sampled", int64_t(r.sampled));

@@ -18,6 +18,8 @@ struct EvalInfo {
   bool has_map_confidence = false;  ///< the map artifact carried a confidence (fmap::write_confidence)
   double map_confidence = 0;        ///< its value
   bool map_flagged = false;         ///< it was reported as probably wrong
+  double covered = -1;        ///< covered_fraction of the map's image (< 0: not measured)
+  double covered_truth = -1;  ///< covered_fraction of the truth's image at every evaluation point
 };
 
 /// One line naming the geodesics behind the numbers, e.g. "exact (CGAL Surface_mesh_shortest_path) up to

@@ -1,5 +1,6 @@
 #include "pipeline/summary.hpp"
 
+#include <cmath>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -115,13 +116,11 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
     md << buf;
   }
   if (confidence) {
-    std::snprintf(buf, sizeof buf,
-                  "\n*Failed*: matchings whose plain fraction within 0.05 is below %.0f%%; *flagged*: those whose "
-                  "map's confidence (computed without ground truth, docs/confidence.md) reported it as probably "
-                  "wrong; *both*: failed and flagged. Curves without a confidence (the forest's labels) leave it "
-                  "empty.\n",
-                  100 * eval::kFailedBelow);
-    md << buf;
+    // Streamed, not formatted into buf: the sentence is longer than the buffer.
+    md << "\n*Failed*: matchings whose plain fraction within 0.05 is below " << std::lround(100 * eval::kFailedBelow)
+       << "%; *flagged*: those whose map's confidence (computed without ground truth, docs/confidence.md) reported it "
+          "as probably wrong; *both*: failed and flagged. Curves without a confidence (the forest's labels) leave it "
+          "empty.\n";
   }
   if (report.contains("paper")) {
     md << "\nThe paper's figures (" << report.value("source", std::string("Rodola et al. 2014")) << "):\n\n";
