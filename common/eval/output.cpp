@@ -189,6 +189,10 @@ StoredEval read_eval(const std::string& path) {
   }
   if (io::has_attr(reader.root(), "map_confidence_flagged"))
     e.map_flagged = io::read_attr_int(reader.root(), "map_confidence_flagged") != 0;
+  if (io::has_attr(reader.root(), "covered") && io::has_attr(reader.root(), "covered_truth")) {
+    e.covered = io::read_attr_double(reader.root(), "covered");
+    e.covered_truth = io::read_attr_double(reader.root(), "covered_truth");
+  }
   return e;
 }
 
@@ -196,6 +200,7 @@ std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double 
   check_curves_size(evals.size(), points);  // at most one curve per evaluation
   std::vector<CombinedCurve> curves;
   std::map<std::string, size_t> index;
+  std::vector<int> covered_count;
   for (const auto& e : evals) {
     auto it = index.find(e.label);
     if (it == index.end()) {
@@ -203,9 +208,16 @@ std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double 
       curves.emplace_back();
       curves.back().label = e.label;
       curves.back().has_sym = true;
+      covered_count.push_back(0);
     }
     CombinedCurve& c = curves[it->second];
     ++c.evaluations;
+    if (e.covered >= 0 && e.covered_truth >= 0) {
+      // Running means, kept as sums until the end.
+      c.covered = std::max(c.covered, 0.0) + e.covered;
+      c.covered_truth = std::max(c.covered_truth, 0.0) + e.covered_truth;
+      ++covered_count[it->second];
+    }
     if (!e.error.empty()) {
       long within = 0;
       for (double x : e.error) within += x <= 0.05;
@@ -229,6 +241,8 @@ std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double 
       c.mirrored += gap >= kMirrorMargin;
     }
   }
+  for (size_t i = 0; i < curves.size(); ++i)
+    if (covered_count[i] > 0) curves[i].covered /= covered_count[i], curves[i].covered_truth /= covered_count[i];
   for (auto& c : curves) {
     c.curve = cumulative_curve(c.error, curve_max, points);
     c.summary = summarise(c.error, c.curve);
@@ -285,7 +299,7 @@ void write_combined_csv(const std::string& path, const std::vector<CombinedCurve
 void write_combined_table(const std::string& path, const std::vector<CombinedCurve>& curves) {
   auto out = open_csv(path);
   out << "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored,failed,flagged,"
-         "failed_flagged\n";
+         "failed_flagged,covered,covered_truth\n";
   auto row = [&](const CombinedCurve& c, const char* kind, const Summary& s) {
     out << csv_label(c.label) << "," << kind << "," << c.evaluations << "," << s.count << "," << s.mean << ","
         << s.within_005 << "," << s.within_010 << "," << s.auc << ",";
@@ -293,6 +307,9 @@ void write_combined_table(const std::string& path, const std::vector<CombinedCur
     else out << ",";
     out << "," << c.failed << ",";
     if (c.flagged >= 0) out << c.flagged << "," << c.failed_flagged;
+    else out << ",";
+    out << ",";
+    if (c.covered >= 0 && std::string(kind) == "plain") out << c.covered << "," << c.covered_truth;
     else out << ",";
     out << "\n";
   };

@@ -42,6 +42,7 @@ struct StoredEval {
   std::string path, label;
   std::vector<double> error, error_sym;  ///< error_sym empty when the evaluation had no symmetry map
   int map_flagged = -1;  ///< the map's confidence said it is probably wrong (1) or not (0); -1: no confidence
+  double covered = -1, covered_truth = -1;  ///< EvalInfo's, -1 where the artifact has none
 };
 
 /// Reads what combining needs from an "eval" artifact. InputError for an error that is NaN or negative.
@@ -61,6 +62,8 @@ struct CombinedCurve {
   /// Matchings whose plain fraction within 0.05 is below kFailedBelow (failed), those whose map's confidence
   /// reported it as probably wrong (flagged; -1 when no matching's map carried a confidence), and both.
   int failed = 0, flagged = -1, failed_flagged = 0;
+  /// Mean covered fractions of the map's and the truth's images over the matchings that record both (-1: none).
+  double covered = -1, covered_truth = -1;
 };
 
 /// A matching counts as failed below this plain fraction within 0.05.
@@ -73,9 +76,11 @@ constexpr double kFlipMargin = 0.10, kMirrorMargin = 0.50;
 std::vector<CombinedCurve> combine(const std::vector<StoredEval>& evals, double curve_max, int points);
 
 /// Writes the summary table of combined curves, one row per curve and kind of error:
-/// curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored,failed,flagged,failed_flagged
+/// curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc,flipped,mirrored,failed,flagged,failed_flagged,
+/// covered,covered_truth
 /// (errors = plain | symmetric; the flip counts on both rows of a curve, empty without symmetry maps; flagged and
-/// failed_flagged empty without confidences); rfcorr-plan summary reads it.
+/// failed_flagged empty without confidences, the covered fractions on the plain rows, empty where not recorded);
+/// rfcorr-plan summary reads it.
 void write_combined_table(const std::string& path, const std::vector<CombinedCurve>& curves);
 
 /// Writes an "eval-combined" artifact: per label a group /curves/<i> with attribute label and datasets x,

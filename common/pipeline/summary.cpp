@@ -18,12 +18,14 @@ std::vector<CurveRow> read_curve_table(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path + ": cannot open");
   const std::string header = "curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc";
-  const std::string flips = ",flipped,mirrored", failures = ",failed,flagged,failed_flagged";
+  const std::string flips = ",flipped,mirrored", failures = ",failed,flagged,failed_flagged",
+                    coverage = ",covered,covered_truth";
   std::string line;
-  if (!std::getline(in, line) || (line != header && line != header + flips && line != header + flips + failures))
+  if (!std::getline(in, line) || (line != header && line != header + flips && line != header + flips + failures &&
+                                   line != header + flips + failures + coverage))
     throw InputError(path, "line 1", "expected the header '" + header + "' (or with '" + flips + "', then '" +
-                                         failures + "')");
-  const size_t fields = line == header ? 8 : line == header + flips ? 10 : 13;
+                                         failures + "', then '" + coverage + "')");
+  const size_t fields = line == header ? 8 : line == header + flips ? 10 : line == header + flips + failures ? 13 : 15;
   std::vector<CurveRow> rows;
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
@@ -41,7 +43,11 @@ std::vector<CurveRow> read_curve_table(const std::string& path) {
         rows.back().flipped = std::stol(f[8]);
         rows.back().mirrored = std::stol(f[9]);
       }
-      if (fields == 13) {
+      if (fields == 15 && !f[13].empty()) {
+        rows.back().covered = std::stod(f[13]);
+        rows.back().covered_truth = std::stod(f[14]);
+      }
+      if (fields >= 13) {
         rows.back().failed = std::stol(f[10]);
         if (!f[11].empty()) {
           rows.back().flagged = std::stol(f[11]);
@@ -83,9 +89,16 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
   md << "\n\n";
   const bool flips = std::any_of(rows.begin(), rows.end(), [](const CurveRow& r) { return r.flipped >= 0; });
   const bool confidence = std::any_of(rows.begin(), rows.end(), [](const CurveRow& r) { return r.flagged >= 0; });
+  // The image's extent matters where the test shapes are parts: shown when some maps cover visibly less than
+  // the whole target.
+  const bool coverage = std::any_of(rows.begin(), rows.end(), [](const CurveRow& r) {
+    return r.covered_truth >= 0 && r.covered_truth < 0.95;
+  });
   md << "| curve | errors | matchings | vertices | mean error | within 0.05 | within 0.10 | area under curve |"
-     << (flips ? " flipped / mirrored |" : "") << (confidence ? " failed / flagged / both |" : "") << "\n"
-     << "|---|---|---:|---:|---:|---:|---:|---:|" << (flips ? "---:|" : "") << (confidence ? "---:|" : "") << "\n";
+     << (flips ? " flipped / mirrored |" : "") << (confidence ? " failed / flagged / both |" : "")
+     << (coverage ? " covered / truth's |" : "") << "\n"
+     << "|---|---|---:|---:|---:|---:|---:|---:|" << (flips ? "---:|" : "") << (confidence ? "---:|" : "")
+     << (coverage ? "---:|" : "") << "\n";
   for (const auto& r : rows) {
     std::snprintf(buf, sizeof buf, "| %s | %s | %ld | %ld | %.4f | %.1f%% | %.1f%% | %.4f |", r.curve.c_str(),
                   r.errors.c_str(), r.evaluations, r.vertices, r.mean, 100 * r.within_005, 100 * r.within_010, r.auc);
@@ -101,6 +114,14 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
     if (confidence) {
       if (r.flagged >= 0 && r.errors == "plain") {
         std::snprintf(buf, sizeof buf, " %ld / %ld / %ld |", r.failed, r.flagged, r.failed_flagged);
+        md << buf;
+      } else {
+        md << " |";
+      }
+    }
+    if (coverage) {
+      if (r.covered >= 0 && r.errors == "plain") {
+        std::snprintf(buf, sizeof buf, " %.0f%% / %.0f%% |", 100 * r.covered, 100 * r.covered_truth);
         md << buf;
       } else {
         md << " |";
@@ -122,6 +143,10 @@ void write_summary(const nlohmann::json& pipeline, const std::string& pipeline_f
           "as probably wrong; *both*: failed and flagged. Curves without a confidence (the forest's labels) leave it "
           "empty.\n";
   }
+  if (coverage)
+    md << "\n*Covered*: the share of the target's area within 0.03 (Euclidean, in units of the square root of its "
+          "area) of the map's image, beside the same for the true image of the test shape's points: a part mapped "
+          "to a whole shape should cover the part's share, and no more.\n";
   if (report.contains("paper")) {
     md << "\nThe paper's figures (" << report.value("source", std::string("Rodola et al. 2014")) << "):\n\n";
     for (auto it = report["paper"].begin(); it != report["paper"].end(); ++it) {

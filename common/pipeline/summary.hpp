@@ -18,10 +18,12 @@ struct CurveRow {
   /// Matchings that failed (plain within 0.05 below eval::kFailedBelow), whose map's confidence flagged it, and
   /// both; -1 when the table has no such column (flagged: or no map carried a confidence).
   long failed = -1, flagged = -1, failed_flagged = -1;
+  /// Mean covered fractions of the maps' and the truth's images (eval::covered_fraction); -1 where not recorded.
+  double covered = -1, covered_truth = -1;
 };
 
 /// Reads the table (header: curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc, optionally
-/// followed by flipped,mirrored and then by failed,flagged,failed_flagged).
+/// followed by flipped,mirrored, then by failed,flagged,failed_flagged, then by covered,covered_truth).
 /// Throws InputError naming the file and line for a malformed table.
 std::vector<CurveRow> read_curve_table(const std::string& path);
 
