@@ -3,7 +3,7 @@
 // method, its table and plot.
 #include <filesystem>
 
-#include "eval/coverage.hpp"
+#include "geodesic/coverage.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
 #include "eval/output.hpp"
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
               " vertices evaluated (" + (results[0].sampled ? "seeded sample" : "all") + ") for " + std::to_string(K) +
               (K > 1 ? " maps" : " map") + " in " + std::to_string(results[0].seconds) + " s; geodesics: " +
               eval::geodesics_description(options));
-    const double covered_truth = eval::covered_fraction(target, truth_image);
+    const double covered_truth = geodesic::covered_fraction(target, truth_image);
     // Everything is computed before anything is written, and each artifact is written under a temporary name.
     for (size_t i = 0; i < K; ++i) {
       eval::EvalInfo info;
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
         info.map_confidence = confidence.value;
         info.map_flagged = confidence.flagged;
       }
-      info.covered = eval::covered_fraction(target, maps[i]);
+      info.covered = geodesic::covered_fraction(target, maps[i]);
       info.covered_truth = covered_truth;
       const std::string prefix = K > 1 ? info.label + ": " : "";
       report(prefix + "plain", results[i].summary);

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "fmap/surface_nearest.hpp"
+#include "geodesic/coverage.hpp"
 #include "mesh/geometry.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -31,6 +32,12 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
   s.add("num_samples", &num_samples,
         "vertices of each shape the intermediate steps use (seeded uniform samples; 0 = all); the last step maps every vertex of M among every vertex of R")
       .at_least(0);
+  s.add("partial_below", &partial_below,
+        "a test shape whose input map covers less than this share of R's area is taken for a part of it: ZoomOut "
+        "then matches M's first ceil(share x k) eigenpairs to R's first k (a part's spectrum is denser); 0 = always "
+        "square")
+      .at_least(0.0)
+      .at_most(1.0);
   s.add("seed", &seed, "seed of the vertex sample");
   s.add("keep_input_within", &keep_input_within,
         "where ZoomOut moved a vertex's target by at most this distance (Euclidean, in units of sqrt(Area(R)) as the "
@@ -67,6 +74,10 @@ std::vector<int> seeded_sample(int n, int count, uint64_t seed) {
 }
 }  // namespace
 
+double image_share(const std::vector<int>& T, const mesh::TriMesh* mesh_R) {
+  return mesh_R ? geodesic::covered_fraction(*mesh_R, T) : 1.0;
+}
+
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                          const Basis& phi_R, const ZoomOutOptions& o, Eigen::MatrixXd* C_RM,
                          const mesh::TriMesh* mesh_R) {
@@ -99,12 +110,21 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
     mass_S[i] = mass_M[v];
     T_S[size_t(i)] = r;
   }
-  // C_RM = argmin_C sum_s a_s |Phi_M(s, :k) C - Phi_R(T(s), :k)|^2, the pull-back of the map on the sample
+  // A part of R: its spectrum is denser by 1 / share, so M's first share x k eigenpairs span what R's first k
+  // do on the part. Whole shapes stay square.
+  const double share = o.partial_below > 0 ? image_share(T0, mesh_R) : 1.0;
+  const bool partial = share < o.partial_below;
+  auto k_of_M = [&](int k) { return partial ? std::clamp(int(std::ceil(share * k)), std::min(k, 5), k) : k; };
+  if (partial)
+    log::info("zoomout: the input map covers " + std::to_string(int(std::lround(100 * share))) +
+              "% of R's area: partial ZoomOut, M's first " + std::to_string(k_of_M(o.k_end)) + " eigenpairs against R's " +
+              std::to_string(o.k_end));
+  // C_RM = argmin_C sum_s a_s |Phi_M(s, :k_M) C - Phi_R(T(s), :k)|^2, the pull-back of the map on the sample
   // (with every vertex, Phi_M^T A Phi_M = I and this is exactly Phi_M^T A Pi Phi_R).
   auto pullback_on_sample = [&](int k) {
     Eigen::MatrixXd pulled(S, k);
     for (Eigen::Index i = 0; i < S; ++i) pulled.row(i) = phi_R.row(T_S[size_t(i)]).head(k);
-    const auto B = phi_S.leftCols(k);
+    const auto B = phi_S.leftCols(k_of_M(k));
     const Eigen::MatrixXd weighted = mass_S.asDiagonal() * B;
     Eigen::MatrixXd fitted = (weighted.transpose() * B).ldlt().solve(weighted.transpose() * pulled);
     if (!fitted.allFinite())
@@ -115,7 +135,7 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
   log::Progress progress("zoomout", (o.k_end - o.k_start) / o.step + 2 + (o.keep_input_within > 0));
   for (int k = o.k_start;; k = std::min(k + o.step, o.k_end)) {
     C = pullback_on_sample(k);
-    const Eigen::MatrixXd B = phi_S.leftCols(k);
+    const Eigen::MatrixXd B = phi_S.leftCols(k_of_M(k));
     progress.advance();
     if (k == o.k_end) break;
     RowMatrixXf targets = (phi_SR.leftCols(k) * C.transpose()).cast<float>();
@@ -132,9 +152,9 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
       SurfaceNearestOptions surface;
       surface.coarse_points = std::max(2048, int(phi_R.rows() / 16));
       surface.seeds = 8;
-      return SurfaceNearest(std::move(targets), *faces_R, surface).query(phi_M.leftCols(o.k_end).cast<float>());
+      return SurfaceNearest(std::move(targets), *faces_R, surface).query(phi_M.leftCols(k_of_M(o.k_end)).cast<float>());
     }
-    return nearest_targets(phi_M.leftCols(o.k_end).cast<float>(), std::move(targets), method, faces_R);
+    return nearest_targets(phi_M.leftCols(k_of_M(o.k_end)).cast<float>(), std::move(targets), method, faces_R);
   };
   std::vector<int> T = convert_all(C);
   if (o.keep_input_within > 0) {

@@ -49,6 +49,12 @@ struct ZoomOutOptions {
   /// the errors are), the input's target is kept; one more step at k_end then smooths the merged map.
   /// 0: plain ZoomOut. The default 0.1 is measured in docs/regularisation.md.
   double keep_input_within = 0.1;
+  /// A test shape that is a part of the reference (a cut or holed scan) is mapped onto a share rho of R's area,
+  /// rho estimated as the share the input map's image covers (geodesic::covered_fraction). Where rho is below
+  /// this, ZoomOut is partial: M's first ceil(rho k) eigenpairs against R's first k (a part's spectrum is
+  /// denser by 1 / rho: Weyl's law), a rectangular functional map as in partial functional maps; at or above
+  /// it, square as for whole shapes. 0: always square.
+  double partial_below = 0.95;
   uint64_t seed = 1;       ///< seed of the sample
   OrientationOptions orientation;  ///< side decision (with --sym; fmap/orientation.hpp)
   OrientationAt orientation_at = OrientationAt::kBoth;
@@ -61,12 +67,15 @@ struct ZoomOutOptions {
 /// @param[in] phi_M   |M| x K basis of M (A-orthonormal)
 /// @param[in] mass_M  |M| lumped mass
 /// @param[in] phi_R   |R| x K basis of R
-/// @param[out] C_RM   the last pull-back functional map (k_end x k_end), if not null
+/// @param[out] C_RM   the last pull-back functional map (k_end x k_end; ceil(rho k_end) x k_end when partial), if not null
 /// @param[in] mesh_R  R's mesh: its faces for the surface search (options.final_nearest, options.nearest; without
 ///                    the mesh every search is exact), its vertices for options.keep_input_within (which needs it)
 /// @return the refined point map
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                          const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr,
                          const mesh::TriMesh* mesh_R = nullptr);
+
+/// The share of R's area a map's image covers, as zoomout estimates a part's share (1 without R's mesh).
+double image_share(const std::vector<int>& T, const mesh::TriMesh* mesh_R);
 
 }  // namespace rfcorr::fmap

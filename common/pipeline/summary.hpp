@@ -18,7 +18,7 @@ struct CurveRow {
   /// Matchings that failed (plain within 0.05 below eval::kFailedBelow), whose map's confidence flagged it, and
   /// both; -1 when the table has no such column (flagged: or no map carried a confidence).
   long failed = -1, flagged = -1, failed_flagged = -1;
-  /// Mean covered fractions of the maps' and the truth's images (eval::covered_fraction); -1 where not recorded.
+  /// Mean covered fractions of the maps' and the truth's images (geodesic::covered_fraction); -1 where not recorded.
   double covered = -1, covered_truth = -1;
 };
 

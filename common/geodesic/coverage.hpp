@@ -6,7 +6,7 @@
 
 #include "mesh/mesh.hpp"
 
-namespace rfcorr::eval {
+namespace rfcorr::geodesic {
 
 /// Fraction of the target's area within `radius` x sqrt(Area) (Euclidean) of an image vertex: each target
 /// vertex counts a third of the area of its faces when some vertex of `image` lies that near it.
@@ -17,4 +17,4 @@ namespace rfcorr::eval {
 /// @return in [0, 1]; 0 for an empty image
 double covered_fraction(const mesh::TriMesh& target, const std::vector<int>& image, double radius = 0.03);
 
-}  // namespace rfcorr::eval
+}  // namespace rfcorr::geodesic

@@ -1,4 +1,4 @@
-#include "eval/coverage.hpp"
+#include "geodesic/coverage.hpp"
 
 #include <cmath>
 
@@ -6,7 +6,7 @@
 #include "mesh/geometry.hpp"
 #include "util/parallel.hpp"
 
-namespace rfcorr::eval {
+namespace rfcorr::geodesic {
 
 double covered_fraction(const mesh::TriMesh& target, const std::vector<int>& image, double radius) {
   const int n = target.num_vertices();
@@ -40,4 +40,4 @@ double covered_fraction(const mesh::TriMesh& target, const std::vector<int>& ima
   return area / total;
 }
 
-}  // namespace rfcorr::eval
+}  // namespace rfcorr::geodesic
