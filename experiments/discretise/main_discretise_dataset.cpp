@@ -75,6 +75,8 @@ options:
   --mc-quantum Q         quantisation step of the distance, x the grid spacing (default 0.03125; 0: none)
   --cloud-points N       default 6000
   --holes N              discs of the holesNN variants (default 2)
+  --table NAME           the table written last, in OUT (default variants.csv): datasets made by several calls
+                         into one folder keep one table each
   --help                 this text
 
 exit codes: 0 ok, 1 usage, 2 bad input, 3 numerical failure, 4 I/O failure, 5 internal error
@@ -90,6 +92,7 @@ struct Options {
   MarchingCubesOptions mc;
   int cloud_points = 6000;
   int holes = 2;
+  std::string table = "variants.csv";
 };
 
 // "tr_reg_080..tr_reg_099": the names between, in the width of the first.
@@ -127,7 +130,7 @@ Options parse_args(int argc, char** argv) {
     }
     static const std::vector<std::string> flags = {"--input", "--out", "--shapes", "--variants", "--seed", "--iterations",
                                                    "--uneven-seeds", "--uneven-radius", "--uneven-factor", "--mc-vertices",
-                                                   "--mc-quantum", "--cloud-points", "--holes"};
+                                                   "--mc-quantum", "--cloud-points", "--holes", "--table"};
     if (std::find(flags.begin(), flags.end(), a) == flags.end()) throw UsageError("unknown argument '" + a + "' (--help)");
     if (i + 1 >= argc) throw UsageError(a + ": needs a value (--help)");
     const std::string v = argv[++i];
@@ -144,6 +147,7 @@ Options parse_args(int argc, char** argv) {
     else if (a == "--mc-quantum") o.mc.quantum = parse_double(a, v);
     else if (a == "--cloud-points") o.cloud_points = int(parse_unsigned(a, v));
     else if (a == "--holes") o.holes = int(parse_unsigned(a, v));
+    else if (a == "--table") o.table = v;
   }
   if (o.input.empty() || o.out.empty()) throw UsageError("--input and --out are required (--help)");
   for (const auto& item : split_list(shapes))
@@ -162,6 +166,8 @@ Options parse_args(int argc, char** argv) {
   if (!(o.mc.quantum >= 0 && o.mc.quantum <= 0.5)) throw UsageError("--mc-quantum must be in [0, 0.5]");
   if (o.cloud_points < 10) throw UsageError("--cloud-points must be at least 10");
   if (o.holes < 1 || o.holes > 100) throw UsageError("--holes must be in 1..100");
+  if (o.table.empty() || o.table.find('/') != std::string::npos)
+    throw UsageError("--table names a file in --out (no folders): '" + o.table + "'");
   return o;
 }
 
@@ -350,7 +356,7 @@ int run(const Options& o) {
                   r.detail.c_str());
     csv += buf;
   }
-  pipeline::write_if_changed((fs::path(o.out) / "variants.csv").string(), csv);
+  pipeline::write_if_changed((fs::path(o.out) / o.table).string(), csv);
 
   std::fprintf(stderr, "per variant over %zu shapes (vertices min / mean / max; zero-area faces and duplicate vertices "
                        "in all, shapes with any):\n", o.shapes.size());
