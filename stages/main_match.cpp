@@ -11,11 +11,13 @@
 #include "fmap/map_io.hpp"
 #include "api/match.hpp"
 #include "api/work_cache.hpp"
+#include "eval/inputs.hpp"
 #include "forest/forest.hpp"
 #include "io/artifact.hpp"
 #include "io/output.hpp"
 #include "match/prediction_file.hpp"
 #include "stage/cli.hpp"
+#include "symmetry/symmetry.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -40,13 +42,14 @@ Eigen::Map<const Eigen::VectorXi> as_vector(const std::vector<int>& v) {
 int main(int argc, char** argv) {
   stage::tune_process(argv);
   std::vector<std::string> train_paths, label_specs, test_paths;
-  std::string reference_path, reference_labels, work_dir, out_dir, method_text = "regularized";
+  std::string reference_path, reference_labels, work_dir, out_dir, method_text = "regularized", sym_text = "auto";
   bool reference_free = false;
   spectral::SpectrumOptions spectrum_options;
   wks::WksOptions wks_options;
   api::TrainSection train;
   forest::PredictOptions predict;
   api::MatchOptions match_options;
+  symmetry::SymmetryOptions symmetry_options;
   stage::Cli cli(
       stage::stage_info("match"),
       "Matches test meshes to a reference in one call: spectra and WKS tables of every shape, a forest on the\n"
@@ -62,7 +65,13 @@ int main(int argc, char** argv) {
       "With --reference-free, the --reference is a shape the forest need not know (paper Sec. 3.2): it is\n"
       "predicted like the tests, and each test is matched to it through the functional map of both predictions\n"
       "(Eq. 18), as the vlasic experiment matches its pairs (rfcorr-gtmatch and rfcorr-fmap with\n"
-      "--reference-prediction); the maps still go test -> reference.");
+      "--reference-prediction); the maps still go test -> reference.\n"
+      "The side: the regularised map, and the map before and after ZoomOut, keep the side their orientation\n"
+      "says is right (fmap.orientation, refine.orientation), as the pipelines run rfcorr-fmap and rfcorr-refine\n"
+      "with --sym: by default with the reference's own symmetry map, computed as rfcorr-symmetry computes it on\n"
+      "its spectrum and cached in the work folder (not used, with a warning, when the reflected surface lies\n"
+      "farther than fmap.orientation_max_residual from the surface: a pose that is not mirror-symmetric).\n"
+      "OUT/T.map.h5 records whether the side was decided (attribute side_decided).");
   cli.add_paths("--train", &train_paths, "training meshes; the first is the canonical shape (its vertices are the labels)");
   cli.add_paths("--labels", &label_specs,
                 "one labelling per --train mesh, in order: 'identity' or a file (one label per vertex, or 'vertex "
@@ -81,11 +90,16 @@ int main(int argc, char** argv) {
   cli.add_path("--work", &work_dir, "work folder for the cached spectra, WKS tables and forest (created)");
   cli.add_path("--out", &out_dir, "output folder for the maps (created)");
   cli.add_value("--method", &method_text, "forest | regularized | zoomout (default regularized)");
+  cli.add_value("--sym", &sym_text,
+                "the reference's symmetry map for the side decision: auto (default: computed on the reference), "
+                "none (no side decision), or a file as rfcorr-fmap --sym reads it (an rfcorr-symmetry artifact, "
+                "or text: one 0-based vertex per line)");
   cli.add_section("spectrum", &spectrum_options);
   cli.add_section("wks", &wks_options);
   cli.add_section("train", &train);
   cli.add_section("predict", &predict);
   match_options.for_each_section([&](const char* name, auto& section) { cli.add_section(name, &section); });
+  cli.add_section("symmetry", &symmetry_options);
   return stage::run(cli, argc, argv, [&] {
     const api::MatchMethod method = api::parse_match_method(method_text, "--method");
     forest::validate(predict);
@@ -124,6 +138,14 @@ int main(int argc, char** argv) {
           reference_spec = label_specs[i];
       label_of_R = api::labelling_from(reference_spec, reference.spectrum.num_vertices(), forest.num_labels, train);
     }
+    // R's symmetry map, as the plans give rfcorr-fmap and rfcorr-refine theirs (--sym).
+    api::ReferenceSymmetry sym;
+    if (sym_text != "none") {
+      sym.source = sym_text == "auto" ? api::cached_symmetry(reference, symmetry_options, cache) : sym_text;
+      eval::SymmetryWithQuality s = eval::read_symmetry_with_quality(sym.source, reference.spectrum.num_vertices());
+      sym.map = std::move(s.map);
+      sym.mean_residual = s.mean_residual;
+    }
 
     for (size_t t = 0; t < test_paths.size(); ++t) {
       const std::string& test_path = test_paths[t];
@@ -133,13 +155,14 @@ int main(int argc, char** argv) {
       const auto problem = api::make_problem(std::move(test.spectrum), reference.spectrum, std::move(X), label_of_R,
                                              test_path, reference_path, X_R);
       const api::MatchResult r =
-          api::match_to_reference(problem, method, match_options, test_path + " -> " + reference_path);
+          api::match_to_reference(problem, method, match_options, test_path + " -> " + reference_path, sym);
 
       const std::string stem = (fs::path(out_dir) / names[t]).string();
       fs::create_directories(fs::path(stem).parent_path(), ec);
       if (ec) throw IoError(fs::path(stem).parent_path().string() + ": cannot create the output folder: " + ec.message());
-      io::ArtifactWriter w(stem + ".map.h5",
-                           cli.provenance("map", {test_path, reference_path, forest_path}));
+      std::vector<std::string> inputs = {test_path, reference_path, forest_path};
+      if (!sym.source.empty()) inputs.push_back(sym.source);
+      io::ArtifactWriter w(stem + ".map.h5", cli.provenance("map", inputs));
       io::write_vector(w.root(), "map", as_vector(r.map));
       io::write_vector(w.root(), "map_forest", as_vector(r.map_forest));
       if (!r.map_regularized.empty()) io::write_vector(w.root(), "map_regularized", as_vector(r.map_regularized));
@@ -151,6 +174,19 @@ int main(int argc, char** argv) {
       io::write_attr(w.root(), "test_spectrum", test.spectrum_path);
       io::write_attr(w.root(), "reference_spectrum", reference.spectrum_path);
       io::write_attr(w.root(), "forest", forest_path);
+      // Whether a symmetry map decided the side (of the regularised map; around ZoomOut with zoomout), and
+      // the orientation scores as rfcorr-fmap and rfcorr-refine record them.
+      io::write_attr(w.root(), "symmetry", sym.source.empty() ? std::string("none") : sym.source);
+      io::write_attr(w.root(), "side_decided", int64_t(r.side_decided || r.side_decided_zoomout));
+      if (r.side_decided) {
+        io::write_attr(w.root(), "orientation_before", r.side.score_before);
+        io::write_attr(w.root(), "orientation_after", r.side.score_after);
+        io::write_attr(w.root(), "orientation_mirrored_whole", int64_t(r.side.mirrored_whole));
+      }
+      if (r.side_decided_zoomout) {
+        io::write_attr(w.root(), "orientation_zoomout_before", r.side_after_zoomout.score_before);
+        io::write_attr(w.root(), "orientation_zoomout_after", r.side_after_zoomout.score_after);
+      }
       fmap::write_confidence(w.root(), r.confidence);
       w.commit();
       write_text_map(stem + ".map.txt", r.map);  // last: its presence means both files are complete

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "api/steps.hpp"
+#include "eval/inputs.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -54,8 +55,36 @@ std::string seconds_text(double s) {
 }
 }  // namespace
 
+namespace {
+// The symmetry map when a section's side decision uses it, as rfcorr-fmap and rfcorr-refine read their --sym:
+// not at orientation mode none, and not when its quality check is above the section's limit (a warning).
+const std::vector<int>* usable_symmetry(const ReferenceSymmetry& s, const fmap::OrientationOptions& o,
+                                        MatchResult& r) {
+  if (s.map.empty() || o.mode == fmap::OrientationMode::kNone) return nullptr;
+  if (s.mean_residual && !(*s.mean_residual <= o.max_symmetry_residual)) {
+    const std::string message = eval::untrusted_symmetry_message(s.source, *s.mean_residual, o.max_symmetry_residual);
+    if (std::find(r.warnings.begin(), r.warnings.end(), message) == r.warnings.end()) {
+      log::warn(message);
+      r.warnings.push_back(message);
+    }
+    return nullptr;
+  }
+  return &s.map;
+}
+
+std::string side_text(const fmap::SideDecision& d) {
+  return std::to_string(d.score_before) + " -> " + std::to_string(d.score_after) +
+         (d.mirrored_whole ? " (mirrored whole)" : "") + ", " + std::to_string(100 * d.mirrored_area) +
+         "% of the area on the mirror side";
+}
+}  // namespace
+
 MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& o,
-                               const std::string& what) {
+                               const std::string& what, const ReferenceSymmetry& symmetry) {
+  if (!symmetry.map.empty() && int(symmetry.map.size()) != problem.R.num_vertices())
+    throw InputError(symmetry.source, "", "the symmetry map has " + std::to_string(symmetry.map.size()) +
+                                              " entries, but the reference has " +
+                                              std::to_string(problem.R.num_vertices()) + " vertices");
   MatchResult r;
   r.method = method;
   r.map_forest = match::forest_point_map(problem);
@@ -104,6 +133,13 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   r.C = std::move(result.C_reg);
   r.map_pred = std::move(result.map_pred);
   r.map_regularized = std::move(result.map_reg);
+  // rfcorr-fmap --sym: the side of the regularised map, before its confidence and before ZoomOut starts from it.
+  if (const std::vector<int>* sym = usable_symmetry(symmetry, o.fmap.orientation, r)) {
+    r.side = fmap::choose_side(r.map_regularized, problem.M.mesh, problem.M.eigenvectors, problem.M.mass,
+                               problem.R.mesh, *sym, o.fmap.orientation);
+    r.side_decided = true;
+    log::info("orientation " + side_text(r.side));
+  }
   log::info("regularised in " + seconds_text(r.seconds_matching + r.seconds_regularization) + " (estimate was " +
             seconds_text(r.seconds_matching + left) + ")");
   if (method == MatchMethod::kRegularized) {
@@ -111,8 +147,24 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
     return confident(o.fmap.confidence, "fmap");
   }
   log::Timer zoom;
-  r.map_zoomout = fmap::zoomout(r.map_regularized, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
-                                o.refine, &r.C_zoomout, &problem.R.mesh);
+  // rfcorr-refine --sym: the side before and/or after ZoomOut, as refine.orientation_at says.
+  const std::vector<int>* sym = usable_symmetry(symmetry, o.refine.orientation, r);
+  r.side_decided_zoomout = sym != nullptr;
+  auto decide = [&](std::vector<int>& map, const char* when) {
+    fmap::SideDecision d =
+        fmap::choose_side(map, problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh, *sym,
+                          o.refine.orientation);
+    log::info(std::string("orientation ") + when + " ZoomOut " + side_text(d));
+    return d;
+  };
+  std::vector<int> start = r.map_regularized;
+  if (sym && o.refine.orientation_at != fmap::OrientationAt::kAfter)
+    r.side_before_zoomout = decide(start, "before");
+  r.map_zoomout =
+      fmap::zoomout(start, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors, o.refine, &r.C_zoomout,
+                    &problem.R.mesh);
+  if (sym && o.refine.orientation_at != fmap::OrientationAt::kBefore)
+    r.side_after_zoomout = decide(r.map_zoomout, "after");
   r.seconds_zoomout = zoom.seconds();
   log::info("ZoomOut " + std::to_string(o.refine.k_start) + " -> " + std::to_string(o.refine.k_end) + " in " +
             seconds_text(r.seconds_zoomout));

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "fmap/orientation.hpp"
 #include "fmap/regularize.hpp"
 #include "fmap/zoomout.hpp"
 #include "geodesic/solver.hpp"
@@ -53,6 +54,17 @@ struct MatchOptions {
   }
 };
 
+/// The reference's left/right symmetry map for the side decision, as rfcorr-fmap and rfcorr-refine take it
+/// with --sym: the regularised map keeps the side its orientation says is right (fmap.orientation), and so
+/// does the map before and after ZoomOut (refine.orientation, refine.orientation_at).
+struct ReferenceSymmetry {
+  std::vector<int> map;                 ///< sym(r), 0-based, one per vertex of R (-1 = none); empty = no decision
+  std::optional<double> mean_residual;  ///< rfcorr-symmetry's quality check, when known: a section whose
+                                        ///< orientation_max_residual is below it does not use the map (as the
+                                        ///< stages do not use such an artifact)
+  std::string source;                   ///< the file or what computed it, for messages
+};
+
 /// Everything a matching produced; the maps it did not get to are empty.
 struct MatchResult {
   MatchMethod method = MatchMethod::kRegularized;
@@ -66,6 +78,11 @@ struct MatchResult {
   Eigen::MatrixXd C_pred, C;         ///< functional maps before and after the regularisation
   Eigen::MatrixXd C_zoomout;         ///< ZoomOut's last pull-back map
   fmap::MapConfidence confidence;    ///< of `map` (point_map_confidence)
+  bool side_decided = false;         ///< a symmetry map decided the side of the regularised map (rfcorr-fmap --sym)
+  bool side_decided_zoomout = false; ///< ... and of the map around ZoomOut (rfcorr-refine --sym)
+  fmap::SideDecision side;           ///< rfcorr-fmap's decision on the regularised map
+  fmap::SideDecision side_before_zoomout, side_after_zoomout;  ///< rfcorr-refine's (refine.orientation_at)
+  std::vector<std::string> warnings; ///< why a given symmetry map was not used (also logged as warnings)
   double seconds_matching = 0, seconds_regularization = 0, seconds_zoomout = 0;
 };
 
@@ -93,10 +110,15 @@ match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, 
 /// @param[in] method   the map to end with (later steps are skipped)
 /// @param[in] options  the sections
 /// @param[in] what     what the final map is called in the confidence's messages (e.g. "a.off -> r.off")
+/// @param[in] symmetry the reference's symmetry map: with it the sides are decided exactly as rfcorr-fmap and
+///                     rfcorr-refine decide them with --sym (each in its own section's orientation mode and
+///                     residual limit); empty: no side decision. Without a reference it is N's (the pair
+///                     plans pass N's symmetry map to rfcorr-fmap and rfcorr-refine)
+/// @throws InputError when the symmetry map's length is not |R|
 /// @return the maps M -> R, one vertex of R per test vertex, and the final map's confidence (a warning on
 ///         stderr when it is below the confidence_warn_below of the method's section: fmap, or refine for zoomout)
 MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& options,
-                               const std::string& what = "the map");
+                               const std::string& what = "the map", const ReferenceSymmetry& symmetry = {});
 
 /// The names rfcorr-match writes each test's maps under (OUT/NAME.map.txt and OUT/NAME.map.h5): the test mesh's
 /// stem; tests whose stems coincide are named by their path relative to the deepest folder holding all of them,

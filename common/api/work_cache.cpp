@@ -8,6 +8,7 @@
 #include "forest/forest_io.hpp"
 #include "io/artifact.hpp"
 #include "mesh/read.hpp"
+#include "symmetry/symmetry_io.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 #include "wks/wks_io.hpp"
@@ -120,6 +121,29 @@ forest::Forest cached_forest(const std::vector<const CachedShape*>& shapes, cons
   log::info(std::to_string(f.trees.size()) + " trees in " + std::to_string(timer.seconds()) + " s -> " + path);
   forest::save_forest(path, f, {"forest", context.program, config, inputs});
   return f;
+}
+
+std::string cached_symmetry(const CachedShape& shape, const symmetry::SymmetryOptions& options, CacheContext& context) {
+  ensure_dir(context.work_dir);
+  io::ImmediateOutputs immediate;  // read back within this call
+  const nlohmann::json config = {{"symmetry", section_json("symmetry", options)}};
+  // The spectrum's file name carries the key of the mesh and the spectrum section.
+  const std::string key = text_key(fs::path(shape.spectrum_path).filename().string() + config.dump());
+  const std::string path = (fs::path(context.work_dir) / (shape.name + "." + key + ".sym.h5")).string();
+  context.reused = fs::exists(path);
+  if (context.reused) {
+    log::info(shape.mesh_path + ": reusing the symmetry map " + path);
+    return path;
+  }
+  log::Timer t;
+  const symmetry::SymmetryResult sym = symmetry::compute_symmetry(shape.spectrum.mesh, options);
+  io::ArtifactWriter out(path, {"symmetry", context.program, config, {shape.spectrum_path}});
+  symmetry::write_symmetry(out.root(), sym, shape.spectrum.num_vertices());
+  out.commit();
+  log::info(shape.mesh_path + ": symmetry map in " + std::to_string(t.seconds()) +
+            " s, the reflected surface within " + std::to_string(sym.mean_residual) + " sqrt(area) on average -> " +
+            path);
+  return path;
 }
 
 }  // namespace rfcorr::api

@@ -12,6 +12,7 @@
 #include "api/steps.hpp"
 #include "forest/forest.hpp"
 #include "spectral/spectrum.hpp"
+#include "symmetry/symmetry.hpp"
 #include "wks/wks_table.hpp"
 
 namespace rfcorr::api {
@@ -54,5 +55,13 @@ CachedShape cached_shape(const std::string& mesh_path, const spectral::SpectrumO
 /// @param[out] forest_path  the artifact's path
 forest::Forest cached_forest(const std::vector<const CachedShape*>& shapes, const std::vector<std::string>& labelling,
                              const TrainSection& section, CacheContext& context, std::string* forest_path);
+
+/// The symmetry map of a shape as the pipelines compute a shape's own (rfcorr-symmetry on its spectrum
+/// artifact: symmetry::compute_symmetry on the spectrum's unit-area mesh), read from the work folder when
+/// computed before from the same spectrum and "symmetry" section, else computed and written there.
+/// @param[in] shape    a cached shape (its spectrum)
+/// @param[in] options  the "symmetry" section
+/// @return the symmetry artifact's path (read it with eval::read_symmetry_with_quality)
+std::string cached_symmetry(const CachedShape& shape, const symmetry::SymmetryOptions& options, CacheContext& context);
 
 }  // namespace rfcorr::api

@@ -67,19 +67,28 @@ VertexMap read_symmetry(const std::string& path, int num_vertices, int base) {
   return s;
 }
 
-VertexMap read_trusted_symmetry(const std::string& path, int num_vertices, double max_residual) {
-  VertexMap s = read_symmetry(path, num_vertices, 0);
+SymmetryWithQuality read_symmetry_with_quality(const std::string& path, int num_vertices) {
+  SymmetryWithQuality s{read_symmetry(path, num_vertices, 0), std::nullopt};
   if (!geodesic::is_hdf5_path(path)) return s;
   io::ArtifactReader reader(path, "symmetry");
-  if (!io::has_attr(reader.root(), "mean_residual")) return s;
-  const double residual = io::read_attr_double(reader.root(), "mean_residual");
-  if (!(residual <= max_residual)) {
-    log::warn(path + ": the reflected surface lies " + std::to_string(residual) +
-              " sqrt(area) from the surface on average (orientation_max_residual " + std::to_string(max_residual) +
-              "): this symmetry map is not used, and no side is decided");
+  if (io::has_attr(reader.root(), "mean_residual"))
+    s.mean_residual = io::read_attr_double(reader.root(), "mean_residual");
+  return s;
+}
+
+std::string untrusted_symmetry_message(const std::string& what, double residual, double max_residual) {
+  return what + ": the reflected surface lies " + std::to_string(residual) +
+         " sqrt(area) from the surface on average (orientation_max_residual " + std::to_string(max_residual) +
+         "): this symmetry map is not used, and no side is decided";
+}
+
+VertexMap read_trusted_symmetry(const std::string& path, int num_vertices, double max_residual) {
+  SymmetryWithQuality s = read_symmetry_with_quality(path, num_vertices);
+  if (s.mean_residual && !(*s.mean_residual <= max_residual)) {
+    log::warn(untrusted_symmetry_message(path, *s.mean_residual, max_residual));
     return {};
   }
-  return s;
+  return std::move(s.map);
 }
 
 TruthPoints read_truth_pairs(const std::string& path, int num_source, int num_target, int base) {

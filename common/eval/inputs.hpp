@@ -1,6 +1,7 @@
 #pragma once
 // The inputs of an evaluation: a map M -> N (one vertex of N per vertex of M), the ground truth M -> N and
 // optionally the left/right symmetry map of N, in the forms the pipeline writes and the datasets ship.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,17 @@ VertexMap identity_truth(int num_source, int num_target);
 /// means none). KIDS sym.txt (one line of 1-based floats) reads as text with base 1.
 /// @throws InputError when the length is not #V_N or an index is out of range
 VertexMap read_symmetry(const std::string& path, int num_vertices, int base);
+
+/// A symmetry map (0-based, as read_symmetry with base 0: the stages' --sym) and, for an rfcorr-symmetry
+/// artifact, its quality check (the `mean_residual` attribute; none for text maps and older artifacts).
+struct SymmetryWithQuality {
+  VertexMap map;
+  std::optional<double> mean_residual;
+};
+SymmetryWithQuality read_symmetry_with_quality(const std::string& path, int num_vertices);
+
+/// The warning that a symmetry map (named `what`) is too far from a mirror symmetry to decide a side.
+std::string untrusted_symmetry_message(const std::string& what, double residual, double max_residual);
 
 /// The symmetry map (0-based, as read_symmetry) for a side decision, or an empty map with a warning naming the
 /// file when it is not to be trusted: an rfcorr-symmetry artifact whose `mean_residual` attribute is above
