@@ -28,6 +28,7 @@
 #include "mesh/read.hpp"
 #include "mesh/validate.hpp"
 #include "util/error.hpp"
+#include "symmetry/symmetry.hpp"
 #include "util/log.hpp"
 #include "wks/wks_io.hpp"
 
@@ -309,6 +310,8 @@ struct Shape {
   wks::WksOptions wks_options;
   std::shared_ptr<const spectral::Spectrum> spectrum;
   std::shared_ptr<const wks::WksTable> table;
+  std::shared_ptr<const symmetry::SymmetryResult> symmetry;  ///< of the spectrum's mesh, for symmetry_key
+  std::string symmetry_key;                                  ///< the "symmetry" section it was computed with
   std::mutex mutex;  // two threads asking for the same spectrum compute it once
 
   const spectral::Spectrum& get_spectrum() {
@@ -321,6 +324,17 @@ struct Shape {
     std::lock_guard<std::mutex> lock(mutex);
     if (!table) table = std::make_shared<wks::WksTable>(api::wks_table(s, wks_options, name));
     return *table;
+  }
+  /// The shape's own symmetry map as rfcorr-match computes it (api::cached_symmetry: on the spectrum's mesh).
+  const symmetry::SymmetryResult& get_symmetry(symmetry::SymmetryOptions options) {
+    const spectral::Spectrum& s = get_spectrum();
+    const std::string key = config::bind("symmetry", &options).to_json().dump();
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!symmetry || symmetry_key != key) {
+      symmetry = std::make_shared<symmetry::SymmetryResult>(symmetry::compute_symmetry(s.mesh, options));
+      symmetry_key = key;
+    }
+    return *symmetry;
   }
 };
 using ShapePtr = std::shared_ptr<Shape>;
@@ -447,14 +461,28 @@ PyForest train_forest(py::sequence shapes, py::object labels, py::kwargs kwargs)
 // ---- match and evaluate --------------------------------------------------------------------------------
 
 py::object match_shapes(py::handle test_h, py::handle reference_h, const PyForest& forest, const std::string& method_name,
-                        py::object reference_labels, bool reference_free, bool return_details, py::kwargs kwargs) {
+                        py::object reference_labels, bool reference_free, py::object sym_h, bool return_details,
+                        py::kwargs kwargs) {
   const api::MatchMethod method = api::parse_match_method(method_name, "rfcorr.match(method=...)");
   api::MatchOptions options;
   forest::PredictOptions predict;
+  symmetry::SymmetryOptions symmetry_options;
   Sections sections("rfcorr.match");
   sections.add("predict", &predict);
   options.for_each_section([&](const char* name, auto& s) { sections.add(name, &s); });
+  sections.add("symmetry", &symmetry_options);
   sections.apply(kwargs);
+  // sym: None / "auto" / True the reference's own (as rfcorr-match --sym auto), False none, else a path or an array.
+  enum class SymFrom { kAuto, kNone, kPath, kArray } sym_from = SymFrom::kAuto;
+  if (py::isinstance<py::bool_>(sym_h)) {
+    sym_from = sym_h.cast<bool>() ? SymFrom::kAuto : SymFrom::kNone;
+  } else if (py::isinstance<py::str>(sym_h) && sym_h.cast<std::string>() == "auto") {
+    sym_from = SymFrom::kAuto;
+  } else if (py::isinstance<py::str>(sym_h) || py::hasattr(sym_h, "__fspath__")) {
+    sym_from = SymFrom::kPath;
+  } else if (!sym_h.is_none()) {
+    sym_from = SymFrom::kArray;
+  }
   forest::validate(predict);
   ShapePtr test = to_shape(test_h, "test"), reference = to_shape(reference_h, "reference");
   std::vector<int> label_of_R;
@@ -472,9 +500,34 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
   if (!reference_labels.is_none())
     label_of_R = labels_of(reference_labels, reference->get_spectrum().num_vertices(), forest.forest.num_labels, section,
                            &description, "reference_labels");
+  api::ReferenceSymmetry sym;
+  const int num_R = reference->get_spectrum().num_vertices();
+  if (sym_from == SymFrom::kPath) {
+    sym.source = py::str(py::module_::import("os").attr("fspath")(sym_h));
+    eval::SymmetryWithQuality q = eval::read_symmetry_with_quality(sym.source, num_R);
+    sym.map = std::move(q.map);
+    sym.mean_residual = q.mean_residual;
+  } else if (sym_from == SymFrom::kArray) {
+    sym.source = "sym";
+    sym.map = to_index_list(sym_h, "sym");
+    if (int(sym.map.size()) != num_R)
+      throw InputError("sym", "", "has " + std::to_string(sym.map.size()) + " entries, but the reference has " +
+                                      std::to_string(num_R) + " vertices (one mirror vertex per reference vertex)");
+    for (size_t i = 0; i < sym.map.size(); ++i)
+      if (sym.map[i] < -1 || sym.map[i] >= num_R)
+        throw InputError("sym", "entry " + std::to_string(i),
+                         std::to_string(sym.map[i]) + " is not a vertex of the reference (0.." +
+                             std::to_string(num_R - 1) + ", or -1 for none)");
+  }
   api::MatchResult r;
   {
     LongCall call;
+    if (sym_from == SymFrom::kAuto) {
+      const symmetry::SymmetryResult& own = reference->get_symmetry(symmetry_options);
+      sym.source = reference->name + "'s symmetry map";
+      sym.map = own.map;
+      sym.mean_residual = own.mean_residual;
+    }
     forest::Prediction p = forest::predict(forest.forest, test->get_wks(), predict, test->name);
     match::PredictionFile X{std::move(p.X), std::move(p.label), std::move(p.probability)};
     std::optional<match::PredictionFile> X_R;
@@ -484,8 +537,10 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
     }
     const auto problem = api::make_problem(test->get_spectrum(), reference->get_spectrum(), std::move(X),
                                            std::move(label_of_R), test->name, reference->name, std::move(X_R));
-    r = api::match_to_reference(problem, method, options, test->name + " -> " + reference->name);
+    r = api::match_to_reference(problem, method, options, test->name + " -> " + reference->name, sym);
   }
+  for (const std::string& w : r.warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
   // The stages warn on stderr, which Python's quiet default silences: a map that is probably wrong says so
   // here through Python's warnings, which a caller can catch, filter or turn into errors.
   const fmap::ConfidenceOptions& confidence =
@@ -515,6 +570,7 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
                              "samples"_a = r.confidence.num_samples);
   d["seconds"] = py::dict("matching"_a = r.seconds_matching, "regularization"_a = r.seconds_regularization,
                           "zoomout"_a = r.seconds_zoomout);
+  d["side_decided"] = r.side_decided || r.side_decided_zoomout;
   d["config"] = py::module_::import("json").attr("loads")(sections.resolved().dump());
   return d;
 }
@@ -805,7 +861,8 @@ PYBIND11_MODULE(_rfcorr, m) {
       });
 
   m.def("match", &match_shapes, "test"_a, "reference"_a, "forest"_a, "method"_a = "regularized",
-        "reference_labels"_a = py::none(), "reference_free"_a = false, "return_details"_a = false);
+        "reference_labels"_a = py::none(), "reference_free"_a = false, "sym"_a = py::none(),
+        "return_details"_a = false);
   m.def("evaluate", &evaluate_map, "map"_a, "target"_a, "truth"_a = py::none(), "symmetry"_a = py::none());
 
   m.def("colorize", [](py::handle test_h, py::handle reference_h, py::handle map_h) {

@@ -93,7 +93,7 @@ def geodesics(V, F, sources=None, method=None, **options):
     return _core.geodesics(V, F, sources=sources, method=method, **options)
 
 
-def match(test, reference, forest, method="regularized", reference_labels=None, reference_free=False,
+def match(test, reference, forest, method="regularized", reference_labels=None, reference_free=False, sym=None,
           return_details=False, **sections):
     """Matches a test shape M to a reference R: the forest's prediction for M, then the paper's
     regularisation (farthest point samples, game-theoretic sparse matches, Eq. 16) and, with
@@ -112,12 +112,20 @@ def match(test, reference, forest, method="regularized", reference_labels=None, 
     the start of the regularisation come from the functional map of the two predictions. The map still goes
     M -> N.
 
+    ``sym``: the reference's left/right symmetry map, with which the regularised map (and the map before and
+    after ZoomOut) keeps the side its orientation says is right (``fmap={"orientation": ...}``,
+    ``refine={...}``), as the pipelines run rfcorr-fmap and rfcorr-refine with ``--sym``. None or "auto"
+    (default): the reference's own, computed as rfcorr-symmetry computes it on its spectrum (``symmetry={...}``
+    options) and not used, with a warning, when its reflected surface lies farther than
+    ``fmap.orientation_max_residual`` from the surface; an int array (one mirror vertex per reference vertex,
+    -1 for none); a file as rfcorr-fmap's ``--sym`` reads it; False: no side decision.
+
     Returns the point map M -> R: an int32 array with one vertex of R per vertex of M (``T[m]`` is the image
     of test vertex m). With ``return_details``, a dict with every map (map_forest, map_regularized,
-    map_zoomout, ...), the samples, the matches and the functional maps.
+    map_zoomout, ...), the samples, the matches, the functional maps and ``side_decided``.
     """
     return _core.match(test, reference, forest, method=method, reference_labels=reference_labels,
-                       reference_free=reference_free, return_details=return_details, **sections)
+                       reference_free=reference_free, sym=sym, return_details=return_details, **sections)
 
 
 def evaluate(map, target, truth=None, symmetry=None, **options):

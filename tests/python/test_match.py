@@ -1,6 +1,7 @@
-"""rfcorr-match on the demo wolves end to end, against the chain of stages the pipelines run (bit for bit), its
-cache, matching without a reference against the pair stages, and the Python match() and evaluate() against the
-same."""
+"""rfcorr-match on the demo wolves end to end, against the chain of stages the pipelines run (bit for bit, with
+the reference's symmetry map as the plans pass it to rfcorr-fmap and rfcorr-refine), its cache, matching without
+a reference against the pair stages, the side decision on a forest whose labels are mirrored, and the Python
+match() and evaluate() against the same."""
 import os
 import time
 
@@ -12,21 +13,67 @@ from conftest import TREES, read, stage, stage_error
 
 
 @pytest.fixture(scope="module")
-def chain(tmp, wolves, stage_forest):
-    """The pipeline's stages for wolf2 -> wolf0: fps, gtmatch, fmap, refine (plan.mk's rules)."""
-    forest, pred = stage_forest
+def syms(tmp, wolves):
+    """rfcorr-symmetry on the spectra of wolf0 and wolf1, as the plans compute a shape's own symmetry map."""
+    out = {}
+    for name in ["wolf0", "wolf1"]:
+        out[name] = os.path.join(tmp, name + ".sym.h5")
+        stage("symmetry", "--quiet", "--mesh", wolves[name][1], "--out", out[name])
+    return out
+
+
+def stage_chain(tmp, wolves, pred, stem, sym=None):
+    """The pipeline's stages for wolf2 -> wolf0: fps, gtmatch, fmap, refine (plan.mk's rules), with --sym."""
     M, R = wolves["wolf2"][1], wolves["wolf0"][1]
-    fps, matches, fmap, refined = (os.path.join(tmp, "wolf2." + k + ".h5") for k in ["fps", "matches", "fmap", "zoomout"])
+    fps, matches, fmap, refined = (os.path.join(tmp, stem + "." + k + ".h5") for k in ["fps", "matches", "fmap", "zoomout"])
+    with_sym = ["--sym", sym] if sym else []
     stage("fps", "--quiet", "--mesh", M, "--out", fps)
     common = ["--test", M, "--reference", R, "--prediction", pred]
     stage("gtmatch", "--quiet", *common, "--samples", fps, "--out", matches)
-    stage("fmap", "--quiet", *common, "--matches", matches, "--out", fmap)
-    stage("refine", "--quiet", "--test", M, "--reference", R, "--map", fmap, "--out", refined)
+    stage("fmap", "--quiet", *common, "--matches", matches, "--out", fmap, *with_sym)
+    stage("refine", "--quiet", "--test", M, "--reference", R, "--map", fmap, "--out", refined, *with_sym)
     return {"fps": fps, "matches": matches, "fmap": fmap, "zoomout": refined}
 
 
 @pytest.fixture(scope="module")
-def free_chain(tmp, wolves, stage_forest, chain):
+def chain(tmp, wolves, stage_forest, syms):
+    return stage_chain(tmp, wolves, stage_forest[1], "wolf2", syms["wolf0"])
+
+
+@pytest.fixture(scope="module")
+def mirrored(tmp, wolves, syms):
+    """A forest on wolf1 whose labels are mirrored (vertex v carries the label of its mirror vertex, from wolf0's
+    symmetry map: the wolves share their vertex order), so that wolf2's map to wolf0 comes out mirrored unless
+    the side is decided; the stage chain with and without --sym."""
+    sym = read(syms["wolf0"], "symmetry")
+    labels = os.path.join(tmp, "mirrored.labels.txt")
+    np.savetxt(labels, sym, fmt="%d")
+    forest, pred = os.path.join(tmp, "mirrored.forest.h5"), os.path.join(tmp, "mirrored.pred.h5")
+    stage("train", "--quiet", "--wks", wolves["wolf1"][2], "--labels", labels, "--out", forest,
+          "--set", f"train.num_trees={TREES}")
+    stage("predict", "--quiet", "--forest", forest, "--wks", wolves["wolf2"][2], "--out", pred)
+    return {"sym": sym, "labels": labels, "decided": stage_chain(tmp, wolves, pred, "mirrored", syms["wolf0"]),
+            "plain": stage_chain(tmp, wolves, pred, "mirrored.plain")}
+
+
+def sides(T, sym):
+    """The fractions of vertices mapped exactly to their true image and to its mirror: wolf2 and wolf0 share
+    their vertex order, so the true map is the identity and its mirror is sym."""
+    return np.mean(T == np.arange(len(sym))), np.mean(T == sym)
+
+
+def assert_unmirrored(T, sym):
+    right, mirror = sides(T, sym)
+    assert right > 0.05 and mirror < right / 5, (right, mirror)
+
+
+def assert_mirrored(T, sym):
+    right, mirror = sides(T, sym)
+    assert mirror > 0.05 and right < mirror / 5, (right, mirror)
+
+
+@pytest.fixture(scope="module")
+def free_chain(tmp, wolves, stage_forest, chain, syms):
     """The stages of a pair without a reference (the vlasic plan's rules), wolf2 -> wolf1: both predicted,
     gtmatch and fmap with --reference-prediction, refine between the two."""
     forest, pred = stage_forest
@@ -36,8 +83,8 @@ def free_chain(tmp, wolves, stage_forest, chain):
     matches, fmap, refined = (os.path.join(tmp, "wolf2~wolf1." + k + ".h5") for k in ["matches", "fmap", "zoomout"])
     common = ["--test", M, "--reference", N, "--prediction", pred, "--reference-prediction", pred_N]
     stage("gtmatch", "--quiet", *common, "--samples", chain["fps"], "--out", matches)
-    stage("fmap", "--quiet", *common, "--matches", matches, "--out", fmap)
-    stage("refine", "--quiet", "--test", M, "--reference", N, "--map", fmap, "--out", refined)
+    stage("fmap", "--quiet", *common, "--matches", matches, "--out", fmap, "--sym", syms["wolf1"])
+    stage("refine", "--quiet", "--test", M, "--reference", N, "--map", fmap, "--out", refined, "--sym", syms["wolf1"])
     return {"fps": chain["fps"], "matches": matches, "fmap": fmap, "zoomout": refined}
 
 
@@ -54,7 +101,7 @@ def run_match(tmp, wolves, method, work, out, *extra, reference="wolf0"):
                  "--set", f"train.num_trees={TREES}", *extra)
 
 
-def test_rfcorr_match_end_to_end_and_cached(tmp, wolves, chain):
+def test_rfcorr_match_end_to_end_and_cached(tmp, wolves, chain, syms):
     work, out = os.path.join(tmp, "work"), os.path.join(tmp, "maps")
     t0 = time.perf_counter()
     first = run_match(tmp, wolves, "zoomout", work, out)
@@ -68,14 +115,23 @@ def test_rfcorr_match_end_to_end_and_cached(tmp, wolves, chain):
     np.testing.assert_array_equal(read(os.path.join(out, "wolf2.map.h5"), "map_regularized"), read(chain["fmap"], "map"))
     np.testing.assert_array_equal(read(os.path.join(out, "wolf2.map.h5"), "map_forest"), read(chain["fmap"], "map_forest"))
     np.testing.assert_array_equal(h5, read(chain["zoomout"], "map"))
-    # A second call reuses the forest and the spectra: nothing new in the work folder, same map.
+    # The reference's symmetry map, computed in the work folder, is rfcorr-symmetry's on its spectrum.
+    sym_files = [f for f in os.listdir(work) if f.endswith(".sym.h5")]
+    assert len(sym_files) == 1 and sym_files[0].startswith("wolf0.")
+    np.testing.assert_array_equal(read(os.path.join(work, sym_files[0]), "symmetry"), read(syms["wolf0"], "symmetry"))
+    import h5py
+    with h5py.File(os.path.join(out, "wolf2.map.h5"), "r") as f:
+        assert f.attrs["side_decided"] == 1 and f.attrs["symmetry"] == os.path.join(work, sym_files[0])
+    # A second call reuses the forest, the spectra and the symmetry map: nothing new in the work folder, same map.
     files = sorted(os.listdir(work))
-    assert len([f for f in files if f.startswith("forest.")]) == 1 and len(files) == 7  # 3 x (spectrum, wks) + forest
+    assert len([f for f in files if f.startswith("forest.")]) == 1
+    assert len(files) == 8  # 3 x (spectrum, wks), the forest, the reference's symmetry map
     t0 = time.perf_counter()
     second = run_match(tmp, wolves, "zoomout", work, out)
     t_second = time.perf_counter() - t0
     assert "reusing the forest" in second.stderr and "trees:" not in second.stderr
-    assert second.stderr.count("reusing") == 5  # the forest, two training shapes, the reference and the test
+    # The forest, two training shapes, the reference, its symmetry map and the test.
+    assert second.stderr.count("reusing") == 6
     assert sorted(os.listdir(work)) == files
     np.testing.assert_array_equal(read(os.path.join(out, "wolf2.map.h5"), "map"), h5)
     assert t_second < t_first
@@ -190,3 +246,79 @@ def test_python_evaluate_is_rfcorr_eval(tmp, wolves, chain):
         np.testing.assert_array_equal(r["vertices"], f["vertices"][()])
         np.testing.assert_array_equal(r["errors"], f["error"][()])
     assert r["count"] == 150 and 0 <= r["within_005"] <= 1
+
+
+def test_rfcorr_match_decides_the_side_as_the_stages_with_sym(tmp, wolves, mirrored, syms):
+    import h5py
+    work = os.path.join(tmp, "work")
+    common = ["--train", wolves["wolf1"][0], "--labels", mirrored["labels"], "--reference", wolves["wolf0"][0],
+              "--test", wolves["wolf2"][0], "--work", work, "--set", f"train.num_trees={TREES}"]
+    out = os.path.join(tmp, "side")
+    r = stage("match", *common, "--out", out, "--method", "zoomout")
+    assert "(mirrored whole)" in r.stderr
+    h5 = os.path.join(out, "wolf2.map.h5")
+    np.testing.assert_array_equal(read(h5, "map_forest"), read(mirrored["decided"]["fmap"], "map_forest"))
+    np.testing.assert_array_equal(read(h5, "map_regularized"), read(mirrored["decided"]["fmap"], "map"))
+    np.testing.assert_array_equal(read(h5, "map"), read(mirrored["decided"]["zoomout"], "map"))
+    right, mirror = sides(read(h5, "map_forest"), mirrored["sym"])
+    assert mirror > right  # the forest's labels are mirrored...
+    assert_unmirrored(read(h5, "map_regularized"), mirrored["sym"])  # ...the decided maps are not
+    assert_unmirrored(read(h5, "map"), mirrored["sym"])
+    with h5py.File(h5, "r") as f:
+        assert f.attrs["side_decided"] == 1 and f.attrs["orientation_before"] < 0 < f.attrs["orientation_after"]
+        assert f.attrs["orientation_mirrored_whole"] == 1
+    # --sym none: the stages without --sym, a mirrored map, recorded as undecided.
+    plain = os.path.join(tmp, "side-none")
+    stage("match", *common, "--out", plain, "--method", "zoomout", "--sym", "none", "--quiet")
+    h5 = os.path.join(plain, "wolf2.map.h5")
+    np.testing.assert_array_equal(read(h5, "map_regularized"), read(mirrored["plain"]["fmap"], "map"))
+    np.testing.assert_array_equal(read(h5, "map"), read(mirrored["plain"]["zoomout"], "map"))
+    assert_mirrored(read(h5, "map"), mirrored["sym"])
+    with h5py.File(h5, "r") as f:
+        assert f.attrs["side_decided"] == 0 and f.attrs["symmetry"] == "none"
+    # A given map, an artifact or text (0-based, as rfcorr-fmap --sym reads it): the same decision.
+    for given in [syms["wolf0"], mirrored["labels"]]:
+        o = os.path.join(tmp, "side-given")
+        stage("match", *common, "--out", o, "--method", "zoomout", "--sym", given, "--quiet")
+        np.testing.assert_array_equal(read(os.path.join(o, "wolf2.map.h5"), "map"), read(mirrored["decided"]["zoomout"], "map"))
+    # A symmetry map above the quality limit is not used, with a warning naming it: the map stays mirrored.
+    o = os.path.join(tmp, "side-untrusted")
+    r = stage("match", *common, "--out", o, "--method", "regularized", "--set", "fmap.orientation_max_residual=1e-5")
+    assert "this symmetry map is not used, and no side is decided" in r.stderr and ".sym.h5" in r.stderr
+    np.testing.assert_array_equal(read(os.path.join(o, "wolf2.map.h5"), "map"), read(mirrored["plain"]["fmap"], "map"))
+    with h5py.File(os.path.join(o, "wolf2.map.h5"), "r") as f:
+        assert f.attrs["side_decided"] == 0
+    # A map of another shape's size is refused, naming the file.
+    short = os.path.join(tmp, "short.sym.txt")
+    np.savetxt(short, np.arange(10), fmt="%d")
+    message, code = stage_error("match", *common, "--out", o, "--sym", short)
+    assert short in message and "10" in message
+    assert "--sym" in stage("match", "--help").stdout
+
+
+def test_python_match_decides_the_side_as_the_stages_with_sym(tmp, wolves, mirrored, syms):
+    shapes = {n: rfcorr.Shape.read(wolves[n][0]) for n in wolves}
+    forest = rfcorr.Forest.train([shapes["wolf1"]], labels=[mirrored["sym"]], num_trees=TREES)
+    d = rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, method="zoomout", return_details=True)
+    assert d["side_decided"]
+    np.testing.assert_array_equal(d["map_regularized"], read(mirrored["decided"]["fmap"], "map"))
+    np.testing.assert_array_equal(d["map_zoomout"], read(mirrored["decided"]["zoomout"], "map"))
+    assert_unmirrored(d["map"], mirrored["sym"])
+    # The same with the map given as an array, an artifact or "auto"; sym=False is the stages without --sym.
+    for given in [mirrored["sym"], syms["wolf0"], "auto"]:
+        T = rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, method="zoomout", sym=given)
+        np.testing.assert_array_equal(T, d["map"])
+    with pytest.warns(UserWarning, match="probably wrong"):
+        p = rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, method="zoomout", sym=False, return_details=True)
+    assert not p["side_decided"]
+    np.testing.assert_array_equal(p["map_regularized"], read(mirrored["plain"]["fmap"], "map"))
+    np.testing.assert_array_equal(p["map_zoomout"], read(mirrored["plain"]["zoomout"], "map"))
+    assert_mirrored(p["map"], mirrored["sym"])
+    # Above the quality limit: a warning, and no decision.
+    with pytest.warns(UserWarning, match="this symmetry map is not used"):
+        T = rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, fmap={"orientation_max_residual": 1e-5})
+    np.testing.assert_array_equal(T, read(mirrored["plain"]["fmap"], "map"))
+    with pytest.raises(rfcorr.InputError, match="sym: has 10 entries, but the reference has 4344 vertices"):
+        rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, sym=np.arange(10))
+    with pytest.raises(rfcorr.InputError, match="entry 0: 4344 is not a vertex of the reference"):
+        rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, sym=np.full(4344, 4344))
