@@ -20,6 +20,7 @@
 #include "eval/colorize_html.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
+#include "correspondence/correspondence.hpp"
 #include "forest/forest_io.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
@@ -398,6 +399,9 @@ py::object csr_of(const forest::LabelMatrix& X) {
   return csr_matrix(py::make_tuple(data, indices, indptr), "shape"_a = py::make_tuple(C.rows(), C.cols()));
 }
 
+bool is_path(py::handle h) { return py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__"); }
+std::string fspath(py::handle h) { return py::str(py::module_::import("os").attr("fspath")(h)); }
+
 std::vector<int> labels_of(py::handle h, int num_vertices, int num_labels, const api::TrainSection& section,
                            std::string* description, const std::string& what) {
   if (h.is_none()) {
@@ -406,7 +410,9 @@ std::vector<int> labels_of(py::handle h, int num_vertices, int num_labels, const
   }
   if (py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__")) {
     *description = py::str(py::module_::import("os").attr("fspath")(h));
-    return api::labelling_from(*description, num_vertices, num_labels, section);
+    return api::labelling_from(*description, num_vertices, num_labels, section,
+                               "label the shape from it with rfcorr.labels_from_points(shape, reference, points=..., "
+                               "reference_points=...) and give its result as the shape's labels");
   }
   *description = "array";
   return to_index_list(h, what);
@@ -580,7 +586,25 @@ py::dict summary_dict(const eval::Summary& s) {
                   "within_005"_a = s.within_005, "within_010"_a = s.within_010, "auc"_a = s.auc);
 }
 
-py::dict evaluate_map(py::handle map_h, py::handle target_h, py::object truth_h, py::object symmetry_h, py::kwargs kwargs) {
+// Common points given as arrays (0-based) or files (eval.truth_base / labels.base), checked as the files are.
+correspondence::CommonPoints common_points_of(py::handle h, int num_vertices, int base, long expected,
+                                              const std::string& what) {
+  if (is_path(h)) return correspondence::read_common_points(fspath(h), num_vertices, base, expected);
+  correspondence::CommonPoints p = to_index_list(h, what);
+  for (size_t k = 0; k < p.size(); ++k)
+    if (p[k] < 0 || p[k] >= num_vertices)
+      throw InputError(what, "entry " + std::to_string(k), "vertex " + std::to_string(p[k]) + " is outside 0.." +
+                                                               std::to_string(num_vertices - 1) + " of the shape");
+  if (expected >= 0 && long(p.size()) != expected)
+    throw InputError(what, "", "has " + std::to_string(p.size()) + " common points, but the other shape's have " +
+                                   std::to_string(expected));
+  return p;
+}
+
+std::string name_of(py::handle h, const std::string& what) { return is_path(h) ? fspath(h) : what; }
+
+py::dict evaluate_map(py::handle map_h, py::handle target_h, py::object truth_h, py::object symmetry_h,
+                      py::object points_h, py::object sym_points_h, py::object truth_pairs_h, py::kwargs kwargs) {
   eval::EvalOptions options;
   Sections sections("rfcorr.evaluate");
   sections.add("eval", &options, true);
@@ -592,23 +616,61 @@ py::dict evaluate_map(py::handle map_h, py::handle target_h, py::object truth_h,
     if (map[m] < -1 || map[m] >= n)
       throw InputError("map", "entry " + std::to_string(m), "vertex " + std::to_string(map[m]) + " is outside 0.." +
                                                                std::to_string(n - 1) + " of the target");
-  auto is_path = [](py::handle h) { return py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__"); };
-  auto fspath = [](py::handle h) { return py::str(py::module_::import("os").attr("fspath")(h)).cast<std::string>(); };
-  eval::VertexMap truth = truth_h.is_none() ? eval::identity_truth(int(map.size()), n)
-                          : is_path(truth_h) ? eval::read_truth(fspath(truth_h), int(map.size()), n, options.truth_base)
-                                             : to_index_list(truth_h, "truth");
+  const int num_source = int(map.size());
+  const bool by_points = !points_h.is_none(), by_pairs = !truth_pairs_h.is_none();
+  if (int(by_points) + int(by_pairs) + int(!truth_h.is_none()) > 1)
+    throw UsageError("rfcorr.evaluate: give one ground truth: truth=, truth_pairs= or points=");
+  if (!sym_points_h.is_none() && !by_points) throw UsageError("rfcorr.evaluate: sym_points= belongs to points=");
+  if (!sym_points_h.is_none() && !symmetry_h.is_none())
+    throw UsageError("rfcorr.evaluate: give symmetry= or sym_points=, not both");
   eval::VertexMap sym = symmetry_h.is_none() ? eval::VertexMap()
                         : is_path(symmetry_h) ? eval::read_symmetry(fspath(symmetry_h), n, options.sym_base)
                                               : to_index_list(symmetry_h, "symmetry");
+  if (!sym.empty() && int(sym.size()) != n)
+    throw InputError("symmetry", "", "has " + std::to_string(sym.size()) + " entries, but the target has " +
+                                         std::to_string(n) + " vertices");
   eval::EvalResult r;
-  {
+  bool with_sym = !sym.empty();
+  if (by_points || by_pairs) {
+    eval::TruthPoints points;
+    if (by_points) {
+      if (!py::isinstance<py::tuple>(points_h) && !py::isinstance<py::list>(points_h))
+        throw UsageError("rfcorr.evaluate: points= takes two common-point files or arrays, (test's, target's)");
+      py::sequence pair = py::reinterpret_borrow<py::sequence>(points_h);
+      if (py::len(pair) != 2)
+        throw UsageError("rfcorr.evaluate: points= takes two common-point files or arrays, (test's, target's), got " +
+                         std::to_string(py::len(pair)));
+      const auto a = common_points_of(pair[0], num_source, options.truth_base, -1, "points[0]");
+      const auto b = common_points_of(pair[1], n, options.truth_base, long(a.size()), "points[1]");
+      const auto m = sym_points_h.is_none()
+                         ? correspondence::CommonPoints()
+                         : common_points_of(sym_points_h, n, options.truth_base, long(a.size()), "sym_points");
+      correspondence::PointPairs pp = correspondence::pair_common_points(
+          a, b, m, name_of(pair[0], "points[0]"), name_of(pair[1], "points[1]"),
+          sym_points_h.is_none() ? "" : name_of(sym_points_h, "sym_points"));
+      points = eval::TruthPoints{std::move(pp.source), std::move(pp.target), std::move(pp.mirror)};
+    } else {
+      if (!is_path(truth_pairs_h)) throw UsageError("rfcorr.evaluate: truth_pairs= takes a file of 'm n' pairs");
+      points = eval::read_truth_pairs(fspath(truth_pairs_h), num_source, n, options.truth_base);
+    }
+    if (!sym.empty()) eval::mirror_by_symmetry(points, sym, n);
+    {
+      LongCall call;
+      r = eval::evaluate_points(target->mesh, {map}, points, options)[0];
+    }
+    with_sym = !points.mirror.empty();
+  } else {
+    eval::VertexMap truth = truth_h.is_none()
+                                ? eval::identity_truth(num_source, n, "give truth=, truth_pairs= or points=")
+                            : is_path(truth_h) ? eval::read_truth(fspath(truth_h), num_source, n, options.truth_base)
+                                               : to_index_list(truth_h, "truth");
     LongCall call;
     r = eval::evaluate(target->mesh, map, truth, sym, options);
   }
   py::dict d = summary_dict(r.summary);
   d["vertices"] = to_numpy(r.vertices);
   d["errors"] = py::array_t<double>(py::ssize_t(r.error.size()), r.error.data());
-  if (!sym.empty()) {
+  if (with_sym) {
     d["symmetric"] = summary_dict(r.summary_sym);
     d["errors_symmetric"] = py::array_t<double>(py::ssize_t(r.error_sym.size()), r.error_sym.data());
   }
@@ -863,7 +925,39 @@ PYBIND11_MODULE(_rfcorr, m) {
   m.def("match", &match_shapes, "test"_a, "reference"_a, "forest"_a, "method"_a = "regularized",
         "reference_labels"_a = py::none(), "reference_free"_a = false, "sym"_a = py::none(),
         "return_details"_a = false);
-  m.def("evaluate", &evaluate_map, "map"_a, "target"_a, "truth"_a = py::none(), "symmetry"_a = py::none());
+  m.def("evaluate", &evaluate_map, "map"_a, "target"_a, "truth"_a = py::none(), "symmetry"_a = py::none(),
+        "points"_a = py::none(), "sym_points"_a = py::none(), "truth_pairs"_a = py::none());
+
+  m.def("labels_from_points", [](py::handle shape_h, py::handle reference_h, py::object points_h,
+                                 py::object reference_points_h, py::object pairs_h, py::kwargs kwargs) {
+    correspondence::LabelsOptions options;
+    Sections sections("rfcorr.labels_from_points");
+    sections.add("labels", &options, true);
+    sections.apply(kwargs);
+    const bool by_points = !points_h.is_none() || !reference_points_h.is_none();
+    if (by_points == !pairs_h.is_none())
+      throw UsageError("rfcorr.labels_from_points: give points= and reference_points=, or pairs=");
+    if (by_points && (points_h.is_none() || reference_points_h.is_none()))
+      throw UsageError("rfcorr.labels_from_points: points= and reference_points= go together");
+    ShapePtr shape = to_shape(shape_h, "shape"), reference = to_shape(reference_h, "reference");
+    const int n = shape->mesh.num_vertices(), num_R = reference->mesh.num_vertices();
+    correspondence::PointPairs pairs;
+    if (by_points) {
+      const auto a = common_points_of(points_h, n, options.base, -1, "points");
+      const auto b = common_points_of(reference_points_h, num_R, options.base, long(a.size()), "reference_points");
+      pairs = correspondence::pair_common_points(a, b, {}, name_of(points_h, "points"),
+                                                 name_of(reference_points_h, "reference_points"));
+    } else {
+      if (!is_path(pairs_h)) throw UsageError("rfcorr.labels_from_points: pairs= takes a file of 'shape-vertex reference-vertex' pairs");
+      pairs = correspondence::read_vertex_pairs(fspath(pairs_h), n, num_R, options.base);
+    }
+    std::vector<int> labels;
+    {
+      LongCall call;
+      labels = api::labels_from_correspondence(shape->mesh, pairs, options, shape->name);
+    }
+    return to_numpy(labels);
+  }, "shape"_a, "reference"_a, "points"_a = py::none(), "reference_points"_a = py::none(), "pairs"_a = py::none());
 
   m.def("colorize", [](py::handle test_h, py::handle reference_h, py::handle map_h) {
     ShapePtr test = to_shape(test_h, "test"), reference = to_shape(reference_h, "reference");

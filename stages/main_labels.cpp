@@ -2,27 +2,13 @@
 // correspondence files (docs/correspondence.md): for each vertex of the shape, a vertex of the reference.
 // Writes a text labelling for rfcorr-train --labels (one label per line, 0-based, -1 = unlabelled).
 
+#include "api/steps.hpp"
 #include "correspondence/correspondence.hpp"
-#include "geodesic/mesh_input.hpp"
-#include "io/output.hpp"
-#include "mesh/read.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
 using namespace rfcorr;
-
-namespace {
-
-// Through io::TextOutput: a temporary of this process, a checked close, the rename at the end of the call.
-void write_labels(const std::string& path, const std::vector<int>& labels) {
-  io::TextOutput out(path);
-  out << "# rfcorr-labels: label (0-based vertex of the reference) of each vertex, -1 = unlabelled\n";
-  for (int l : labels) out << l << "\n";
-  out.commit();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
@@ -47,35 +33,10 @@ int main(int argc, char** argv) {
       throw UsageError("give --points and --reference-points, or --pairs");
     if (points && (points_path.empty() || reference_points_path.empty()))
       throw UsageError("--points and --reference-points go together");
-    // A shape may be a point cloud (a file without faces): its labels need its points only.
-    auto load_shape = [](const std::string& path) {
-      if (!geodesic::is_hdf5_path(path)) {
-        mesh::TriMesh m = mesh::read_mesh(path);
-        if (m.is_point_cloud()) {
-          if (!m.V.allFinite()) throw InputError(path, "", "a point cloud with non-finite coordinates");
-          return m;
-        }
-      }
-      return geodesic::load_mesh(path);
-    };
-    const mesh::TriMesh shape = load_shape(mesh_path);
-    const int num_reference = load_shape(reference_path).num_vertices();
-    correspondence::PointPairs pairs;
-    if (points) {
-      const auto a = correspondence::read_common_points(points_path, shape.num_vertices(), section.base);
-      const auto r = correspondence::read_common_points(reference_points_path, num_reference, section.base, long(a.size()));
-      pairs = correspondence::pair_common_points(a, r, {}, points_path, reference_points_path);
-    } else {
-      pairs = correspondence::read_vertex_pairs(pairs_path, shape.num_vertices(), num_reference, section.base);
-    }
-    std::vector<int> labels = correspondence::labels_from_pairs(pairs, shape.num_vertices());
-    int covered = 0;
-    for (int l : labels) covered += l >= 0;
-    int filled = section.uncovered == correspondence::Uncovered::kNearest ? correspondence::fill_from_nearest(shape, labels) : 0;
-    log::info(std::to_string(covered) + " of " + std::to_string(shape.num_vertices()) + " vertices named by " +
-              std::to_string(pairs.size()) + " correspondences; " + std::to_string(filled) +
-              " labelled from the nearest named vertex, " +
-              std::to_string(shape.num_vertices() - covered - filled) + " unlabelled");
-    write_labels(out_path, labels);
+    const mesh::TriMesh shape = api::read_labelled_shape(mesh_path);
+    const int num_reference = api::read_labelled_shape(reference_path).num_vertices();
+    const correspondence::PointPairs pairs = api::read_correspondence(
+        {points_path, reference_points_path, pairs_path}, shape.num_vertices(), num_reference, section);
+    api::write_labelling(out_path, api::labels_from_correspondence(shape, pairs, section, mesh_path), cli.program());
   });
 }

@@ -10,6 +10,7 @@
 
 #include "fmap/map_io.hpp"
 #include "api/match.hpp"
+#include "api/steps.hpp"
 #include "api/work_cache.hpp"
 #include "eval/inputs.hpp"
 #include "forest/forest.hpp"
@@ -41,7 +42,8 @@ Eigen::Map<const Eigen::VectorXi> as_vector(const std::vector<int>& v) {
 
 int main(int argc, char** argv) {
   stage::tune_process(argv);
-  std::vector<std::string> train_paths, label_specs, test_paths;
+  std::vector<std::string> train_paths, label_specs, test_paths, train_points, train_pairs;
+  std::string reference_points;
   std::string reference_path, reference_labels, work_dir, out_dir, method_text = "regularized", sym_text = "auto";
   bool reference_free = false;
   spectral::SpectrumOptions spectrum_options;
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
   forest::PredictOptions predict;
   api::MatchOptions match_options;
   symmetry::SymmetryOptions symmetry_options;
+  correspondence::LabelsOptions labels_options;
   stage::Cli cli(
       stage::stage_info("match"),
       "Matches test meshes to a reference in one call: spectra and WKS tables of every shape, a forest on the\n"
@@ -71,11 +74,24 @@ int main(int argc, char** argv) {
       "with --sym: by default with the reference's own symmetry map, computed as rfcorr-symmetry computes it on\n"
       "its spectrum and cached in the work folder (not used, with a warning, when the reflected surface lies\n"
       "farther than fmap.orientation_max_residual from the surface: a pose that is not mirror-symmetric).\n"
-      "OUT/T.map.h5 records whether the side was decided (attribute side_decided).");
+      "OUT/T.map.h5 records whether the side was decided (attribute side_decided).\n"
+      "Training shapes that do not share the reference's mesh (scans, remeshes, FAUST_r): --train-points with\n"
+      "--reference-points (common-point files such as NAME.vts: line k of each names the shape's vertex at common\n"
+      "point k), or --train-pairs ('shape-vertex reference-vertex' per line), label each training mesh by the\n"
+      "reference's vertices as rfcorr-labels does (labels section; cached in the work folder); the label set is\n"
+      "then the reference's vertices.");
   cli.add_paths("--train", &train_paths, "training meshes; the first is the canonical shape (its vertices are the labels)");
   cli.add_paths("--labels", &label_specs,
                 "one labelling per --train mesh, in order: 'identity' or a file (one label per vertex, or 'vertex "
                 "label' pairs; train.label_base)",
+                false);
+  cli.add_paths("--train-points", &train_points,
+                "one common-point file per --train mesh, in order (e.g. FAUST_r NAME.vts; labels.base), or 'identity' "
+                "for a mesh in vertex correspondence with the reference; with --reference-points",
+                false);
+  cli.add_path("--reference-points", &reference_points, "the reference's common-point file (with --train-points)", false);
+  cli.add_paths("--train-pairs", &train_pairs,
+                "one 'shape-vertex reference-vertex' pair file per --train mesh, in order (labels.base), or 'identity'",
                 false);
   cli.add_path("--reference", &reference_path, "the reference mesh R (carries the forest's labels: usually the first training mesh; with "
                "--reference-free, any shape)");
@@ -100,6 +116,7 @@ int main(int argc, char** argv) {
   cli.add_section("predict", &predict);
   match_options.for_each_section([&](const char* name, auto& section) { cli.add_section(name, &section); });
   cli.add_section("symmetry", &symmetry_options);
+  cli.add_section("labels", &labels_options);
   return stage::run(cli, argc, argv, [&] {
     const api::MatchMethod method = api::parse_match_method(method_text, "--method");
     forest::validate(predict);
@@ -109,6 +126,38 @@ int main(int argc, char** argv) {
     if (!label_specs.empty() && label_specs.size() != train_paths.size())
       throw UsageError("--labels names " + std::to_string(label_specs.size()) + " labellings for " +
                        std::to_string(train_paths.size()) + " --train meshes (give one per mesh, 'identity' for none)");
+    for (const std::string& spec : label_specs)
+      if (api::is_common_point_file(spec))
+        throw UsageError("--labels " + spec + ": a common-point file (line k names the shape's own vertex at common "
+                         "point k), not a labelling (one label per vertex): give it to --train-points, with the "
+                         "reference's to --reference-points");
+    if (api::is_common_point_file(reference_labels))
+      throw UsageError("--reference-labels " + reference_labels + ": a common-point file, not a labelling: give "
+                       "it to --reference-points, with the training meshes' to --train-points");
+    // Correspondence files: each training mesh labelled by the reference's vertices, as rfcorr-labels does.
+    const bool by_points = !train_points.empty() || !reference_points.empty(), by_pairs = !train_pairs.empty();
+    if (by_points && by_pairs) throw UsageError("give --train-points (with --reference-points) or --train-pairs, not both");
+    if (by_points && (train_points.empty() || reference_points.empty()))
+      throw UsageError("--train-points and --reference-points go together (the training meshes' common points and "
+                       "the reference's)");
+    const std::vector<std::string>& correspondence_files = by_points ? train_points : train_pairs;
+    if (by_points || by_pairs) {
+      const std::string flag = by_points ? "--train-points" : "--train-pairs";
+      if (!label_specs.empty())
+        throw UsageError("give --labels or " + flag + ", not both (" + flag + " makes the labels of the training meshes)");
+      if (correspondence_files.size() != train_paths.size())
+        throw UsageError(flag + " names " + std::to_string(correspondence_files.size()) + " files for " +
+                         std::to_string(train_paths.size()) + " --train meshes (give one per mesh, 'identity' for a mesh "
+                         "in vertex correspondence with the reference)");
+      if (!reference_labels.empty())
+        throw UsageError("--reference-labels with " + flag + ": the labels are then the reference's own vertices");
+      if (reference_free)
+        throw UsageError(flag + " with --reference-free: the correspondence files label the training meshes by the "
+                         "reference's vertices, and without a reference no vertex carries a label");
+      if (train.label_base != 0)
+        throw UsageError("train.label_base applies to --labels files; the labels " + flag +
+                         " makes are 0-based (labels.base is the index base of the correspondence files)");
+    }
     const std::vector<std::string> names = api::map_output_names(test_paths);  // before any work
     std::error_code ec;
     fs::create_directories(out_dir, ec);
@@ -120,10 +169,31 @@ int main(int argc, char** argv) {
     for (const auto& p : train_paths) training.push_back(api::cached_shape(p, spectrum_options, wks_options, cache));
     std::vector<const api::CachedShape*> shapes;
     for (const auto& s : training) shapes.push_back(&s);
+    api::CachedShape reference = api::cached_shape(reference_path, spectrum_options, wks_options, cache);
+    auto same_file = [](const std::string& a, const std::string& b) {
+      return fs::weakly_canonical(a) == fs::weakly_canonical(b);
+    };
+    if (!correspondence_files.empty()) {
+      // The label set is the reference's vertices; the reference itself, and 'identity' entries, are the identity.
+      const int num_R = reference.spectrum.num_vertices();
+      if (train.num_labels == 0) train.num_labels = num_R;
+      if (train.num_labels != num_R)
+        throw UsageError("train.num_labels = " + std::to_string(train.num_labels) + " with correspondence files: the "
+                         "labels are the reference's " + std::to_string(num_R) + " vertices");
+      for (size_t i = 0; i < train_paths.size(); ++i) {
+        const std::string& f = correspondence_files[i];
+        if (f == "identity" || same_file(train_paths[i], reference_path)) {
+          label_specs.push_back("identity");
+          continue;
+        }
+        const api::CorrespondenceFiles files =
+            by_points ? api::CorrespondenceFiles{f, reference_points, ""} : api::CorrespondenceFiles{"", "", f};
+        label_specs.push_back(api::cached_labelling(train_paths[i], reference_path, num_R, files, labels_options, cache));
+      }
+    }
     std::string forest_path;
     const forest::Forest forest = api::cached_forest(shapes, label_specs, train, cache, &forest_path);
 
-    api::CachedShape reference = api::cached_shape(reference_path, spectrum_options, wks_options, cache);
     // With a reference, R's labels: its own file, else its --labels entry as a training mesh, else the
     // identity. Without one, R's prediction instead.
     std::vector<int> label_of_R;
@@ -134,7 +204,7 @@ int main(int argc, char** argv) {
     } else {
       std::string reference_spec = reference_labels;
       for (size_t i = 0; reference_spec.empty() && i < train_paths.size(); ++i)
-        if (fs::weakly_canonical(train_paths[i]) == fs::weakly_canonical(reference_path) && !label_specs.empty())
+        if (same_file(train_paths[i], reference_path) && !label_specs.empty())
           reference_spec = label_specs[i];
       label_of_R = api::labelling_from(reference_spec, reference.spectrum.num_vertices(), forest.num_labels, train);
     }

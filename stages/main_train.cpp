@@ -79,7 +79,9 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < tables.size(); ++i) {
       forest::TrainingShape shape{shape_name(wks_paths[i]), &tables[i], {}, "identity"};
       if (!label_paths.empty() && label_paths[i] != "identity") {
-        shape.labels = forest::read_labelling(label_paths[i], tables[i].num_vertices(), num_labels, section.label_base);
+        shape.labels = api::labelling_from(label_paths[i], tables[i].num_vertices(), num_labels, section,
+                                           "label the shape from it with rfcorr-labels --points FILE --reference-points "
+                                           "REFERENCE.vts, and give its output to --labels");
         shape.labelling = label_paths[i];
         inputs.push_back(label_paths[i]);
       }

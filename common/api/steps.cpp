@@ -1,11 +1,15 @@
 #include "api/steps.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 
 #include "fmap/orientation.hpp"
 #include "forest/labelling.hpp"
+#include "geodesic/mesh_input.hpp"
 #include "geodesic/solver.hpp"
+#include "mesh/read.hpp"
 #include "io/output.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -98,9 +102,62 @@ sampling::FpsResult farthest_points(const mesh::TriMesh& mesh, const sampling::F
   return sampling::farthest_points_geodesic(*solver, options.num_samples, options.seed);
 }
 
-std::vector<int> labelling_from(const std::string& spec, int num_vertices, int num_labels, const TrainSection& section) {
+bool is_common_point_file(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".vts";
+}
+
+std::vector<int> labelling_from(const std::string& spec, int num_vertices, int num_labels, const TrainSection& section,
+                                const std::string& points_hint) {
   if (spec.empty() || spec == "identity") return {};
+  if (is_common_point_file(spec))
+    throw UsageError(spec + ": a common-point file (line k names the shape's own vertex at common point k), not a "
+                     "labelling (one label per vertex): " + points_hint);
   return forest::read_labelling(spec, num_vertices, num_labels, section.label_base);
+}
+
+correspondence::PointPairs read_correspondence(const CorrespondenceFiles& files, int num_shape, int num_reference,
+                                               const correspondence::LabelsOptions& options) {
+  using namespace correspondence;
+  if (files.pairs.empty()) {
+    const CommonPoints a = read_common_points(files.points, num_shape, options.base);
+    const CommonPoints r = read_common_points(files.reference_points, num_reference, options.base, long(a.size()));
+    return pair_common_points(a, r, {}, files.points, files.reference_points);
+  }
+  return read_vertex_pairs(files.pairs, num_shape, num_reference, options.base);
+}
+
+std::vector<int> labels_from_correspondence(const mesh::TriMesh& shape, const correspondence::PointPairs& pairs,
+                                            const correspondence::LabelsOptions& options, const std::string& name) {
+  std::vector<int> labels = correspondence::labels_from_pairs(pairs, shape.num_vertices());
+  int covered = 0;
+  for (int l : labels) covered += l >= 0;
+  const int filled =
+      options.uncovered == correspondence::Uncovered::kNearest ? correspondence::fill_from_nearest(shape, labels) : 0;
+  log::info(name + ": " + std::to_string(covered) + " of " + std::to_string(shape.num_vertices()) +
+            " vertices named by " + std::to_string(pairs.size()) + " correspondences; " + std::to_string(filled) +
+            " labelled from the nearest named vertex, " + std::to_string(shape.num_vertices() - covered - filled) +
+            " unlabelled");
+  return labels;
+}
+
+mesh::TriMesh read_labelled_shape(const std::string& path) {
+  if (!geodesic::is_hdf5_path(path)) {
+    mesh::TriMesh m = mesh::read_mesh(path);
+    if (m.is_point_cloud()) {
+      if (!m.V.allFinite()) throw InputError(path, "", "a point cloud with non-finite coordinates");
+      return m;
+    }
+  }
+  return geodesic::load_mesh(path);
+}
+
+void write_labelling(const std::string& path, const std::vector<int>& labels, const std::string& program) {
+  io::TextOutput out(path);
+  out << "# " << program << ": label (0-based vertex of the reference) of each vertex, -1 = unlabelled\n";
+  for (int l : labels) out << l << "\n";
+  out.commit();
 }
 
 }  // namespace rfcorr::api

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config/options.hpp"
+#include "correspondence/correspondence.hpp"
 #include "fmap/confidence.hpp"
 #include "geodesic/solver.hpp"
 #include "forest/forest.hpp"
@@ -89,7 +90,46 @@ struct TrainSection {
 
 /// A labelling given by name as rfcorr-train takes it: "identity" (or empty) is the identity, anything else a
 /// labelling file (forest::read_labelling, with the section's label_base).
+/// @param[in] points_hint  how the caller's front takes common-point files (e.g. "give it to --train-points, with
+///                         the reference's to --reference-points"), for the refusal of one given as a labelling
 /// @return the labels (empty = identity)
-std::vector<int> labelling_from(const std::string& spec, int num_vertices, int num_labels, const TrainSection& section);
+/// @throws UsageError naming the file and points_hint for a common-point file (is_common_point_file)
+std::vector<int> labelling_from(const std::string& spec, int num_vertices, int num_labels, const TrainSection& section,
+                                const std::string& points_hint = "label the shape from it with rfcorr-labels --points");
+
+/// Whether a file is a common-point file (FAUST_r's NAME.vts: line k names the shape's own vertex at common
+/// point k): one index per line like a labelling, but indices of the shape, not labels, so read as a labelling
+/// it gives wrong labels without an error whenever its length happens to be the shape's vertex count.
+bool is_common_point_file(const std::string& path);
+
+/// The correspondence files a training shape is labelled from when it does not share the reference's mesh
+/// (rfcorr-labels): both shapes' common points, or pairs.
+struct CorrespondenceFiles {
+  std::string points, reference_points;  ///< line k of each: the shape's / the reference's vertex at point k
+  std::string pairs;                     ///< or 'shape-vertex reference-vertex' per line
+};
+
+/// Reads the point pairs of a shape and the reference from their correspondence files, as rfcorr-labels reads
+/// them (correspondence::read_common_points with the point counts checked against each other, or
+/// read_vertex_pairs), with the "labels" section's base.
+/// @throws InputError "FILE: line N: ..." for indices out of range, counts that differ, malformed lines
+correspondence::PointPairs read_correspondence(const CorrespondenceFiles& files, int num_shape, int num_reference,
+                                               const correspondence::LabelsOptions& options);
+
+/// rfcorr-labels' labelling of a shape from point pairs: each named vertex labelled by its reference vertex
+/// (the first pair naming it), the others as labels.uncovered says (the nearest named vertex, or -1); the
+/// counts logged as information.
+/// @param[in] shape  the shape (its edges, or its points' neighbours for a point cloud, for the nearest fill)
+/// @param[in] name   the shape's name for the log
+std::vector<int> labels_from_correspondence(const mesh::TriMesh& shape, const correspondence::PointPairs& pairs,
+                                            const correspondence::LabelsOptions& options, const std::string& name);
+
+/// A shape for labelling as rfcorr-labels reads --mesh: a mesh file, a point cloud (a file without faces: its
+/// labels need its points only) or a spectrum artifact's mesh.
+mesh::TriMesh read_labelled_shape(const std::string& path);
+
+/// Writes a labelling as rfcorr-labels does (text, one 0-based label per line, -1 = unlabelled, a '#' header;
+/// rfcorr-train --labels with train.label_base 0 reads it).
+void write_labelling(const std::string& path, const std::vector<int>& labels, const std::string& program);
 
 }  // namespace rfcorr::api

@@ -123,6 +123,29 @@ forest::Forest cached_forest(const std::vector<const CachedShape*>& shapes, cons
   return f;
 }
 
+std::string cached_labelling(const std::string& mesh_path, const std::string& reference_path, int num_reference,
+                             const CorrespondenceFiles& files, const correspondence::LabelsOptions& options,
+                             CacheContext& context) {
+  ensure_dir(context.work_dir);
+  io::ImmediateOutputs immediate;  // rfcorr-train reads it within this call
+  const nlohmann::json config = {{"labels", section_json("labels", options)}};
+  std::string key_text = config.dump() + " " + std::to_string(num_reference);
+  for (const std::string& f : {mesh_path, reference_path, files.points, files.reference_points, files.pairs})
+    key_text += " " + (f.empty() ? std::string("-") : std::string(io::describe_input(f)["hash64"]));
+  const std::string path = (fs::path(context.work_dir) /
+                            (fs::path(mesh_path).stem().string() + "." + text_key(key_text) + ".labels.txt"))
+                               .string();
+  context.reused = fs::exists(path);
+  if (context.reused) {
+    log::info(mesh_path + ": reusing its labels " + path);
+    return path;
+  }
+  const mesh::TriMesh shape = read_labelled_shape(mesh_path);
+  const correspondence::PointPairs pairs = read_correspondence(files, shape.num_vertices(), num_reference, options);
+  write_labelling(path, labels_from_correspondence(shape, pairs, options, mesh_path), context.program);
+  return path;
+}
+
 std::string cached_symmetry(const CachedShape& shape, const symmetry::SymmetryOptions& options, CacheContext& context) {
   ensure_dir(context.work_dir);
   io::ImmediateOutputs immediate;  // read back within this call

@@ -56,6 +56,17 @@ CachedShape cached_shape(const std::string& mesh_path, const spectral::SpectrumO
 forest::Forest cached_forest(const std::vector<const CachedShape*>& shapes, const std::vector<std::string>& labelling,
                              const TrainSection& section, CacheContext& context, std::string* forest_path);
 
+/// The labelling of a training mesh from its correspondence files as rfcorr-labels writes it (read_correspondence,
+/// labels_from_correspondence), in the work folder as `<stem>.<key>.labels.txt`, the key of the mesh's, the
+/// files' and the reference's content and the "labels" section: read from there when made before.
+/// @param[in] mesh_path       the training mesh (as rfcorr-labels --mesh)
+/// @param[in] reference_path  the reference mesh (its vertices are the labels)
+/// @param[in] num_reference   its vertex count
+/// @return the labelling file's path (for rfcorr-train's --labels, train.label_base 0)
+std::string cached_labelling(const std::string& mesh_path, const std::string& reference_path, int num_reference,
+                             const CorrespondenceFiles& files, const correspondence::LabelsOptions& options,
+                             CacheContext& context);
+
 /// The symmetry map of a shape as the pipelines compute a shape's own (rfcorr-symmetry on its spectrum
 /// artifact: symmetry::compute_symmetry on the spectrum's unit-area mesh), read from the work folder when
 /// computed before from the same spectrum and "symmetry" section, else computed and written there.

@@ -16,11 +16,11 @@ VertexMap read_map(const std::string& path, int num_target, int base, const std:
   return sampling::read_vertex_list(path, base, num_target);
 }
 
-VertexMap identity_truth(int num_source, int num_target) {
+VertexMap identity_truth(int num_source, int num_target, const std::string& hint) {
   if (num_source != num_target)
     throw InputError("ground truth", "", "the identity needs equal vertex counts, but the map has " +
                                              std::to_string(num_source) + " entries and the target " +
-                                             std::to_string(num_target) + " vertices (give --truth)");
+                                             std::to_string(num_target) + " vertices (" + hint + ")");
   VertexMap g(static_cast<size_t>(num_source));
   for (int i = 0; i < num_source; ++i) g[size_t(i)] = i;
   return g;

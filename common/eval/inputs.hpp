@@ -35,7 +35,9 @@ VertexMap read_truth(const std::string& path, int num_source, int num_target, in
 
 /// The identity M -> N, for shapes in vertex correspondence (TOSCA within a class, KIDS).
 /// @throws InputError when the vertex counts differ
-VertexMap identity_truth(int num_source, int num_target);
+/// @param[in] hint  how the caller's front gives a ground truth, for the message
+VertexMap identity_truth(int num_source, int num_target,
+                         const std::string& hint = "give --truth, --truth-pairs or --points");
 
 /// Reads a symmetry map of N: an HDF5 "symmetry" artifact (dataset `symmetry`, int32 [#V_N], 0-based, -1 =
 /// none) or text with one index per entry (`base`; an entry of base - 1, e.g. 0 in TOPKIDS kidNN_sym.txt,

@@ -31,6 +31,7 @@ from ._rfcorr import (Error, Forest, InputError, IoError, NumericalError, Shape,
                       defaults, set_quiet, set_threads)
 
 __all__ = ["read_mesh", "spectrum", "wks", "fps", "geodesics", "Shape", "Forest", "WksTable", "match", "evaluate",
+           "labels_from_points",
            "colorize", "write_viewer", "defaults", "set_quiet", "set_threads", "Error", "InputError", "UsageError",
            "NumericalError", "IoError"]
 
@@ -128,7 +129,7 @@ def match(test, reference, forest, method="regularized", reference_labels=None, 
                        reference_free=reference_free, sym=sym, return_details=return_details, **sections)
 
 
-def evaluate(map, target, truth=None, symmetry=None, **options):
+def evaluate(map, target, truth=None, symmetry=None, points=None, sym_points=None, truth_pairs=None, **options):
     """The geodesic error of a point map M -> N against the ground truth (rfcorr-eval, paper Eq. 19):
     ``d_N(map[m], truth[m]) / sqrt(Area(N))`` on a seeded sample of the test vertices (``num_samples``).
 
@@ -137,10 +138,32 @@ def evaluate(map, target, truth=None, symmetry=None, **options):
     it); ``symmetry``: N's left/right map for symmetry-aware errors. Keywords: the "eval" section's keys
     (method exact|heat, num_samples, seed, ...).
 
+    Shapes that do not share a mesh (rfcorr-eval's --points, --sym-points, --truth-pairs): ``points=(A, B)``,
+    the common points of M and of N (files such as FAUST_r's NAME.vts, read with ``truth_base``, default 1, or
+    0-based int arrays; entry k of each is the shape's vertex at common point k), every point evaluated;
+    ``sym_points``: N's mirrored common points (NAME.sym.vts); ``truth_pairs``: a file of "m n" pairs.
+
     Returns a dict: mean, within_005, within_010, auc, count, the evaluated vertices and their errors, and
     the same under "symmetric" when a symmetry map is given.
     """
-    return _core.evaluate(map, target, truth=truth, symmetry=symmetry, **options)
+    return _core.evaluate(map, target, truth=truth, symmetry=symmetry, points=points, sym_points=sym_points,
+                          truth_pairs=truth_pairs, **options)
+
+
+def labels_from_points(shape, reference, points=None, reference_points=None, pairs=None, **options):
+    """The labels of a training shape that does not share the reference's mesh, as rfcorr-labels makes them:
+    each vertex labelled by a vertex of the reference, for ``Forest.train(..., labels=[...])`` with the
+    reference as the first (canonical) shape.
+
+    ``points``, ``reference_points``: the two shapes' common points (files such as FAUST_r's NAME.vts, read
+    with ``base``, default 1, or 0-based int arrays; entry k of each is the shape's vertex at common point k),
+    or ``pairs``: a file of "shape-vertex reference-vertex" pairs. Keywords: the "labels" section's keys
+    (base, uncovered nearest|exclude: what the vertices no point names get).
+
+    Returns an int32 array, one label per vertex of ``shape`` (-1 = unlabelled).
+    """
+    return _core.labels_from_points(shape, reference, points=points, reference_points=reference_points, pairs=pairs,
+                                    **options)
 
 
 def colorize(test, reference, map):

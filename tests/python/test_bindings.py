@@ -209,12 +209,12 @@ def test_defaults_are_the_stages(tmp):
     config = json.load(open(os.path.join(SOURCE, "configs", "default.json")))
     printed = json.loads(stage("match", "--print-config").stdout)
     for section in ["spectrum", "wks", "train", "predict", "fps", "geodesics", "gtmatch", "fmap", "refine", "symmetry",
-                    "eval"]:
+                    "labels", "eval"]:
         assert rfcorr.defaults(section) == config[section], section
         if section in printed:
             assert printed[section] == config[section], section
-    assert sorted(printed) == ["fmap", "fps", "geodesics", "gtmatch", "predict", "refine", "spectrum", "symmetry",
-                               "train", "wks"]
+    assert sorted(printed) == ["fmap", "fps", "geodesics", "gtmatch", "labels", "predict", "refine", "spectrum",
+                               "symmetry", "train", "wks"]
 
 
 def test_arguments_are_checked_as_the_stages_check_them(wolves, wolf0):
