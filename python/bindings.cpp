@@ -24,6 +24,7 @@
 #include "forest/forest_io.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
+#include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
 #include "mesh/read.hpp"
@@ -444,6 +445,13 @@ PyForest train_forest(py::sequence shapes, py::object labels, py::kwargs kwargs)
   if (!labels.is_none() && py::len(labels) != list.size())
     throw UsageError("rfcorr.Forest.train: labels names " + std::to_string(py::len(labels)) + " labellings for " +
                      std::to_string(list.size()) + " shapes (give one per shape, None for the identity)");
+  // The labelling files before any WKS table is computed.
+  if (!labels.is_none())
+    for (size_t i = 0; i < list.size(); ++i) {
+      py::handle l = py::reinterpret_borrow<py::sequence>(labels)[i];
+      if (is_path(l) && fspath(l) != "identity")
+        io::require_readable(fspath(l), "rfcorr.Forest.train(labels[" + std::to_string(i) + "]=...)");
+    }
   {
     LongCall call;
     for (size_t i = 0; i < list.size(); ++i)
@@ -497,6 +505,10 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
   if (reference_free && !reference_labels.is_none())
     throw UsageError("rfcorr.match: reference_labels with reference_free=True: without a reference the labels relate "
                      "the two predictions, and no vertex of the reference carries one");
+  // The files before any spectrum is computed.
+  if (sym_from == SymFrom::kPath) io::require_readable(fspath(sym_h), "rfcorr.match(sym=...)");
+  if (is_path(reference_labels) && fspath(reference_labels) != "identity")
+    io::require_readable(fspath(reference_labels), "rfcorr.match(reference_labels=...)");
   {
     LongCall call;
     test->get_wks();

@@ -159,6 +159,23 @@ int main(int argc, char** argv) {
                          " makes are 0-based (labels.base is the index base of the correspondence files)");
     }
     const std::vector<std::string> names = api::map_output_names(test_paths);  // before any work
+    // Every file the call reads, and the folders it writes, before any spectrum is computed: a typo in the
+    // last --test costs nothing.
+    auto readable = [](const std::vector<std::string>& paths, const std::string& flag) {
+      for (const std::string& p : paths)
+        if (p != "identity") io::require_readable(p, flag);
+    };
+    readable(train_paths, "--train");
+    readable(label_specs, "--labels");
+    readable({reference_path}, "--reference");
+    if (!reference_labels.empty() && reference_labels != "identity") readable({reference_labels}, "--reference-labels");
+    readable(train_points, "--train-points");
+    if (!reference_points.empty()) readable({reference_points}, "--reference-points");
+    readable(train_pairs, "--train-pairs");
+    readable(test_paths, "--test");
+    if (sym_text != "auto" && sym_text != "none") readable({sym_text}, "--sym");
+    io::require_writable_folder(work_dir, "--work");
+    io::require_writable_folder(out_dir, "--out");
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (ec) throw IoError(out_dir + ": cannot create the output folder: " + ec.message());

@@ -198,6 +198,27 @@ void check_input_path(const std::string& path, const std::string& flag) {
     throw InputError(path, "", std::string("is ") + kind + ", not a regular file (" + flag + " needs a file)");
 }
 
+void require_readable(const std::string& path, const std::string& what) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+    throw IoError(path + ": " + (errno == ENOENT ? std::string("no such file") : std::strerror(errno)) + " (" + what + ")");
+  if (S_ISDIR(st.st_mode)) throw IoError(path + ": is a folder, not a file (" + what + ")");
+  check_input_path(path, what);
+  if (::access(path.c_str(), R_OK) != 0)
+    throw IoError(path + ": cannot open for reading: " + std::strerror(errno) + " (" + what + ")");
+}
+
+void require_writable_folder(const std::string& path, const std::string& what) {
+  fs::path p = fs::absolute(fs::path(path)).lexically_normal();
+  // The folder itself, or the nearest parent that exists: the one the call's create_directories starts from.
+  std::error_code ec;
+  while (!fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
+  if (!fs::is_directory(p, ec))
+    throw IoError(path + ": cannot create the folder: " + p.string() + " is not a folder (" + what + ")");
+  if (::access(p.c_str(), W_OK | X_OK) != 0)
+    throw IoError(path + ": cannot write into " + p.string() + ": " + std::strerror(errno) + " (" + what + ")");
+}
+
 OutputFile::OutputFile(const std::string& path) : path_(path) {
   const fs::path target = resolve_target(path, "");
   check_target(target, path, "");

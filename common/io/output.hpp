@@ -118,6 +118,17 @@ void check_output_path(const std::string& path, const std::string& flag);
 /// (opening a FIFO would block). Missing files and folders are left to the reader's own message.
 void check_input_path(const std::string& path, const std::string& flag);
 
+/// Checks, before any work, that an input file can be read: IoError "PATH: no such file (WHAT)" when it is
+/// missing, "PATH: is a folder, not a file (WHAT)", "PATH: cannot open for reading: <cause> (WHAT)"; and
+/// check_input_path's refusals. A call that reads many files checks them all first, so a typo in the last
+/// one costs no computation.
+/// @param[in] what  how the caller's front named it ("--test", "rfcorr.match(sym=...)")
+void require_readable(const std::string& path, const std::string& what);
+
+/// Checks, before any work, that a folder the call creates or writes into can be written: IoError naming it
+/// and `what` when it (or, when it does not exist yet, its nearest existing parent) is not a writable folder.
+void require_writable_folder(const std::string& path, const std::string& what);
+
 /// The part of a temporary's name before `.tmp.PID.N` for the output `target`: its file name, or when that
 /// would not fit NAME_MAX, a prefix of it and a hash of the whole name.
 std::string temporary_stem(const std::string& target);

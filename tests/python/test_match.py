@@ -322,3 +322,44 @@ def test_python_match_decides_the_side_as_the_stages_with_sym(tmp, wolves, mirro
         rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, sym=np.arange(10))
     with pytest.raises(rfcorr.InputError, match="entry 0: 4344 is not a vertex of the reference"):
         rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, sym=np.full(4344, 4344))
+
+
+def test_rfcorr_match_checks_every_path_before_any_work(tmp, wolves):
+    work, out = os.path.join(tmp, "w-early"), os.path.join(tmp, "o-early")
+    good = ["--train", wolves["wolf0"][0], wolves["wolf1"][0], "--reference", wolves["wolf0"][0]]
+    typo = os.path.join(tmp, "wolf9.off")
+    cases = [
+        (["--test", wolves["wolf2"][0], typo], f"{typo}: no such file (--test)"),  # the last --test
+        (["--train", typo, "--test", wolves["wolf2"][0]], f"{typo}: no such file (--train)"),
+        (["--test", wolves["wolf2"][0], "--labels", "identity", typo], f"{typo}: no such file (--labels)"),
+        (["--test", wolves["wolf2"][0], "--sym", typo], f"{typo}: no such file (--sym)"),
+        (["--test", wolves["wolf2"][0], "--reference-labels", typo], f"{typo}: no such file (--reference-labels)"),
+        (["--test", wolves["wolf2"][0], "--sym", tmp], f"{tmp}: is a folder, not a file (--sym)"),
+    ]
+    for extra, expected in cases:
+        args = list(good)
+        if extra[0] == "--train":  # replaces the second training mesh
+            args = ["--train", wolves["wolf0"][0], extra[1], "--reference", wolves["wolf0"][0]] + extra[2:]
+        else:
+            args += extra
+        message, code = stage_error("match", *args, "--work", work, "--out", out)
+        assert expected in message, (extra, message)
+        assert not os.path.exists(work) and not os.path.exists(out)  # nothing computed, nothing made
+    # The folders the call writes: a file where a folder is needed is refused before any work.
+    blocker = os.path.join(tmp, "a-file")
+    open(blocker, "w").write("x")
+    message, _ = stage_error("match", *good, "--test", wolves["wolf2"][0], "--work", os.path.join(blocker, "w"),
+                             "--out", out)
+    assert "is not a folder (--work)" in message and not os.path.exists(out)
+
+
+def test_python_checks_files_before_any_work_and_names_the_keyword(tmp, wolves, py_forest):
+    forest, shapes = py_forest
+    fresh = rfcorr.Shape.read(wolves["wolf2"][0])
+    missing = os.path.join(tmp, "missing.h5")
+    with pytest.raises(rfcorr.IoError, match=r"missing.h5: no such file \(rfcorr.match\(sym=...\)\)"):
+        rfcorr.match(fresh, shapes["wolf0"], forest, sym=missing)
+    with pytest.raises(rfcorr.IoError, match=r"no such file \(rfcorr.match\(reference_labels=...\)\)"):
+        rfcorr.match(fresh, shapes["wolf0"], forest, reference_labels=missing)
+    with pytest.raises(rfcorr.IoError, match=r"no such file \(rfcorr.Forest.train\(labels\[1\]=...\)\)"):
+        rfcorr.Forest.train([fresh, rfcorr.Shape.read(wolves["wolf1"][0])], labels=[None, missing])
