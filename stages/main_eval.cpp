@@ -2,6 +2,7 @@
 // cumulative curve and summary figures. rfcorr-eval combine: many evaluations pooled into one curve per
 // method, its table and plot.
 #include <filesystem>
+#include <iostream>
 
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
@@ -19,10 +20,11 @@ namespace {
 
 std::string percent(double x) { return std::to_string(100 * x).substr(0, 5) + "%"; }
 
+// The figures are the call's result, not its progress: on stdout, which --quiet (stderr only) leaves alone.
 void report(const std::string& what, const eval::Summary& s) {
-  log::info(what + ": mean " + std::to_string(s.mean) + ", within 0.05: " + percent(s.within_005) +
-            ", within 0.1: " + percent(s.within_010) + ", AUC " + std::to_string(s.auc) +
-            (s.unreachable ? ", unreachable " + std::to_string(s.unreachable) : ""));
+  std::cout << what << ": mean " << std::to_string(s.mean) << ", within 0.05: " << percent(s.within_005)
+            << ", within 0.1: " << percent(s.within_010) << ", AUC " << std::to_string(s.auc)
+            << (s.unreachable ? ", unreachable " + std::to_string(s.unreachable) : "") << std::endl;
 }
 
 int combine(int argc, char** argv) {
@@ -112,6 +114,7 @@ int main(int argc, char** argv) {
       spectral::refuse_point_cloud(target_path, "eval.method = exact (CGAL shortest paths)", "use eval.method = heat");
     mesh::TriMesh target = geodesic::load_mesh(target_path);
     const int n = target.num_vertices();
+    for (const std::string& m : map_paths) fmap::check_map_target(m, target, "--target " + target_path);
     std::vector<eval::VertexMap> maps;
     for (size_t i = 0; i < K; ++i) {
       const std::string dataset = map_datasets.empty() ? "map" : map_datasets[map_datasets.size() == 1 ? 0 : i];
@@ -166,7 +169,7 @@ int main(int argc, char** argv) {
         info.map_confidence = confidence.value;
         info.map_flagged = confidence.flagged;
       }
-      const std::string prefix = K > 1 ? info.label + ": " : "";
+      const std::string prefix = info.label + ": ";
       report(prefix + "plain", results[i].summary);
       if (with_sym) report(prefix + "symmetry-aware", results[i].summary_sym);
       std::vector<std::string> inputs = {map_paths[i], target_path};

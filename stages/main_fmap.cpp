@@ -3,6 +3,7 @@
 #include "api/steps.hpp"
 #include "eval/inputs.hpp"
 #include "fmap/fmap_io.hpp"
+#include "fmap/map_io.hpp"
 #include "fmap/orientation.hpp"
 #include "fmap/regularize.hpp"
 #include "geodesic/solver.hpp"
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
     record.seconds_total = total.seconds();
     io::ArtifactWriter writer(out, cli.provenance("fmap", inputs));
     fmap::write_fmap(writer.root(), result, record);
+    fmap::write_map_target(writer.root(), problem.R.mesh);
     writer.commit();
   });
 }

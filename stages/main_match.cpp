@@ -275,6 +275,7 @@ int main(int argc, char** argv) {
         io::write_attr(w.root(), "orientation_zoomout_after", r.side_after_zoomout.score_after);
       }
       fmap::write_confidence(w.root(), r.confidence);
+      fmap::write_map_target(w.root(), reference.spectrum.mesh);
       w.commit();
       write_text_map(stem + ".map.txt", r.map);  // last: its presence means both files are complete
       log::info(test_path + " -> " + reference_path + " (" + api::method_name(method) + "): " + stem + ".map.txt, " +

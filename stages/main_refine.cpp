@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     refined.seconds_total = total.seconds();
     io::ArtifactWriter w(out, cli.provenance("map", inputs));
     fmap::write_refined_map(w.root(), refined);
+    fmap::write_map_target(w.root(), R.mesh);
     w.commit();
   });
 }

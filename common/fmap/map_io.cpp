@@ -2,6 +2,12 @@
 
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
+#include "mesh/geometry.hpp"
+#include "sampling/index_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include "util/error.hpp"
 
 namespace rfcorr::fmap {
@@ -12,7 +18,7 @@ void write_point_map(const io::Group& root, const std::string& name, const std::
 
 std::vector<int> read_point_map(const std::string& path, const std::string& dataset, long num_source, int num_target) {
   io::ArtifactReader in(path, "");
-  if (!in.root().has(dataset)) throw InputError(path, "", "has no dataset '" + dataset + "'");
+  if (!in.root().has(dataset)) throw InputError(path, "", "has no dataset '" + dataset + "'" + io::point_maps_in(in.root()));
   const Eigen::VectorXi m = io::read_vector<int32_t>(in.root(), dataset, num_source);
   std::vector<int> map(m.data(), m.data() + m.size());
   if (num_target >= 0)
@@ -21,6 +27,49 @@ std::vector<int> read_point_map(const std::string& path, const std::string& data
         throw InputError(path, "/" + dataset + " entry " + std::to_string(i),
                          "target " + std::to_string(map[i]) + " is not a vertex of the reference");
   return map;
+}
+
+double shape_signature(const mesh::TriMesh& mesh) {
+  const double area = mesh.num_faces() > 0 ? mesh::surface_area(mesh) : 0.0;
+  const Eigen::Index n = mesh.V.rows();
+  if (!(area > 0) || n == 0) return 0;
+  const Eigen::RowVector3d centroid = mesh.V.colwise().mean();
+  const int k = int(std::min<Eigen::Index>(16, n));
+  double sum = 0;
+  for (int i = 0; i < k; ++i) sum += (mesh.V.row(Eigen::Index(i) * n / k) - centroid).norm();
+  return sum / k / std::sqrt(area);
+}
+
+void write_map_target(const io::Group& root, const mesh::TriMesh& target) {
+  io::write_attr(root, "target_num_vertices", int64_t(target.num_vertices()));
+  io::write_attr(root, "target_num_faces", int64_t(target.num_faces()));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sampling::connectivity_fingerprint(target)));
+  io::write_attr(root, "target_connectivity", std::string(hex));
+  io::write_attr(root, "target_shape", shape_signature(target));
+}
+
+void check_map_target(const std::string& path, const mesh::TriMesh& target, const std::string& target_name) {
+  if (!geodesic::is_hdf5_path(path)) return;
+  io::ArtifactReader in(path, "");
+  const io::Group root = in.root();
+  if (!io::has_attr(root, "target_num_vertices")) return;
+  const std::string advice = ": maps of another shape (evaluate against the mesh the maps go to: the reference)";
+  const int64_t n = io::read_attr_int(root, "target_num_vertices");
+  if (n != target.num_vertices())
+    throw InputError(path, "", "the maps go to a mesh of " + std::to_string(n) + " vertices, but " + target_name +
+                                   " has " + std::to_string(target.num_vertices()) + advice);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sampling::connectivity_fingerprint(target)));
+  const std::string recorded = io::read_attr_string(root, "target_connectivity");
+  if (io::read_attr_int(root, "target_num_faces") != target.num_faces() || recorded != hex)
+    throw InputError(path, "", "the maps go to a mesh of connectivity " + recorded + ", but " + target_name +
+                                   " has connectivity " + hex + advice);
+  const double recorded_shape = io::read_attr_double(root, "target_shape"), shape = shape_signature(target);
+  if (recorded_shape > 0 && shape > 0 && std::abs(recorded_shape - shape) > 1e-6 * recorded_shape)
+    throw InputError(path, "", "the maps go to a mesh of this connectivity in another pose (shape signature " +
+                                   std::to_string(recorded_shape) + ", " + target_name + ": " + std::to_string(shape) +
+                                   ")" + advice);
 }
 
 void write_refined_map(const io::Group& root, const RefinedMap& r) {

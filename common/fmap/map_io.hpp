@@ -10,6 +10,7 @@
 #include "fmap/confidence.hpp"
 #include "fmap/orientation.hpp"
 #include "io/hdf5.hpp"
+#include "mesh/mesh.hpp"
 
 namespace rfcorr::fmap {
 
@@ -25,6 +26,22 @@ void write_point_map(const io::Group& root, const std::string& name, const std::
 ///         "/X entry m: target T is not a vertex of the reference"
 std::vector<int> read_point_map(const std::string& path, const std::string& dataset, long num_source = -1,
                                 int num_target = -1);
+
+/// Records in an artifact of point maps M -> N what identifies N, the mesh they go to: attributes
+/// target_num_vertices, target_num_faces, target_connectivity (sampling::connectivity_fingerprint, as fps
+/// artifacts record their mesh) and target_shape (shape_signature), so that an evaluation against another
+/// mesh is refused rather than scored.
+void write_map_target(const io::Group& root, const mesh::TriMesh& target);
+
+/// A number that identifies a mesh's geometry whatever its scale, position and rotation (the pipeline's unit-
+/// area spectrum artifact and the mesh file agree) but that another pose of the same connectivity changes: the
+/// mean distance of 16 spread vertices from the vertices' centroid, over sqrt(area). 0 without faces.
+double shape_signature(const mesh::TriMesh& mesh);
+
+/// Checks that the maps of `path` go to `target` when the artifact records their target (write_map_target):
+/// InputError naming the file, both vertex counts (or connectivities, or shapes) and `target_name` otherwise.
+/// Text maps and artifacts without the record are not checked.
+void check_map_target(const std::string& path, const mesh::TriMesh& target, const std::string& target_name);
 
 /// Writes a map's confidence as attributes of `root`: confidence (the value), confidence_consistency,
 /// confidence_pair_agreement, confidence_distortion, confidence_orientation, confidence_samples.

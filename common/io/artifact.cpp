@@ -110,10 +110,18 @@ nlohmann::json ArtifactReader::config() const {
   }
 }
 
+std::string point_maps_in(const Group& root) {
+  const std::vector<std::string> names = integer_vector_names(root);
+  if (names.empty()) return " (it holds no point maps)";
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + std::string("/") + n;
+  return " (its point maps: " + list + ")";
+}
+
 std::vector<int> read_index_dataset(const std::string& path, const std::string& dataset, int num_target,
                                     bool allow_none) {
   ArtifactReader reader(path, "");
-  if (!reader.root().has(dataset)) throw InputError(path, "", "has no dataset '" + dataset + "'");
+  if (!reader.root().has(dataset)) throw InputError(path, "", "has no dataset '" + dataset + "'" + point_maps_in(reader.root()));
   Eigen::VectorXi m = read_vector<int32_t>(reader.root(), dataset);
   for (Eigen::Index i = 0; i < m.size(); ++i)
     if ((m[i] < 0 && !(allow_none && m[i] == -1)) || m[i] >= num_target)

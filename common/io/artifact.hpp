@@ -46,6 +46,10 @@ class ArtifactWriter {
   bool committed_ = false;
 };
 
+/// " (its point maps: /a, /b)" for an artifact's 1-D integer datasets, or " (it holds no point maps)": the
+/// end of a message that a dataset asked for is not there, so that the user sees which ones are.
+std::string point_maps_in(const Group& root);
+
 /// Reads an int32 vector of vertex indices (`dataset`) of an artifact of any kind, e.g. a point map or a
 /// symmetry map.
 /// @param[in] num_target  every entry must be a vertex 0..num_target-1 (or -1, with allow_none)

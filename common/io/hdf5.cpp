@@ -461,4 +461,22 @@ CsrMatrix read_csr(const Group& g, const std::string& name) {
   return m;
 }
 
+std::vector<std::string> integer_vector_names(const Group& g) {
+  std::vector<std::string> names;
+  H5G_info_t info;
+  if (H5Gget_info(g.id(), &info) < 0) return names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t size = H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (size <= 0) continue;
+    std::string name(size_t(size), '\0');
+    H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), size_t(size) + 1, H5P_DEFAULT);
+    Handle object(H5Oopen(g.id(), name.c_str(), H5P_DEFAULT));
+    if (!object.valid() || H5Iget_type(object.id()) != H5I_DATASET) continue;
+    Handle type(H5Dget_type(object.id())), space(H5Dget_space(object.id()));
+    if (H5Tget_class(type.id()) == H5T_INTEGER && H5Sget_simple_extent_ndims(space.id()) == 1) names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 }  // namespace rfcorr::io

@@ -97,6 +97,9 @@ void write_array(const Group& g, const std::string& name, const T* data, const s
 template <class T>
 std::vector<hsize_t> read_array(const Group& g, const std::string& name, std::vector<T>& out);
 
+/// The names of the 1-D integer datasets directly in `g` (sorted), e.g. to list the point maps an artifact holds.
+std::vector<std::string> integer_vector_names(const Group& g);
+
 /// Dims of a dataset without reading it.
 std::vector<hsize_t> dataset_dims(const Group& g, const std::string& name);
 

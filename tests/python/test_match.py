@@ -363,3 +363,31 @@ def test_python_checks_files_before_any_work_and_names_the_keyword(tmp, wolves, 
         rfcorr.match(fresh, shapes["wolf0"], forest, reference_labels=missing)
     with pytest.raises(rfcorr.IoError, match=r"no such file \(rfcorr.Forest.train\(labels\[1\]=...\)\)"):
         rfcorr.Forest.train([fresh, rfcorr.Shape.read(wolves["wolf1"][0])], labels=[None, missing])
+
+
+def test_rfcorr_eval_refuses_a_target_the_maps_do_not_go_to(tmp, wolves, chain):
+    from conftest import DEMO
+    out = os.path.join(tmp, "target.eval.h5")
+    common = ["--set", "eval.num_samples=50", "--set", "eval.method=heat", "--out", out]
+    # The reference as its mesh file (another scale than the spectrum artifact's unit area): accepted, and the
+    # figures on stdout even with --quiet.
+    for target in [wolves["wolf0"][1], wolves["wolf0"][0]]:
+        r = stage("eval", "--quiet", "--map", chain["fmap"], "--target", target, *common)
+        assert r.stderr == "" and "wolf2.fmap: plain: mean " in r.stdout and "within 0.05: " in r.stdout
+    # The test shape: the same connectivity in another pose.
+    message, code = stage_error("eval", "--map", chain["fmap"], "--target", wolves["wolf2"][1], *common)
+    assert code == 2 and "the maps go to a mesh of this connectivity in another pose" in message
+    assert f"--target {wolves['wolf2'][1]}" in message
+    # Another mesh altogether.
+    centaur = os.path.join(DEMO, "centaur0.ply")
+    message, _ = stage_error("eval", "--map", chain["zoomout"], "--target", centaur, *common)
+    assert "the maps go to a mesh of 4344 vertices, but --target " + centaur + " has" in message
+    # rfcorr-match's maps record their target too.
+    work, maps = os.path.join(tmp, "work"), os.path.join(tmp, "maps-eval")
+    run_match(tmp, wolves, "forest", work, maps, "--quiet")
+    message, _ = stage_error("eval", "--map", os.path.join(maps, "wolf2.map.h5"), "--target", wolves["wolf1"][0], *common)
+    assert "in another pose" in message
+    # A dataset that is not there: the ones that are.
+    message, _ = stage_error("eval", "--map", chain["fmap"], "--map-dataset", "map_zoom", "--target", wolves["wolf0"][1],
+                             *common)
+    assert "has no dataset 'map_zoom' (its point maps: /map, /map_forest" in message
