@@ -78,13 +78,31 @@ int summary(int argc, char** argv) {
 int main(int argc, char** argv) {
   stage::tune_process(argv);
   if (argc > 1 && std::string(argv[1]) == "summary") return summary(argc - 1, argv + 1);
+  // --set section.key=value: rfcorr-plan reads no section itself, so its settings go into the pipeline's
+  // top-level "config" (every run's stages), checked there as the pipeline's own values are.
+  std::vector<std::string> settings;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--set" && i + 1 < argc) {
+      settings.push_back(argv[++i]);
+    } else if (a.rfind("--set=", 0) == 0) {
+      settings.push_back(a.substr(6));
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  argc = int(args.size());
+  args.push_back(nullptr);
+  argv = args.data();
   std::string pipeline_file, data_dir, out_dir, makefile_path, defaults_file, bin_dir = "build/bin";
   std::string format = "make", stage_threads = "1";
   stage::Cli cli(stage::stage_info("plan"),
                  "Expands an experiment (pipelines/NAME.json) over a data folder into a Makefile that drives the "
                  "stages file to file, and writes one config file per section so that make redoes only what a "
                  "changed section affects. Where DATA holds the compressed datasets (with their `unpack` script) "
-                 "rather than meshes, they are unpacked beside the results first.");
+                 "rather than meshes, they are unpacked beside the results first. --set section.key=value sets a "
+                 "config key for every run, as the pipeline's \"config\" does (a run's own \"config\" still wins).");
   cli.add_path("--pipeline", &pipeline_file, "the experiment description (JSON)");
   cli.add_path("--data", &data_dir, "the data folder (e.g. data/demo or ../shared/data)");
   cli.add_path("--out", &out_dir, "the experiment's results folder");
@@ -110,7 +128,23 @@ int main(int argc, char** argv) {
                  [] { std::cout << api::default_config_text(); });
   return stage::run(cli, argc, argv, [&] {
     check_folders(bin_dir, out_dir);
+    std::error_code ec;
+    if (fs::is_directory(pipeline_file, ec))
+      throw UsageError("--pipeline " + pipeline_file + ": is a folder; --pipeline takes an experiment description, a "
+                       "JSON file such as pipelines/demo.json");
     nlohmann::json pipeline = read_json(pipeline_file, "the pipeline");
+    for (const std::string& setting : settings) {
+      const size_t eq = setting.find('='), dot = setting.find('.');
+      if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
+        throw UsageError("--set " + setting + ": expected section.key=value (e.g. train.num_trees=3)");
+      const std::string section = setting.substr(0, dot), key = setting.substr(dot + 1, eq - dot - 1);
+      const std::string text = setting.substr(eq + 1);
+      nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+      if (value.is_discarded()) value = text;  // a word: the option's text value (e.g. fmap.orientation=none)
+      api::check_config_values({{section, {{key, value}}}}, "--set " + setting);
+      if (!pipeline.is_object()) break;  // the schema check names the problem
+      pipeline["config"][section][key] = value;
+    }
     pipeline::check_pipeline_schema(pipeline, pipeline_file);
     std::string dataset = pipeline.value("dataset", "");
     fs::path data = data_dir;

@@ -59,6 +59,8 @@ void check_map_target(const std::string& path, const mesh::TriMesh& target, cons
   if (n != target.num_vertices())
     throw InputError(path, "", "the maps go to a mesh of " + std::to_string(n) + " vertices, but " + target_name +
                                    " has " + std::to_string(target.num_vertices()) + advice);
+  // A point cloud given as its file has none of the local triangles its spectrum artifact holds: its count only.
+  if (target.is_point_cloud()) return;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sampling::connectivity_fingerprint(target)));
   const std::string recorded = io::read_attr_string(root, "target_connectivity");

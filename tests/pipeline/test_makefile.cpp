@@ -123,3 +123,25 @@ TEST_CASE("the generated Makefile runs everything once, resumes, and redoes only
   CHECK(count_calls(bin, "fmap") >= 1);  // the failed one, and whatever make had not reached
   CHECK(count_calls(bin, "spectrum") == 0);
 }
+
+TEST_CASE("rfcorr-plan from another folder: a folder as --pipeline is a usage error, --set reaches every run",
+          "[pipeline]") {
+  auto dir = test::scratch_dir("plan_cli");
+  fs::create_directories(dir / "demo");
+  const std::string plan = "cd " + test::q(dir) + " && " + test::q(test::stage("plan")) + " --bin " +
+                           test::q(test::stage("plan").parent_path()) + " --data " +
+                           test::q(test::source_file("data/demo")) + " --out out";
+  const auto err = dir / "err.txt";
+  CHECK(test::run(plan + " --pipeline demo", err) == 1);
+  CHECK_THAT(test::slurp(err), Catch::Contains("--pipeline demo: is a folder; --pipeline takes an experiment "
+                                               "description, a JSON file such as pipelines/demo.json"));
+  const std::string demo = " --pipeline " + test::q(test::source_file("pipelines/demo.json"));
+  CHECK(test::run(plan + demo + " --set train.num_treez=3", err) == 1);
+  CHECK_THAT(test::slurp(err), Catch::Contains("--set train.num_treez=3: unknown key 'train.num_treez'"));
+  CHECK(test::run(plan + demo + " --set train.features_per_node", err) == 1);
+  CHECK_THAT(test::slurp(err), Catch::Contains("expected section.key=value"));
+  // Outside the checkout the defaults are the compiled-in ones; the setting lands in the train section's file.
+  REQUIRE(test::run(plan + demo + " --quiet --set train.num_trees=3", err) == 0);
+  const auto train = nlohmann::json::parse(test::slurp(dir / "out/work/config/train.json"));
+  CHECK(train["train"]["num_trees"] == 3);
+}
