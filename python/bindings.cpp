@@ -179,6 +179,10 @@ class Sections {
       config::OptionSet* section = find(key);
       if (section && py::isinstance<py::dict>(item.second)) {
         section->apply_json(to_json(item.second, function_ + "(" + key + "=...)"), function_ + "(" + key + "=...)");
+      } else if (section && (primary_ < 0 || section != sets_[size_t(primary_)].get())) {
+        throw UsageError(function_ + "(" + key + "=...): " + key + " must be a dict of " + key +
+                         " options, e.g. " + key + "={\"" + section->to_json().begin().key() + "\": ...} (" +
+                         function_ + " got " + std::string(py::str(py::type::of(item.second).attr("__name__"))) + ")");
       } else if (primary_ >= 0) {
         primary[key] = to_json(item.second, function_ + "(" + key + "=...)");
       } else {
@@ -376,7 +380,15 @@ ShapePtr to_shape(py::handle h, const std::string& what) {
       return s;
     }
   }
-  throw InputError(what, "", "expected an rfcorr.Shape, a mesh file's path or a (V, F) pair");
+  // A trimesh.Trimesh, or any object with .vertices and .faces (meshio's Mesh has .points and .cells instead).
+  if (py::hasattr(h, "vertices") && py::hasattr(h, "faces")) {
+    auto s = std::make_shared<Shape>();
+    s->name = what;
+    s->mesh = to_mesh(h.attr("vertices"), h.attr("faces"), what);
+    return s;
+  }
+  throw InputError(what, "", "expected an rfcorr.Shape, a mesh file's path, a (V, F) pair or an object with "
+                             ".vertices and .faces (e.g. a trimesh.Trimesh)");
 }
 
 // ---- forest -------------------------------------------------------------------------------------------
@@ -709,14 +721,19 @@ PYBIND11_MODULE(_rfcorr, m) {
     return py::module_::import("json").attr("loads")(api::section_defaults(section).dump());
   }, "section"_a, "The defaults of a config section, as the stages declare them (dict).");
 
-  m.def("read_mesh", [](const std::string& path) {
+  m.def("read_mesh", [](py::handle h) {
+    if (!is_path(h)) {
+      const ShapePtr shape = to_shape(h, "mesh");  // arrays checked as a Shape's
+      return py::make_tuple(to_numpy(shape->mesh.V), to_numpy(shape->mesh.F));
+    }
+    const std::string path = fspath(h);
     mesh::TriMesh mesh;
     {
       py::gil_scoped_release release;
       mesh = geodesic::load_mesh(path);
     }
     return py::make_tuple(to_numpy(mesh.V), to_numpy(mesh.F));
-  }, "path"_a);
+  }, "mesh"_a);
 
   m.def("spectrum", [](py::handle V, py::handle F, py::object k, py::kwargs kwargs) {
     spectral::SpectrumOptions options;
@@ -927,6 +944,13 @@ PYBIND11_MODULE(_rfcorr, m) {
          "X_M of rfcorr-predict (paper Eqs. 1-2) for a Shape, path, (V, F) pair or WksTable: a scipy.sparse\n"
          "csr_matrix of labels x test vertices, float32, every column a distribution over the labels (the\n"
          "vertices of the canonical shape). Keywords: the 'predict' section's keys.")
+      .def("__repr__", [](const PyForest& f) {
+        std::string shapes;
+        for (const auto& n : f.forest.training_shapes) shapes += (shapes.empty() ? "" : ", ") + n;
+        return "<rfcorr.Forest: " + std::to_string(f.forest.trees.size()) + " trees, " +
+               std::to_string(f.forest.num_labels) + " labels, " + std::to_string(f.forest.num_features()) +
+               " features" + (shapes.empty() ? "" : ", trained on " + shapes) + ">";
+      })
       .def_property_readonly("num_trees", [](const PyForest& f) { return int(f.forest.trees.size()); })
       .def_property_readonly("num_labels", [](const PyForest& f) { return f.forest.num_labels; })
       .def_property_readonly("training_shapes", [](const PyForest& f) { return f.forest.training_shapes; })

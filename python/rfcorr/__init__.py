@@ -26,6 +26,13 @@ import os as _os
 if _os.environ.get("RFCORR_NO_TUNING", "0") in ("", "0") and "GOMP_SPINCOUNT" not in _os.environ:
     _os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
+# Every result is a numpy array: without numpy the module would import and fail at its first call instead.
+try:
+    import numpy as _np  # noqa: E402,F401
+except ImportError as _e:  # pragma: no cover - depends on the interpreter
+    raise ImportError("rfcorr needs numpy, which this Python (" + __import__("sys").executable + ") does not have: "
+                      "install it (apt install python3-numpy, or pip install numpy)") from _e
+
 from . import _rfcorr as _core  # noqa: E402
 from ._rfcorr import (Error, Forest, InputError, IoError, NumericalError, Shape, UsageError, WksTable,  # noqa: F401,E402
                       defaults, set_quiet, set_threads)
@@ -36,13 +43,17 @@ __all__ = ["read_mesh", "spectrum", "wks", "fps", "geodesics", "Shape", "Forest"
            "NumericalError", "IoError"]
 
 
-def read_mesh(path):
+def read_mesh(mesh):
     """Reads a mesh file (OFF, PLY, OBJ, TOSCA .mat) or a spectrum artifact's mesh (.h5), as the stages do
-    (docs/mesh-input.md: unusable meshes raise InputError naming the file and line).
+    (docs/mesh-input.md: unusable meshes raise InputError naming the file and line). Also takes a mesh in
+    memory, checked as the stages check a file's: a ``(V, F)`` pair of arrays or an object with ``.vertices``
+    and ``.faces`` (a trimesh.Trimesh; a meshio Mesh as ``(m.points, m.cells_dict["triangle"])``).
 
     Returns ``(V, F)``: float64 (n, 3) positions and int32 (m, 3) 0-based faces, in the file's vertex order.
     """
-    return _core.read_mesh(_os.fspath(path))
+    if isinstance(mesh, str) or hasattr(mesh, "__fspath__"):
+        mesh = _os.fspath(mesh)
+    return _core.read_mesh(mesh)
 
 
 def spectrum(V, F, k=None, **options):

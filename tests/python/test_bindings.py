@@ -262,3 +262,36 @@ def test_arguments_are_checked_as_the_stages_check_them(wolves, wolf0):
             rfcorr.wks(evals, evecs, num_energies=n)
     # What is accepted still gives the stage's table.
     assert rfcorr.wks(evals, evecs).values.shape[1] == 4344
+
+
+def test_meshes_in_memory_reprs_and_section_keywords(tmp, wolves, wolf0):
+    import subprocess
+    import sys
+    V, F = wolf0
+
+    class Mesh:  # what trimesh.Trimesh offers
+        vertices, faces = V.astype(np.float32), F.astype(np.int64)
+
+    for given in [(V, F), [V, F], Mesh()]:
+        V2, F2 = rfcorr.read_mesh(given)
+        np.testing.assert_array_equal(F2, F)
+        np.testing.assert_array_equal(V2, given[0] if isinstance(given, (tuple, list)) else Mesh.vertices)
+    with pytest.raises(rfcorr.InputError, match=r"mesh: F: expected an \(m, 3\) array of triangles"):
+        rfcorr.read_mesh((V, F[:, :2]))
+    with pytest.raises(rfcorr.InputError, match="an object with .vertices and .faces"):
+        rfcorr.read_mesh(42)
+    # An object with .vertices and .faces is a shape wherever one is taken.
+    assert rfcorr.Shape.read(wolves["wolf0"][0]).num_vertices == 4344
+    forest = rfcorr.Forest.train([Mesh(), (V, F)], num_trees=1)
+    text = repr(forest)
+    assert text.startswith("<rfcorr.Forest: 1 trees, 4344 labels, ") and " features, trained on " in text
+    # A section given as something else than a dict names the section and what it takes.
+    with pytest.raises(rfcorr.UsageError, match=r"refine must be a dict of refine options, e.g. refine=\{"):
+        rfcorr.match(Mesh(), (V, F), forest, refine=60)
+    # Without numpy the import fails at once, saying so (a module named numpy that cannot be imported).
+    fake = os.path.join(tmp, "no-numpy")
+    os.makedirs(os.path.join(fake, "numpy"), exist_ok=True)
+    open(os.path.join(fake, "numpy", "__init__.py"), "w").write("raise ImportError('no numpy here')\n")
+    env = dict(os.environ, PYTHONPATH=fake + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    r = subprocess.run([sys.executable, "-c", "import rfcorr"], capture_output=True, text=True, env=env)
+    assert r.returncode != 0 and "ImportError: rfcorr needs numpy" in r.stderr
