@@ -128,10 +128,6 @@ int main(int argc, char** argv) {
                  [] { std::cout << api::default_config_text(); });
   return stage::run(cli, argc, argv, [&] {
     check_folders(bin_dir, out_dir);
-    std::error_code ec;
-    if (fs::is_directory(pipeline_file, ec))
-      throw UsageError("--pipeline " + pipeline_file + ": is a folder; --pipeline takes an experiment description, a "
-                       "JSON file such as pipelines/demo.json");
     nlohmann::json pipeline = read_json(pipeline_file, "the pipeline");
     for (const std::string& setting : settings) {
       const size_t eq = setting.find('='), dot = setting.find('.');

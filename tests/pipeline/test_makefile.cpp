@@ -133,8 +133,7 @@ TEST_CASE("rfcorr-plan from another folder: a folder as --pipeline is a usage er
                            test::q(test::source_file("data/demo")) + " --out out";
   const auto err = dir / "err.txt";
   CHECK(test::run(plan + " --pipeline demo", err) == 1);
-  CHECK_THAT(test::slurp(err), Catch::Contains("--pipeline demo: is a folder; --pipeline takes an experiment "
-                                               "description, a JSON file such as pipelines/demo.json"));
+  CHECK_THAT(test::slurp(err), Catch::Contains("demo: is a folder, not the pipeline (a JSON file)"));
   const std::string demo = " --pipeline " + test::q(test::source_file("pipelines/demo.json"));
   CHECK(test::run(plan + demo + " --set train.num_treez=3", err) == 1);
   CHECK_THAT(test::slurp(err), Catch::Contains("--set train.num_treez=3: unknown key 'train.num_treez'"));
