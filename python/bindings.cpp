@@ -20,14 +20,17 @@
 #include "eval/colorize_html.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
+#include "correspondence/correspondence.hpp"
 #include "forest/forest_io.hpp"
 #include "geodesic/mesh_input.hpp"
 #include "io/artifact.hpp"
+#include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
 #include "mesh/read.hpp"
 #include "mesh/validate.hpp"
 #include "util/error.hpp"
+#include "symmetry/symmetry.hpp"
 #include "util/log.hpp"
 #include "wks/wks_io.hpp"
 
@@ -176,6 +179,10 @@ class Sections {
       config::OptionSet* section = find(key);
       if (section && py::isinstance<py::dict>(item.second)) {
         section->apply_json(to_json(item.second, function_ + "(" + key + "=...)"), function_ + "(" + key + "=...)");
+      } else if (section && (primary_ < 0 || section != sets_[size_t(primary_)].get())) {
+        throw UsageError(function_ + "(" + key + "=...): " + key + " must be a dict of " + key +
+                         " options, e.g. " + key + "={\"" + section->to_json().begin().key() + "\": ...} (" +
+                         function_ + " got " + std::string(py::str(py::type::of(item.second).attr("__name__"))) + ")");
       } else if (primary_ >= 0) {
         primary[key] = to_json(item.second, function_ + "(" + key + "=...)");
       } else {
@@ -309,6 +316,8 @@ struct Shape {
   wks::WksOptions wks_options;
   std::shared_ptr<const spectral::Spectrum> spectrum;
   std::shared_ptr<const wks::WksTable> table;
+  std::shared_ptr<const symmetry::SymmetryResult> symmetry;  ///< of the spectrum's mesh, for symmetry_key
+  std::string symmetry_key;                                  ///< the "symmetry" section it was computed with
   std::mutex mutex;  // two threads asking for the same spectrum compute it once
 
   const spectral::Spectrum& get_spectrum() {
@@ -321,6 +330,17 @@ struct Shape {
     std::lock_guard<std::mutex> lock(mutex);
     if (!table) table = std::make_shared<wks::WksTable>(api::wks_table(s, wks_options, name));
     return *table;
+  }
+  /// The shape's own symmetry map as rfcorr-match computes it (api::cached_symmetry: on the spectrum's mesh).
+  const symmetry::SymmetryResult& get_symmetry(symmetry::SymmetryOptions options) {
+    const spectral::Spectrum& s = get_spectrum();
+    const std::string key = config::bind("symmetry", &options).to_json().dump();
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!symmetry || symmetry_key != key) {
+      symmetry = std::make_shared<symmetry::SymmetryResult>(symmetry::compute_symmetry(s.mesh, options));
+      symmetry_key = key;
+    }
+    return *symmetry;
   }
 };
 using ShapePtr = std::shared_ptr<Shape>;
@@ -360,7 +380,15 @@ ShapePtr to_shape(py::handle h, const std::string& what) {
       return s;
     }
   }
-  throw InputError(what, "", "expected an rfcorr.Shape, a mesh file's path or a (V, F) pair");
+  // A trimesh.Trimesh, or any object with .vertices and .faces (meshio's Mesh has .points and .cells instead).
+  if (py::hasattr(h, "vertices") && py::hasattr(h, "faces")) {
+    auto s = std::make_shared<Shape>();
+    s->name = what;
+    s->mesh = to_mesh(h.attr("vertices"), h.attr("faces"), what);
+    return s;
+  }
+  throw InputError(what, "", "expected an rfcorr.Shape, a mesh file's path, a (V, F) pair or an object with "
+                             ".vertices and .faces (e.g. a trimesh.Trimesh)");
 }
 
 // ---- forest -------------------------------------------------------------------------------------------
@@ -384,6 +412,9 @@ py::object csr_of(const forest::LabelMatrix& X) {
   return csr_matrix(py::make_tuple(data, indices, indptr), "shape"_a = py::make_tuple(C.rows(), C.cols()));
 }
 
+bool is_path(py::handle h) { return py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__"); }
+std::string fspath(py::handle h) { return py::str(py::module_::import("os").attr("fspath")(h)); }
+
 std::vector<int> labels_of(py::handle h, int num_vertices, int num_labels, const api::TrainSection& section,
                            std::string* description, const std::string& what) {
   if (h.is_none()) {
@@ -392,7 +423,9 @@ std::vector<int> labels_of(py::handle h, int num_vertices, int num_labels, const
   }
   if (py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__")) {
     *description = py::str(py::module_::import("os").attr("fspath")(h));
-    return api::labelling_from(*description, num_vertices, num_labels, section);
+    return api::labelling_from(*description, num_vertices, num_labels, section,
+                               "label the shape from it with rfcorr.labels_from_points(shape, reference, points=..., "
+                               "reference_points=...) and give its result as the shape's labels");
   }
   *description = "array";
   return to_index_list(h, what);
@@ -424,6 +457,13 @@ PyForest train_forest(py::sequence shapes, py::object labels, py::kwargs kwargs)
   if (!labels.is_none() && py::len(labels) != list.size())
     throw UsageError("rfcorr.Forest.train: labels names " + std::to_string(py::len(labels)) + " labellings for " +
                      std::to_string(list.size()) + " shapes (give one per shape, None for the identity)");
+  // The labelling files before any WKS table is computed.
+  if (!labels.is_none())
+    for (size_t i = 0; i < list.size(); ++i) {
+      py::handle l = py::reinterpret_borrow<py::sequence>(labels)[i];
+      if (is_path(l) && fspath(l) != "identity")
+        io::require_readable(fspath(l), "rfcorr.Forest.train(labels[" + std::to_string(i) + "]=...)");
+    }
   {
     LongCall call;
     for (size_t i = 0; i < list.size(); ++i)
@@ -447,14 +487,28 @@ PyForest train_forest(py::sequence shapes, py::object labels, py::kwargs kwargs)
 // ---- match and evaluate --------------------------------------------------------------------------------
 
 py::object match_shapes(py::handle test_h, py::handle reference_h, const PyForest& forest, const std::string& method_name,
-                        py::object reference_labels, bool reference_free, bool return_details, py::kwargs kwargs) {
+                        py::object reference_labels, bool reference_free, py::object sym_h, bool return_details,
+                        py::kwargs kwargs) {
   const api::MatchMethod method = api::parse_match_method(method_name, "rfcorr.match(method=...)");
   api::MatchOptions options;
   forest::PredictOptions predict;
+  symmetry::SymmetryOptions symmetry_options;
   Sections sections("rfcorr.match");
   sections.add("predict", &predict);
   options.for_each_section([&](const char* name, auto& s) { sections.add(name, &s); });
+  sections.add("symmetry", &symmetry_options);
   sections.apply(kwargs);
+  // sym: None / "auto" / True the reference's own (as rfcorr-match --sym auto), False none, else a path or an array.
+  enum class SymFrom { kAuto, kNone, kPath, kArray } sym_from = SymFrom::kAuto;
+  if (py::isinstance<py::bool_>(sym_h)) {
+    sym_from = sym_h.cast<bool>() ? SymFrom::kAuto : SymFrom::kNone;
+  } else if (py::isinstance<py::str>(sym_h) && sym_h.cast<std::string>() == "auto") {
+    sym_from = SymFrom::kAuto;
+  } else if (py::isinstance<py::str>(sym_h) || py::hasattr(sym_h, "__fspath__")) {
+    sym_from = SymFrom::kPath;
+  } else if (!sym_h.is_none()) {
+    sym_from = SymFrom::kArray;
+  }
   forest::validate(predict);
   ShapePtr test = to_shape(test_h, "test"), reference = to_shape(reference_h, "reference");
   std::vector<int> label_of_R;
@@ -463,6 +517,10 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
   if (reference_free && !reference_labels.is_none())
     throw UsageError("rfcorr.match: reference_labels with reference_free=True: without a reference the labels relate "
                      "the two predictions, and no vertex of the reference carries one");
+  // The files before any spectrum is computed.
+  if (sym_from == SymFrom::kPath) io::require_readable(fspath(sym_h), "rfcorr.match(sym=...)");
+  if (is_path(reference_labels) && fspath(reference_labels) != "identity")
+    io::require_readable(fspath(reference_labels), "rfcorr.match(reference_labels=...)");
   {
     LongCall call;
     test->get_wks();
@@ -472,9 +530,34 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
   if (!reference_labels.is_none())
     label_of_R = labels_of(reference_labels, reference->get_spectrum().num_vertices(), forest.forest.num_labels, section,
                            &description, "reference_labels");
+  api::ReferenceSymmetry sym;
+  const int num_R = reference->get_spectrum().num_vertices();
+  if (sym_from == SymFrom::kPath) {
+    sym.source = py::str(py::module_::import("os").attr("fspath")(sym_h));
+    eval::SymmetryWithQuality q = eval::read_symmetry_with_quality(sym.source, num_R);
+    sym.map = std::move(q.map);
+    sym.mean_residual = q.mean_residual;
+  } else if (sym_from == SymFrom::kArray) {
+    sym.source = "sym";
+    sym.map = to_index_list(sym_h, "sym");
+    if (int(sym.map.size()) != num_R)
+      throw InputError("sym", "", "has " + std::to_string(sym.map.size()) + " entries, but the reference has " +
+                                      std::to_string(num_R) + " vertices (one mirror vertex per reference vertex)");
+    for (size_t i = 0; i < sym.map.size(); ++i)
+      if (sym.map[i] < -1 || sym.map[i] >= num_R)
+        throw InputError("sym", "entry " + std::to_string(i),
+                         std::to_string(sym.map[i]) + " is not a vertex of the reference (0.." +
+                             std::to_string(num_R - 1) + ", or -1 for none)");
+  }
   api::MatchResult r;
   {
     LongCall call;
+    if (sym_from == SymFrom::kAuto) {
+      const symmetry::SymmetryResult& own = reference->get_symmetry(symmetry_options);
+      sym.source = reference->name + "'s symmetry map";
+      sym.map = own.map;
+      sym.mean_residual = own.mean_residual;
+    }
     forest::Prediction p = forest::predict(forest.forest, test->get_wks(), predict, test->name);
     match::PredictionFile X{std::move(p.X), std::move(p.label), std::move(p.probability)};
     std::optional<match::PredictionFile> X_R;
@@ -484,8 +567,10 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
     }
     const auto problem = api::make_problem(test->get_spectrum(), reference->get_spectrum(), std::move(X),
                                            std::move(label_of_R), test->name, reference->name, std::move(X_R));
-    r = api::match_to_reference(problem, method, options, test->name + " -> " + reference->name);
+    r = api::match_to_reference(problem, method, options, test->name + " -> " + reference->name, sym);
   }
+  for (const std::string& w : r.warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
   // The stages warn on stderr, which Python's quiet default silences: a map that is probably wrong says so
   // here through Python's warnings, which a caller can catch, filter or turn into errors.
   const fmap::ConfidenceOptions& confidence =
@@ -515,6 +600,7 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
                              "samples"_a = r.confidence.num_samples);
   d["seconds"] = py::dict("matching"_a = r.seconds_matching, "regularization"_a = r.seconds_regularization,
                           "zoomout"_a = r.seconds_zoomout);
+  d["side_decided"] = r.side_decided || r.side_decided_zoomout;
   d["config"] = py::module_::import("json").attr("loads")(sections.resolved().dump());
   return d;
 }
@@ -524,7 +610,25 @@ py::dict summary_dict(const eval::Summary& s) {
                   "within_005"_a = s.within_005, "within_010"_a = s.within_010, "auc"_a = s.auc);
 }
 
-py::dict evaluate_map(py::handle map_h, py::handle target_h, py::object truth_h, py::object symmetry_h, py::kwargs kwargs) {
+// Common points given as arrays (0-based) or files (eval.truth_base / labels.base), checked as the files are.
+correspondence::CommonPoints common_points_of(py::handle h, int num_vertices, int base, long expected,
+                                              const std::string& what) {
+  if (is_path(h)) return correspondence::read_common_points(fspath(h), num_vertices, base, expected);
+  correspondence::CommonPoints p = to_index_list(h, what);
+  for (size_t k = 0; k < p.size(); ++k)
+    if (p[k] < 0 || p[k] >= num_vertices)
+      throw InputError(what, "entry " + std::to_string(k), "vertex " + std::to_string(p[k]) + " is outside 0.." +
+                                                               std::to_string(num_vertices - 1) + " of the shape");
+  if (expected >= 0 && long(p.size()) != expected)
+    throw InputError(what, "", "has " + std::to_string(p.size()) + " common points, but the other shape's have " +
+                                   std::to_string(expected));
+  return p;
+}
+
+std::string name_of(py::handle h, const std::string& what) { return is_path(h) ? fspath(h) : what; }
+
+py::dict evaluate_map(py::handle map_h, py::handle target_h, py::object truth_h, py::object symmetry_h,
+                      py::object points_h, py::object sym_points_h, py::object truth_pairs_h, py::kwargs kwargs) {
   eval::EvalOptions options;
   Sections sections("rfcorr.evaluate");
   sections.add("eval", &options, true);
@@ -536,23 +640,61 @@ py::dict evaluate_map(py::handle map_h, py::handle target_h, py::object truth_h,
     if (map[m] < -1 || map[m] >= n)
       throw InputError("map", "entry " + std::to_string(m), "vertex " + std::to_string(map[m]) + " is outside 0.." +
                                                                std::to_string(n - 1) + " of the target");
-  auto is_path = [](py::handle h) { return py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__"); };
-  auto fspath = [](py::handle h) { return py::str(py::module_::import("os").attr("fspath")(h)).cast<std::string>(); };
-  eval::VertexMap truth = truth_h.is_none() ? eval::identity_truth(int(map.size()), n)
-                          : is_path(truth_h) ? eval::read_truth(fspath(truth_h), int(map.size()), n, options.truth_base)
-                                             : to_index_list(truth_h, "truth");
+  const int num_source = int(map.size());
+  const bool by_points = !points_h.is_none(), by_pairs = !truth_pairs_h.is_none();
+  if (int(by_points) + int(by_pairs) + int(!truth_h.is_none()) > 1)
+    throw UsageError("rfcorr.evaluate: give one ground truth: truth=, truth_pairs= or points=");
+  if (!sym_points_h.is_none() && !by_points) throw UsageError("rfcorr.evaluate: sym_points= belongs to points=");
+  if (!sym_points_h.is_none() && !symmetry_h.is_none())
+    throw UsageError("rfcorr.evaluate: give symmetry= or sym_points=, not both");
   eval::VertexMap sym = symmetry_h.is_none() ? eval::VertexMap()
                         : is_path(symmetry_h) ? eval::read_symmetry(fspath(symmetry_h), n, options.sym_base)
                                               : to_index_list(symmetry_h, "symmetry");
+  if (!sym.empty() && int(sym.size()) != n)
+    throw InputError("symmetry", "", "has " + std::to_string(sym.size()) + " entries, but the target has " +
+                                         std::to_string(n) + " vertices");
   eval::EvalResult r;
-  {
+  bool with_sym = !sym.empty();
+  if (by_points || by_pairs) {
+    eval::TruthPoints points;
+    if (by_points) {
+      if (!py::isinstance<py::tuple>(points_h) && !py::isinstance<py::list>(points_h))
+        throw UsageError("rfcorr.evaluate: points= takes two common-point files or arrays, (test's, target's)");
+      py::sequence pair = py::reinterpret_borrow<py::sequence>(points_h);
+      if (py::len(pair) != 2)
+        throw UsageError("rfcorr.evaluate: points= takes two common-point files or arrays, (test's, target's), got " +
+                         std::to_string(py::len(pair)));
+      const auto a = common_points_of(pair[0], num_source, options.truth_base, -1, "points[0]");
+      const auto b = common_points_of(pair[1], n, options.truth_base, long(a.size()), "points[1]");
+      const auto m = sym_points_h.is_none()
+                         ? correspondence::CommonPoints()
+                         : common_points_of(sym_points_h, n, options.truth_base, long(a.size()), "sym_points");
+      correspondence::PointPairs pp = correspondence::pair_common_points(
+          a, b, m, name_of(pair[0], "points[0]"), name_of(pair[1], "points[1]"),
+          sym_points_h.is_none() ? "" : name_of(sym_points_h, "sym_points"));
+      points = eval::TruthPoints{std::move(pp.source), std::move(pp.target), std::move(pp.mirror)};
+    } else {
+      if (!is_path(truth_pairs_h)) throw UsageError("rfcorr.evaluate: truth_pairs= takes a file of 'm n' pairs");
+      points = eval::read_truth_pairs(fspath(truth_pairs_h), num_source, n, options.truth_base);
+    }
+    if (!sym.empty()) eval::mirror_by_symmetry(points, sym, n);
+    {
+      LongCall call;
+      r = eval::evaluate_points(target->mesh, {map}, points, options)[0];
+    }
+    with_sym = !points.mirror.empty();
+  } else {
+    eval::VertexMap truth = truth_h.is_none()
+                                ? eval::identity_truth(num_source, n, "give truth=, truth_pairs= or points=")
+                            : is_path(truth_h) ? eval::read_truth(fspath(truth_h), num_source, n, options.truth_base)
+                                               : to_index_list(truth_h, "truth");
     LongCall call;
     r = eval::evaluate(target->mesh, map, truth, sym, options);
   }
   py::dict d = summary_dict(r.summary);
   d["vertices"] = to_numpy(r.vertices);
   d["errors"] = py::array_t<double>(py::ssize_t(r.error.size()), r.error.data());
-  if (!sym.empty()) {
+  if (with_sym) {
     d["symmetric"] = summary_dict(r.summary_sym);
     d["errors_symmetric"] = py::array_t<double>(py::ssize_t(r.error_sym.size()), r.error_sym.data());
   }
@@ -579,14 +721,19 @@ PYBIND11_MODULE(_rfcorr, m) {
     return py::module_::import("json").attr("loads")(api::section_defaults(section).dump());
   }, "section"_a, "The defaults of a config section, as the stages declare them (dict).");
 
-  m.def("read_mesh", [](const std::string& path) {
+  m.def("read_mesh", [](py::handle h) {
+    if (!is_path(h)) {
+      const ShapePtr shape = to_shape(h, "mesh");  // arrays checked as a Shape's
+      return py::make_tuple(to_numpy(shape->mesh.V), to_numpy(shape->mesh.F));
+    }
+    const std::string path = fspath(h);
     mesh::TriMesh mesh;
     {
       py::gil_scoped_release release;
       mesh = geodesic::load_mesh(path);
     }
     return py::make_tuple(to_numpy(mesh.V), to_numpy(mesh.F));
-  }, "path"_a);
+  }, "mesh"_a);
 
   m.def("spectrum", [](py::handle V, py::handle F, py::object k, py::kwargs kwargs) {
     spectral::SpectrumOptions options;
@@ -797,6 +944,13 @@ PYBIND11_MODULE(_rfcorr, m) {
          "X_M of rfcorr-predict (paper Eqs. 1-2) for a Shape, path, (V, F) pair or WksTable: a scipy.sparse\n"
          "csr_matrix of labels x test vertices, float32, every column a distribution over the labels (the\n"
          "vertices of the canonical shape). Keywords: the 'predict' section's keys.")
+      .def("__repr__", [](const PyForest& f) {
+        std::string shapes;
+        for (const auto& n : f.forest.training_shapes) shapes += (shapes.empty() ? "" : ", ") + n;
+        return "<rfcorr.Forest: " + std::to_string(f.forest.trees.size()) + " trees, " +
+               std::to_string(f.forest.num_labels) + " labels, " + std::to_string(f.forest.num_features()) +
+               " features" + (shapes.empty() ? "" : ", trained on " + shapes) + ">";
+      })
       .def_property_readonly("num_trees", [](const PyForest& f) { return int(f.forest.trees.size()); })
       .def_property_readonly("num_labels", [](const PyForest& f) { return f.forest.num_labels; })
       .def_property_readonly("training_shapes", [](const PyForest& f) { return f.forest.training_shapes; })
@@ -805,8 +959,41 @@ PYBIND11_MODULE(_rfcorr, m) {
       });
 
   m.def("match", &match_shapes, "test"_a, "reference"_a, "forest"_a, "method"_a = "regularized",
-        "reference_labels"_a = py::none(), "reference_free"_a = false, "return_details"_a = false);
-  m.def("evaluate", &evaluate_map, "map"_a, "target"_a, "truth"_a = py::none(), "symmetry"_a = py::none());
+        "reference_labels"_a = py::none(), "reference_free"_a = false, "sym"_a = py::none(),
+        "return_details"_a = false);
+  m.def("evaluate", &evaluate_map, "map"_a, "target"_a, "truth"_a = py::none(), "symmetry"_a = py::none(),
+        "points"_a = py::none(), "sym_points"_a = py::none(), "truth_pairs"_a = py::none());
+
+  m.def("labels_from_points", [](py::handle shape_h, py::handle reference_h, py::object points_h,
+                                 py::object reference_points_h, py::object pairs_h, py::kwargs kwargs) {
+    correspondence::LabelsOptions options;
+    Sections sections("rfcorr.labels_from_points");
+    sections.add("labels", &options, true);
+    sections.apply(kwargs);
+    const bool by_points = !points_h.is_none() || !reference_points_h.is_none();
+    if (by_points == !pairs_h.is_none())
+      throw UsageError("rfcorr.labels_from_points: give points= and reference_points=, or pairs=");
+    if (by_points && (points_h.is_none() || reference_points_h.is_none()))
+      throw UsageError("rfcorr.labels_from_points: points= and reference_points= go together");
+    ShapePtr shape = to_shape(shape_h, "shape"), reference = to_shape(reference_h, "reference");
+    const int n = shape->mesh.num_vertices(), num_R = reference->mesh.num_vertices();
+    correspondence::PointPairs pairs;
+    if (by_points) {
+      const auto a = common_points_of(points_h, n, options.base, -1, "points");
+      const auto b = common_points_of(reference_points_h, num_R, options.base, long(a.size()), "reference_points");
+      pairs = correspondence::pair_common_points(a, b, {}, name_of(points_h, "points"),
+                                                 name_of(reference_points_h, "reference_points"));
+    } else {
+      if (!is_path(pairs_h)) throw UsageError("rfcorr.labels_from_points: pairs= takes a file of 'shape-vertex reference-vertex' pairs");
+      pairs = correspondence::read_vertex_pairs(fspath(pairs_h), n, num_R, options.base);
+    }
+    std::vector<int> labels;
+    {
+      LongCall call;
+      labels = api::labels_from_correspondence(shape->mesh, pairs, options, shape->name);
+    }
+    return to_numpy(labels);
+  }, "shape"_a, "reference"_a, "points"_a = py::none(), "reference_points"_a = py::none(), "pairs"_a = py::none());
 
   m.def("colorize", [](py::handle test_h, py::handle reference_h, py::handle map_h) {
     ShapePtr test = to_shape(test_h, "test"), reference = to_shape(reference_h, "reference");

@@ -26,22 +26,34 @@ import os as _os
 if _os.environ.get("RFCORR_NO_TUNING", "0") in ("", "0") and "GOMP_SPINCOUNT" not in _os.environ:
     _os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
+# Every result is a numpy array: without numpy the module would import and fail at its first call instead.
+try:
+    import numpy as _np  # noqa: E402,F401
+except ImportError as _e:  # pragma: no cover - depends on the interpreter
+    raise ImportError("rfcorr needs numpy, which this Python (" + __import__("sys").executable + ") does not have: "
+                      "install it (apt install python3-numpy, or pip install numpy)") from _e
+
 from . import _rfcorr as _core  # noqa: E402
 from ._rfcorr import (Error, Forest, InputError, IoError, NumericalError, Shape, UsageError, WksTable,  # noqa: F401,E402
                       defaults, set_quiet, set_threads)
 
 __all__ = ["read_mesh", "spectrum", "wks", "fps", "geodesics", "Shape", "Forest", "WksTable", "match", "evaluate",
+           "labels_from_points",
            "colorize", "write_viewer", "defaults", "set_quiet", "set_threads", "Error", "InputError", "UsageError",
            "NumericalError", "IoError"]
 
 
-def read_mesh(path):
+def read_mesh(mesh):
     """Reads a mesh file (OFF, PLY, OBJ, TOSCA .mat) or a spectrum artifact's mesh (.h5), as the stages do
-    (docs/mesh-input.md: unusable meshes raise InputError naming the file and line).
+    (docs/mesh-input.md: unusable meshes raise InputError naming the file and line). Also takes a mesh in
+    memory, checked as the stages check a file's: a ``(V, F)`` pair of arrays or an object with ``.vertices``
+    and ``.faces`` (a trimesh.Trimesh; a meshio Mesh as ``(m.points, m.cells_dict["triangle"])``).
 
     Returns ``(V, F)``: float64 (n, 3) positions and int32 (m, 3) 0-based faces, in the file's vertex order.
     """
-    return _core.read_mesh(_os.fspath(path))
+    if isinstance(mesh, str) or hasattr(mesh, "__fspath__"):
+        mesh = _os.fspath(mesh)
+    return _core.read_mesh(mesh)
 
 
 def spectrum(V, F, k=None, **options):
@@ -93,7 +105,7 @@ def geodesics(V, F, sources=None, method=None, **options):
     return _core.geodesics(V, F, sources=sources, method=method, **options)
 
 
-def match(test, reference, forest, method="regularized", reference_labels=None, reference_free=False,
+def match(test, reference, forest, method="regularized", reference_labels=None, reference_free=False, sym=None,
           return_details=False, **sections):
     """Matches a test shape M to a reference R: the forest's prediction for M, then the paper's
     regularisation (farthest point samples, game-theoretic sparse matches, Eq. 16) and, with
@@ -112,15 +124,23 @@ def match(test, reference, forest, method="regularized", reference_labels=None, 
     the start of the regularisation come from the functional map of the two predictions. The map still goes
     M -> N.
 
+    ``sym``: the reference's left/right symmetry map, with which the regularised map (and the map before and
+    after ZoomOut) keeps the side its orientation says is right (``fmap={"orientation": ...}``,
+    ``refine={...}``), as the pipelines run rfcorr-fmap and rfcorr-refine with ``--sym``. None or "auto"
+    (default): the reference's own, computed as rfcorr-symmetry computes it on its spectrum (``symmetry={...}``
+    options) and not used, with a warning, when its reflected surface lies farther than
+    ``fmap.orientation_max_residual`` from the surface; an int array (one mirror vertex per reference vertex,
+    -1 for none); a file as rfcorr-fmap's ``--sym`` reads it; False: no side decision.
+
     Returns the point map M -> R: an int32 array with one vertex of R per vertex of M (``T[m]`` is the image
     of test vertex m). With ``return_details``, a dict with every map (map_forest, map_regularized,
-    map_zoomout, ...), the samples, the matches and the functional maps.
+    map_zoomout, ...), the samples, the matches, the functional maps and ``side_decided``.
     """
     return _core.match(test, reference, forest, method=method, reference_labels=reference_labels,
-                       reference_free=reference_free, return_details=return_details, **sections)
+                       reference_free=reference_free, sym=sym, return_details=return_details, **sections)
 
 
-def evaluate(map, target, truth=None, symmetry=None, **options):
+def evaluate(map, target, truth=None, symmetry=None, points=None, sym_points=None, truth_pairs=None, **options):
     """The geodesic error of a point map M -> N against the ground truth (rfcorr-eval, paper Eq. 19):
     ``d_N(map[m], truth[m]) / sqrt(Area(N))`` on a seeded sample of the test vertices (``num_samples``).
 
@@ -129,10 +149,32 @@ def evaluate(map, target, truth=None, symmetry=None, **options):
     it); ``symmetry``: N's left/right map for symmetry-aware errors. Keywords: the "eval" section's keys
     (method exact|heat, num_samples, seed, ...).
 
+    Shapes that do not share a mesh (rfcorr-eval's --points, --sym-points, --truth-pairs): ``points=(A, B)``,
+    the common points of M and of N (files such as FAUST_r's NAME.vts, read with ``truth_base``, default 1, or
+    0-based int arrays; entry k of each is the shape's vertex at common point k), every point evaluated;
+    ``sym_points``: N's mirrored common points (NAME.sym.vts); ``truth_pairs``: a file of "m n" pairs.
+
     Returns a dict: mean, within_005, within_010, auc, count, the evaluated vertices and their errors, and
     the same under "symmetric" when a symmetry map is given.
     """
-    return _core.evaluate(map, target, truth=truth, symmetry=symmetry, **options)
+    return _core.evaluate(map, target, truth=truth, symmetry=symmetry, points=points, sym_points=sym_points,
+                          truth_pairs=truth_pairs, **options)
+
+
+def labels_from_points(shape, reference, points=None, reference_points=None, pairs=None, **options):
+    """The labels of a training shape that does not share the reference's mesh, as rfcorr-labels makes them:
+    each vertex labelled by a vertex of the reference, for ``Forest.train(..., labels=[...])`` with the
+    reference as the first (canonical) shape.
+
+    ``points``, ``reference_points``: the two shapes' common points (files such as FAUST_r's NAME.vts, read
+    with ``base``, default 1, or 0-based int arrays; entry k of each is the shape's vertex at common point k),
+    or ``pairs``: a file of "shape-vertex reference-vertex" pairs. Keywords: the "labels" section's keys
+    (base, uncovered nearest|exclude: what the vertices no point names get).
+
+    Returns an int32 array, one label per vertex of ``shape`` (-1 = unlabelled).
+    """
+    return _core.labels_from_points(shape, reference, points=points, reference_points=reference_points, pairs=pairs,
+                                    **options)
 
 
 def colorize(test, reference, map):
