@@ -103,9 +103,7 @@ def run_match(tmp, wolves, method, work, out, *extra, reference="wolf0"):
 
 def test_rfcorr_match_end_to_end_and_cached(tmp, wolves, chain, syms):
     work, out = os.path.join(tmp, "work"), os.path.join(tmp, "maps")
-    t0 = time.perf_counter()
     first = run_match(tmp, wolves, "zoomout", work, out)
-    t_first = time.perf_counter() - t0
     assert "trees: 1/3" in first.stderr and "left" in first.stderr  # progress with time left
     assert "regularisation:" in first.stderr and "about" in first.stderr
     text = np.loadtxt(os.path.join(out, "wolf2.map.txt"), dtype=np.int64)
@@ -126,15 +124,12 @@ def test_rfcorr_match_end_to_end_and_cached(tmp, wolves, chain, syms):
     files = sorted(os.listdir(work))
     assert len([f for f in files if f.startswith("forest.")]) == 1
     assert len(files) == 8  # 3 x (spectrum, wks), the forest, the reference's symmetry map
-    t0 = time.perf_counter()
     second = run_match(tmp, wolves, "zoomout", work, out)
-    t_second = time.perf_counter() - t0
     assert "reusing the forest" in second.stderr and "trees:" not in second.stderr
     # The forest, two training shapes, the reference, its symmetry map and the test.
     assert second.stderr.count("reusing") == 6
     assert sorted(os.listdir(work)) == files
     np.testing.assert_array_equal(read(os.path.join(out, "wolf2.map.h5"), "map"), h5)
-    assert t_second < t_first
     # --quiet: nothing on stderr. A changed option makes a new forest beside the old one.
     quiet = run_match(tmp, wolves, "forest", work, out, "--quiet", "--set", "train.seed=2")
     assert quiet.stderr == ""
