@@ -178,8 +178,9 @@ int main(int argc, char** argv) {
       info.covered_truth = covered_truth;
       const std::string prefix = info.label + ": ";
       report(prefix + "plain", results[i].summary);
-      log::info(prefix + "the map's image covers " + percent(info.covered) + " of the target's area, the truth's " +
-                percent(covered_truth));
+      if (info.covered >= 0)  // not on a point cloud, which has no area
+        log::info(prefix + "the map's image covers " + percent(info.covered) + " of the target's area, the truth's " +
+                  percent(covered_truth));
       if (with_sym) report(prefix + "symmetry-aware", results[i].summary_sym);
       std::vector<std::string> inputs = {map_paths[i], target_path};
       for (const std::string& p : {truth_path, truth_pairs_path, sym_path, sym_points_path})

@@ -75,7 +75,9 @@ std::vector<int> seeded_sample(int n, int count, uint64_t seed) {
 }  // namespace
 
 double image_share(const std::vector<int>& T, const mesh::TriMesh* mesh_R) {
-  return mesh_R ? geodesic::covered_fraction(*mesh_R, T) : 1.0;
+  // A point cloud has no area to measure a share of: it is taken for whole (square ZoomOut).
+  const double share = mesh_R ? geodesic::covered_fraction(*mesh_R, T) : 1.0;
+  return share < 0 ? 1.0 : share;
 }
 
 std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const Eigen::VectorXd& mass_M,

@@ -53,8 +53,9 @@ struct ZoomOutOptions {
   /// rho estimated as the share the input map's image covers (geodesic::covered_fraction). Where rho is below
   /// this, ZoomOut is partial: M's first ceil(rho k) eigenpairs against R's first k (a part's spectrum is
   /// denser by 1 / rho: Weyl's law), a rectangular functional map as in partial functional maps; at or above
-  /// it, square as for whole shapes. 0: always square.
-  double partial_below = 0.95;
+  /// it, square as for whole shapes. 0: always square. Whole shapes' regularised maps cover 93-100% of the
+  /// reference (TOSCA, FAUST_r pairs from one subject), so the threshold stays below them.
+  double partial_below = 0.85;
   uint64_t seed = 1;       ///< seed of the sample
   OrientationOptions orientation;  ///< side decision (with --sym; fmap/orientation.hpp)
   OrientationAt orientation_at = OrientationAt::kBoth;
@@ -75,7 +76,8 @@ std::vector<int> zoomout(const std::vector<int>& T0, const Basis& phi_M, const E
                          const Basis& phi_R, const ZoomOutOptions& options, Eigen::MatrixXd* C_RM = nullptr,
                          const mesh::TriMesh* mesh_R = nullptr);
 
-/// The share of R's area a map's image covers, as zoomout estimates a part's share (1 without R's mesh).
+/// The share of R's area a map's image covers, as zoomout estimates a part's share (1 without R's mesh or when R
+/// is a point cloud).
 double image_share(const std::vector<int>& T, const mesh::TriMesh* mesh_R);
 
 }  // namespace rfcorr::fmap

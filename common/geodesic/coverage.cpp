@@ -9,12 +9,13 @@
 namespace rfcorr::geodesic {
 
 double covered_fraction(const mesh::TriMesh& target, const std::vector<int>& image, double radius) {
+  if (target.num_faces() == 0) return -1;
   const int n = target.num_vertices();
   std::vector<char> hit(size_t(n), 0);
   int distinct = 0;
   for (int v : image)
     if (v >= 0 && v < n && !hit[size_t(v)]) hit[size_t(v)] = 1, ++distinct;
-  if (distinct == 0 || target.num_faces() == 0) return 0;
+  if (distinct == 0) return 0;
   geodesic::PointIndex::Points points(distinct, 3);
   for (int v = 0, row = 0; v < n; ++v)
     if (hit[size_t(v)]) points.row(row++) = target.V.row(v);

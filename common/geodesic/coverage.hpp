@@ -14,7 +14,7 @@ namespace rfcorr::geodesic {
 /// @param[in] image   vertices of N (repeats and -1 entries are ignored)
 /// @param[in] radius  in units of sqrt(Area(N)); a few edge lengths, so that a map onto every second vertex of a
 ///                    region covers all of it
-/// @return in [0, 1]; 0 for an empty image
+/// @return in [0, 1]; 0 for an empty image; -1 for a point cloud (no faces: no area to measure)
 double covered_fraction(const mesh::TriMesh& target, const std::vector<int>& image, double radius = 0.03);
 
 }  // namespace rfcorr::geodesic

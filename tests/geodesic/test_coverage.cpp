@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "fmap/zoomout.hpp"
 #include "geodesic/coverage.hpp"
 #include "geodesic/shapes.hpp"
 
@@ -37,4 +38,9 @@ TEST_CASE("the covered fraction: all of a sphere, a hemisphere, a cap, nothing",
   CHECK(c == Approx(0.1).margin(0.02));
   CHECK(geodesic::covered_fraction(sphere, {}) == 0);
   CHECK(geodesic::covered_fraction(sphere, {-1, n}) == 0);
+  // A point cloud has no area: not measured.
+  mesh::TriMesh cloud;
+  cloud.V = sphere.V;
+  CHECK(geodesic::covered_fraction(cloud, all) == -1);
+  CHECK(fmap::image_share(all, &cloud) == 1.0);
 }
