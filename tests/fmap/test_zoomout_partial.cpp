@@ -5,6 +5,7 @@
 #include <numeric>
 #include <random>
 
+#include "discretise/variants.hpp"
 #include "fmap/zoomout.hpp"
 #include "mesh/read.hpp"
 #include "spectral/spectrum.hpp"
@@ -14,28 +15,17 @@ using namespace rfcorr;
 
 namespace {
 
-// The faces of `m` whose centroid lies above the plane x . n = offset, as a mesh of their vertices, with the
+// The part of `m` whose faces' centroids lie above the plane x . n = offset (its largest piece), with the
 // input vertex of each part vertex.
 mesh::TriMesh cut(const mesh::TriMesh& m, const Eigen::RowVector3d& n, double offset, std::vector<int>& input_vertex) {
-  std::vector<int> index(static_cast<size_t>(m.num_vertices()), -1);
-  std::vector<Eigen::RowVector3i> faces;
-  for (int f = 0; f < m.num_faces(); ++f) {
-    const Eigen::RowVector3d c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3;
-    if (c.dot(n) < offset) continue;
-    Eigen::RowVector3i g;
-    for (int k = 0; k < 3; ++k) {
-      int& i = index[size_t(m.F(f, k))];
-      if (i < 0) i = int(input_vertex.size()), input_vertex.push_back(m.F(f, k));
-      g(k) = i;
-    }
-    faces.push_back(g);
-  }
-  mesh::TriMesh part;
-  part.V.resize(Eigen::Index(input_vertex.size()), 3);
-  for (size_t v = 0; v < input_vertex.size(); ++v) part.V.row(Eigen::Index(v)) = m.V.row(input_vertex[v]);
-  part.F.resize(Eigen::Index(faces.size()), 3);
-  for (size_t f = 0; f < faces.size(); ++f) part.F.row(Eigen::Index(f)) = faces[f];
-  return part;
+  std::vector<char> keep(static_cast<size_t>(m.num_faces()));
+  for (int f = 0; f < m.num_faces(); ++f)
+    keep[size_t(f)] = ((m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3).dot(n) >= offset;
+  experiments::discretise::Part part = experiments::discretise::keep_largest_part(m, keep);
+  input_vertex.assign(size_t(part.mesh.num_vertices()), -1);
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (part.new_index[size_t(v)] >= 0) input_vertex[size_t(part.new_index[size_t(v)])] = v;
+  return std::move(part.mesh);
 }
 
 }  // namespace
