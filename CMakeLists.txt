@@ -13,7 +13,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 # The dense kernels (Lanczos re-orthogonalisation, blocked nearest-neighbour search, GEMM-based distance
-# tiles) run about 3x faster with AVX2 and FMA (bench/README.md); x86-64-v3 (Haswell, 2013, and later) has
+# tiles) run about 3x faster with AVX2 and FMA; x86-64-v3 (Haswell, 2013, and later) has
 # both. Set -DRFCORR_ARCH= (empty) for an older processor.
 set(RFCORR_ARCH "x86-64-v3" CACHE STRING "Target instruction set for -march (empty: the compiler's default)")
 if(RFCORR_ARCH)
@@ -89,6 +89,11 @@ foreach(src ${RFCORR_STAGE_SOURCES})
   set_target_properties(rfcorr-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   list(APPEND RFCORR_STAGES rfcorr-${name})
 endforeach()
+# `cmake --install build --prefix P` puts the stages into P/bin (component "stages"); pip install . packs the
+# same components into a wheel (python/wheel_backend.py).
+include(GNUInstallDirs)
+install(TARGETS ${RFCORR_STAGES} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT stages)
+add_custom_target(rfcorr_stages DEPENDS ${RFCORR_STAGES})
 
 # Experiment tools (experiments/*/main_*.cpp): not part of the normal build, built on demand by name, e.g.
 # cmake --build build --target rfcorr-remesh-dataset (experiments/remesh/README.md); the pieces they share
@@ -140,6 +145,7 @@ set(RFCORR_THREE_JS "${CMAKE_SOURCE_DIR}/.deps/npm/node_modules/three/build/thre
     "three.js (CommonJS build) inlined into rfcorr-colorize --html pages")
 if(EXISTS "${RFCORR_THREE_JS}")
   configure_file("${RFCORR_THREE_JS}" "${CMAKE_BINARY_DIR}/share/rfcorr/three.cjs" COPYONLY)
+  install(FILES "${CMAKE_BINARY_DIR}/share/rfcorr/three.cjs" DESTINATION ${CMAKE_INSTALL_DATADIR}/rfcorr COMPONENT stages)
   # Only the file that reads it sees the path, so that moving the build recompiles one file.
   set_source_files_properties(${CMAKE_SOURCE_DIR}/common/eval/colorize_html.cpp PROPERTIES
                               COMPILE_DEFINITIONS RFCORR_THREE_JS="${CMAKE_BINARY_DIR}/share/rfcorr/three.cjs")

@@ -13,6 +13,18 @@ foreach(f ${RFCORR_PY_FILES})
   configure_file(${f} ${RFCORR_PYTHON_DIR}/rfcorr/${name} COPYONLY)
 endforeach()
 
+# `cmake --install build --component python --prefix P` puts the package into P/RFCORR_PYTHON_INSTALL_DIR/rfcorr
+# (pip install . takes it from there into the wheel, python/wheel_backend.py).
+set(RFCORR_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "where cmake --install puts the Python package rfcorr, relative to the prefix")
+install(TARGETS _rfcorr LIBRARY DESTINATION ${RFCORR_PYTHON_INSTALL_DIR}/rfcorr COMPONENT python)
+install(FILES ${RFCORR_PY_FILES} DESTINATION ${RFCORR_PYTHON_INSTALL_DIR}/rfcorr COMPONENT python)
+# write_viewer's three.js, found through RFCORR_THREE_JS, which the package sets to its own copy.
+if(EXISTS "${CMAKE_BINARY_DIR}/share/rfcorr/three.cjs")
+  install(FILES "${CMAKE_BINARY_DIR}/share/rfcorr/three.cjs" DESTINATION ${RFCORR_PYTHON_INSTALL_DIR}/rfcorr
+          COMPONENT python)
+endif()
+
 if(RFCORR_BUILD_TESTS)
   # One ctest test per pytest file (they run side by side under -j2); a test that cannot run here (no
   # Chromium) prints RFCORR-SKIP in pytest's skip summary (-rs) and ctest counts it as skipped.

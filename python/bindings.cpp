@@ -601,6 +601,8 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
   d["seconds"] = py::dict("matching"_a = r.seconds_matching, "regularization"_a = r.seconds_regularization,
                           "zoomout"_a = r.seconds_zoomout);
   d["side_decided"] = r.side_decided || r.side_decided_zoomout;
+  // The reference's symmetry map the side was decided with: evaluate(..., symmetry=d["sym"]) scores it.
+  d["sym"] = sym.map.empty() ? py::object(py::none()) : py::object(to_numpy(sym.map));
   d["config"] = py::module_::import("json").attr("loads")(sections.resolved().dump());
   return d;
 }

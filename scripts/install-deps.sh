@@ -13,6 +13,7 @@ packages=(
   python3 python3-numpy python3-scipy python3-sklearn python3-h5py libopenblas0-pthread hyperfine
   snakemake time
   pybind11-dev python3-pybind11 python3-dev python3-pytest chromium
+  python3-pip python3-venv python3-matplotlib  # pip install . (offline, in a venv) and rfcorr.plot_curves
 )
 # --cluster: also Slurm and munge, for bench/cluster/slurm_local.sh (a one-node Slurm on this machine).
 [ "${1:-}" = "--cluster" ] && packages+=(slurm-wlm munge)

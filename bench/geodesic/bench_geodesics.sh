@@ -5,7 +5,8 @@
 #
 #   bench/geodesic/bench_geodesics.sh DATA_DIR [OUT_DIR] [SHAPES...]
 #
-# DATA_DIR holds tosca/*.off (e.g. /work/data). Defaults: OUT_DIR = bench/out/geodesic, SHAPES = cat0 david0.
+# DATA_DIR holds tosca/*.off (e.g. build/data, where the tests unpack the shared datasets). Defaults:
+# OUT_DIR = bench/out/geodesic, SHAPES = cat0 david0.
 # Sources: 50 Euclidean farthest point samples (the regularisation's use); the exact method runs on the first
 # EXACT_SOURCES of them (default 4: ~10 s per source at 28K vertices, ~30 s at 52K), and all errors are measured
 # on those. The diameter is the largest exact eccentricity among them (farthest point samples include the

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -11,6 +13,15 @@
 namespace rfcorr::eval {
 
 std::string default_three_js_path() {
+  // An installed copy (cmake --install, pip install .) has no build folder: RFCORR_THREE_JS (which the Python
+  // package sets to its own copy), then share/rfcorr beside the executable's bin/, then the build's copy.
+  if (const char* env = std::getenv("RFCORR_THREE_JS"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "rfcorr" / "three.cjs";
+    if (std::filesystem::exists(installed, ec)) return installed.string();
+  }
 #ifdef RFCORR_THREE_JS
   return RFCORR_THREE_JS;
 #else

@@ -12,8 +12,9 @@
 
 namespace rfcorr::eval {
 
-/// The three.js build (CommonJS) configured at build time (CMake RFCORR_THREE_JS), or empty when the build
-/// had none.
+/// The three.js build (CommonJS): the environment's RFCORR_THREE_JS, else an installed copy
+/// (PREFIX/share/rfcorr/three.cjs beside PREFIX/bin of the running executable), else the one configured at
+/// build time (CMake RFCORR_THREE_JS); empty when there is none.
 std::string default_three_js_path();
 
 /// The page's HTML.

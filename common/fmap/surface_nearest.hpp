@@ -3,7 +3,7 @@
 // embedding of a mesh's vertices (Phi_R C) vary smoothly over the mesh, so the nearest row to a query can be
 // found by brute force over a coarse subset of the vertices followed by steepest descent along the mesh's
 // edges from the best few coarse candidates. Not exact in general (a descent can stop in a local minimum);
-// bench/fmap measures its agreement with the exact search and the effect on the final maps.
+// docs/regularisation.md gives its agreement with the exact search and the effect on the final maps.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>

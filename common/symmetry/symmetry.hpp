@@ -8,7 +8,7 @@
 // matched pairs: normal = main direction of p - q, offset = mean of the midpoints), and the plane whose
 // reflection lies closest to the surface wins. Each vertex maps to the vertex nearest to its reflection.
 // Null poses are (nearly) mirror-symmetric: on TOSCA the reflected surface lies within 0.0003 sqrt(area) of
-// the surface (michael0: 0.003, an asymmetric triangulation); docs/symmetry.md has the figures.
+// the surface (michael0: 0.003, an asymmetric triangulation); docs/evaluation.md (rfcorr-symmetry) has the figures.
 #include <Eigen/Core>
 #include <vector>
 

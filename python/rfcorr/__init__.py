@@ -33,12 +33,18 @@ except ImportError as _e:  # pragma: no cover - depends on the interpreter
     raise ImportError("rfcorr needs numpy, which this Python (" + __import__("sys").executable + ") does not have: "
                       "install it (apt install python3-numpy, or pip install numpy)") from _e
 
+# write_viewer inlines three.js: an installed package (pip install .) carries its own copy beside this file,
+# the build tree's module finds the build's.
+_three_js = _os.path.join(_os.path.dirname(__file__), "three.cjs")
+if _os.path.exists(_three_js) and not _os.environ.get("RFCORR_THREE_JS"):
+    _os.environ["RFCORR_THREE_JS"] = _three_js
+
 from . import _rfcorr as _core  # noqa: E402
 from ._rfcorr import (Error, Forest, InputError, IoError, NumericalError, Shape, UsageError, WksTable,  # noqa: F401,E402
                       defaults, set_quiet, set_threads)
 
 __all__ = ["read_mesh", "spectrum", "wks", "fps", "geodesics", "Shape", "Forest", "WksTable", "match", "evaluate",
-           "labels_from_points",
+           "labels_from_points", "MatchResult", "plot_curves",
            "colorize", "write_viewer", "defaults", "set_quiet", "set_threads", "Error", "InputError", "UsageError",
            "NumericalError", "IoError"]
 
@@ -134,10 +140,77 @@ def match(test, reference, forest, method="regularized", reference_labels=None, 
 
     Returns the point map M -> R: an int32 array with one vertex of R per vertex of M (``T[m]`` is the image
     of test vertex m). With ``return_details``, a dict with every map (map_forest, map_regularized,
-    map_zoomout, ...), the samples, the matches, the functional maps and ``side_decided``.
+    map_zoomout, ...), the samples, the matches, the functional maps, ``side_decided`` and ``sym`` (the
+    reference's symmetry map used, for ``evaluate(..., symmetry=...)``; None without one): a ``MatchResult``.
     """
-    return _core.match(test, reference, forest, method=method, reference_labels=reference_labels,
-                       reference_free=reference_free, sym=sym, return_details=return_details, **sections)
+    result = _core.match(test, reference, forest, method=method, reference_labels=reference_labels,
+                         reference_free=reference_free, sym=sym, return_details=return_details, **sections)
+    return MatchResult(result, method=method) if return_details else result
+
+
+class MatchResult(dict):
+    """What ``match(..., return_details=True)`` returns: a dict of every map and intermediate (its keys are
+    listed by ``match``), printed as a one-line summary: the method, the vertex counts, the confidence and
+    whether the side was decided."""
+
+    def __init__(self, details, method):
+        super().__init__(details)
+        self.method = method
+
+    def __repr__(self):
+        confidence = self.get("confidence", {})
+        value = confidence.get("value", float("nan"))
+        return ("<rfcorr.MatchResult: " + self.method + " map of " + str(len(self["map"])) + " test vertices, " +
+                str(len(self.get("samples", []))) + " samples, " + str(len(self.get("matches", {}).get("p", []))) +
+                " matches, confidence " + format(value, ".2f") +
+                (", side decided" if self.get("side_decided") else ", side not decided") + ">")
+
+
+def plot_curves(results, labels=None, ax=None, max_error=0.25, symmetric=False, **plot_options):
+    """Draws the cumulative error curves of ``evaluate`` results with matplotlib (paper Fig. 5 and 8): the
+    share of evaluated points whose error is at most e, for e from 0 to ``max_error`` (errors in units of
+    sqrt(Area) of the target).
+
+    ``results``: one ``evaluate`` result, a list of them, or a dict {label: result}. ``labels``: one per
+    result (a dict's keys are used otherwise). ``symmetric=True`` draws the symmetry-aware errors (results
+    evaluated with ``symmetry=`` or ``sym_points=``). ``ax``: a matplotlib Axes to draw on (default: a new
+    figure's). Other keywords go to ``Axes.plot``. Returns the Axes; ``ax.figure.savefig("curves.png")``
+    writes it.
+    """
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        raise ImportError("rfcorr.plot_curves needs matplotlib (apt install python3-matplotlib, or pip install "
+                          "matplotlib)") from e
+    if isinstance(results, dict) and "errors" in results:
+        results = [results]
+    if isinstance(results, dict):
+        labels = list(results.keys()) if labels is None else labels
+        results = list(results.values())
+    results = list(results)
+    if labels is None:
+        labels = [None] * len(results) if len(results) == 1 else ["map " + str(i + 1) for i in range(len(results))]
+    if len(labels) != len(results):
+        raise ValueError("rfcorr.plot_curves: " + str(len(labels)) + " labels for " + str(len(results)) + " results")
+    if ax is None:
+        ax = plt.figure().add_subplot()
+    for result, label in zip(results, labels):
+        key = "errors_symmetric" if symmetric else "errors"
+        if key not in result:
+            raise ValueError("rfcorr.plot_curves: a result has no " + key + " (plot evaluate()'s results" +
+                             ("; for symmetric=True evaluated with symmetry= or sym_points=)" if symmetric else ")"))
+        errors = _np.sort(_np.asarray(result[key], dtype=float))
+        thresholds = _np.linspace(0.0, max_error, 256)
+        share = _np.searchsorted(errors, thresholds, side="right") / max(len(errors), 1) * 100.0
+        ax.plot(thresholds, share, label=label, **plot_options)
+    ax.set_xlim(0.0, max_error)
+    ax.set_ylim(0.0, 100.0)
+    ax.set_xlabel("geodesic error / sqrt(area)")
+    ax.set_ylabel("% of points" + (" (symmetric)" if symmetric else ""))
+    if any(label is not None for label in labels):
+        ax.legend(loc="lower right")
+    ax.grid(True, alpha=0.3)
+    return ax
 
 
 def evaluate(map, target, truth=None, symmetry=None, points=None, sym_points=None, truth_pairs=None, **options):

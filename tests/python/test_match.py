@@ -196,6 +196,10 @@ def test_python_match_is_rfcorr_match(tmp, wolves, chain, py_forest):
     np.testing.assert_array_equal(d["samples"], read(chain["fps"], "samples"))
     np.testing.assert_array_equal(d["matches"]["p"], read(chain["matches"], "p"))
     np.testing.assert_array_equal(d["C"], read(chain["fmap"], "C"))
+    assert isinstance(d, dict) and d.method == "zoomout"
+    assert repr(d) == (f"<rfcorr.MatchResult: zoomout map of 4344 test vertices, {len(d['samples'])} samples, "
+                       f"{len(d['matches']['p'])} matches, confidence {d['confidence']['value']:.2f}, "
+                       + ("side decided>" if d["side_decided"] else "side not decided>"))
     # (V, F) pairs and paths are the same shapes.
     T = rfcorr.match(rfcorr.read_mesh(wolves["wolf2"][0]), wolves["wolf0"][0], forest)
     np.testing.assert_array_equal(T, d["map_regularized"])
@@ -241,6 +245,30 @@ def test_python_evaluate_is_rfcorr_eval(tmp, wolves, chain):
         np.testing.assert_array_equal(r["vertices"], f["vertices"][()])
         np.testing.assert_array_equal(r["errors"], f["error"][()])
     assert r["count"] == 150 and 0 <= r["within_005"] <= 1
+
+
+def test_plot_curves_draws_the_cumulative_errors(tmp, wolves, chain):
+    matplotlib = pytest.importorskip("matplotlib", reason="no matplotlib for this Python (python3-matplotlib)")
+    matplotlib.use("Agg")
+    forest_map, final = read(chain["fmap"], "map_forest"), read(chain["fmap"], "map")
+    results = {m: rfcorr.evaluate(x, wolves["wolf0"][1], num_samples=150, method="heat")
+               for m, x in [("forest", forest_map), ("regularised", final)]}
+    ax = rfcorr.plot_curves(results, max_error=0.2)
+    lines = ax.get_lines()
+    assert [l.get_label() for l in lines] == ["forest", "regularised"]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["forest", "regularised"]
+    for line, r in zip(lines, results.values()):
+        x, y = line.get_xdata(), line.get_ydata()
+        assert x[0] == 0 and x[-1] == pytest.approx(0.2)
+        brute = [100.0 * np.mean(r["errors"] <= t) for t in x]
+        np.testing.assert_allclose(y, brute)
+    path = os.path.join(tmp, "curves.png")
+    ax.figure.savefig(path)
+    assert open(path, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(ValueError, match="no errors_symmetric"):
+        rfcorr.plot_curves(results["forest"], symmetric=True)
+    with pytest.raises(ValueError, match="1 labels for 2 results"):
+        rfcorr.plot_curves(list(results.values()), labels=["one"])
 
 
 def test_rfcorr_match_decides_the_side_as_the_stages_with_sym(tmp, wolves, mirrored, syms):
@@ -296,6 +324,7 @@ def test_python_match_decides_the_side_as_the_stages_with_sym(tmp, wolves, mirro
     forest = rfcorr.Forest.train([shapes["wolf1"]], labels=[mirrored["sym"]], num_trees=TREES)
     d = rfcorr.match(shapes["wolf2"], shapes["wolf0"], forest, method="zoomout", return_details=True)
     assert d["side_decided"]
+    np.testing.assert_array_equal(d["sym"], read(syms["wolf0"], "symmetry"))  # the map it decided with, as rfcorr-symmetry's
     np.testing.assert_array_equal(d["map_regularized"], read(mirrored["decided"]["fmap"], "map"))
     np.testing.assert_array_equal(d["map_zoomout"], read(mirrored["decided"]["zoomout"], "map"))
     assert_unmirrored(d["map"], mirrored["sym"])
