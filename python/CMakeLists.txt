@@ -1,7 +1,8 @@
-# The Python module rfcorr: the compiled part _rfcorr (bindings.cpp over rfcorr_common) and the package's
+# The Python module rfcorr: the compiled part _rfcorr (python/bindings/*.cpp over rfcorr_common) and the package's
 # Python files, put together in build/python/rfcorr, so that `PYTHONPATH=build/python python3 -c "import
 # rfcorr"` works right after the build (README "Python").
-pybind11_add_module(_rfcorr MODULE bindings.cpp)
+file(GLOB RFCORR_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
+pybind11_add_module(_rfcorr MODULE ${RFCORR_BINDING_SOURCES})
 target_link_libraries(_rfcorr PRIVATE rfcorr_common)
 target_compile_options(_rfcorr PRIVATE -Wall -Wextra)
 set(RFCORR_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
@@ -38,4 +39,8 @@ if(RFCORR_BUILD_TESTS)
       SKIP_REGULAR_EXPRESSION "RFCORR-SKIP" TIMEOUT 300
       ENVIRONMENT "PYTHONPATH=${RFCORR_PYTHON_DIR};RFCORR_BIN_DIR=${CMAKE_BINARY_DIR}/bin;RFCORR_SOURCE_DIR=${CMAKE_SOURCE_DIR};RFCORR_TEST_TMP_DIR=${CMAKE_BINARY_DIR}/test-tmp/python;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # The one-call tosca-quick (RFCORR_SLOW_TESTS=1) is the whole experiment; skipped at once otherwise.
+  if(TEST python.onecall)
+    set_tests_properties(python.onecall PROPERTIES TIMEOUT 3600)
+  endif()
 endif()

@@ -8,7 +8,7 @@
 #include "eval/colorize.hpp"
 #include "eval/colorize_html.hpp"
 #include "eval/inputs.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "mesh/write.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
@@ -60,10 +60,10 @@ int main(int argc, char** argv) {
       throw UsageError("nothing to write: give --out-test and --out-reference (PLY pair) and/or --html");
     if (!out_test.empty() && fs::absolute(out_test).lexically_normal() == fs::absolute(out_reference).lexically_normal())
       throw UsageError("--out-test and --out-reference name the same file: " + out_test);
-    const mesh::TriMesh M = geodesic::load_mesh(test), R = geodesic::load_mesh(reference);
+    const mesh::TriMesh M = spectral::load_mesh(test), R = spectral::load_mesh(reference);
     const eval::VertexMap T = eval::read_map(map_file, R.num_vertices(), 0, dataset);
     if (int(T.size()) != M.num_vertices())
-      throw InputError(map_file, geodesic::is_hdf5_path(map_file) ? "/" + dataset : "",
+      throw InputError(map_file, spectral::is_hdf5_path(map_file) ? "/" + dataset : "",
                        "has " + std::to_string(T.size()) + " entries, but the test shape " + test + " has " +
                            std::to_string(M.num_vertices()) + " vertices (one entry per vertex of M)");
     if (!out_html.empty()) {

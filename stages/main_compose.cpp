@@ -2,7 +2,7 @@
 // neither of which is the reference; docs/correspondence.md). rfcorr-refine then refines it between A and B.
 #include "correspondence/correspondence.hpp"
 #include "fmap/map_io.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "io/hdf5.hpp"
 #include "stage/cli.hpp"
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   cli.add_path("--reference", &reference, "the reference R (mesh file or spectrum artifact)");
   cli.add_path("--out", &out, "output artifact (.h5)");
   return stage::run(cli, argc, argv, [&] {
-    const mesh::TriMesh R = geodesic::load_mesh(reference);
+    const mesh::TriMesh R = spectral::load_mesh(reference);
     const std::vector<int> a = fmap::read_point_map(a_path, a_dataset), b = fmap::read_point_map(b_path, b_dataset);
     const std::vector<int> ab = correspondence::compose_through(a, b, R.V);
     io::ArtifactWriter w(out, cli.provenance("map", {a_path, b_path, reference}));

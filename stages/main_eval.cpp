@@ -9,7 +9,7 @@
 #include "eval/inputs.hpp"
 #include "eval/output.hpp"
 #include "fmap/map_io.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
       for (const auto& path : eval::eval_csv_paths(csv_path)) cli.check_output(path, "--csv");
     if (options.method == eval::DistanceMethod::kExact)
       spectral::refuse_point_cloud(target_path, "eval.method = exact (CGAL shortest paths)", "use eval.method = heat");
-    mesh::TriMesh target = geodesic::load_mesh(target_path);
+    mesh::TriMesh target = spectral::load_mesh(target_path);
     const int n = target.num_vertices();
     for (const std::string& m : map_paths) fmap::check_map_target(m, target, "--target " + target_path);
     std::vector<eval::VertexMap> maps;

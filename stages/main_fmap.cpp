@@ -1,5 +1,6 @@
 // rfcorr-fmap: the functional map induced by the prediction and its least-squares regularisation by the
 // sparse matches (paper Eqs. 8, 13-16), with the point maps before and after.
+#include "api/chain.hpp"
 #include "api/steps.hpp"
 #include "eval/inputs.hpp"
 #include "fmap/fmap_io.hpp"
@@ -46,18 +47,9 @@ int main(int argc, char** argv) {
     const match::SparseMatches matches =
         matches_file.empty() ? match::SparseMatches{}
                              : match::read_matches(matches_file, problem.M.num_vertices(), problem.R.num_vertices());
-    const std::vector<int>&p = matches.p, &q = matches.q;
-    const std::vector<double>& w = matches.weight;
-    log::Timer setup;
-    std::unique_ptr<geodesic::DistanceSolver> solver_M, solver_R;
-    if (!p.empty()) {
-      solver_M = geodesic::make_solver(problem.M.mesh, geodesics.method, geodesics.heat);
-      solver_R = geodesic::make_solver(problem.R.mesh, geodesics.method, geodesics.heat);
-    }
-    const double seconds_setup = setup.seconds();
-    auto result = fmap::regularize(C_pred, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
-                                   problem.R.mass, p, q, w, solver_M.get(), solver_R.get(), options, &problem.R.mesh.F,
-                                   &problem.M.mesh, &problem.R.mesh);
+    // The solvers only for the matches' landmark functions (and then the confidence reuses them).
+    const api::ShapeSolvers solvers = matches.p.empty() ? api::ShapeSolvers() : api::make_solvers(problem, geodesics);
+    auto result = api::regularized_map(problem, C_pred, matches, options, solvers);
     auto forest_map = match::forest_point_map(problem);
     fmap::SideDecision side;
     log::Timer side_timer;
@@ -65,13 +57,7 @@ int main(int argc, char** argv) {
                          ? eval::read_trusted_symmetry(sym_file, problem.R.num_vertices(),
                                                        options.orientation.max_symmetry_residual)
                          : eval::VertexMap();
-    if (!sym.empty()) {
-      side = fmap::choose_side(result.map_reg, problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh,
-                               sym, options.orientation);
-      log::info("orientation " + std::to_string(side.score_before) + " -> " + std::to_string(side.score_after) +
-                (side.mirrored_whole ? " (mirrored whole)" : "") + ", " + std::to_string(100 * side.mirrored_area) +
-                "% of the area on the mirror side");
-    }
+    if (!sym.empty()) side = api::decide_side(result.map_reg, problem.M, problem.R, sym, options.orientation, "");
     // Without a symmetry map the score still says whether the map came out mirrored (negative).
     if (sym.empty())
       side.score_before = side.score_after =
@@ -80,9 +66,9 @@ int main(int argc, char** argv) {
     const double seconds_side = side_timer.seconds();
     const fmap::MapConfidence confidence = api::point_map_confidence(
         problem.M, problem.R, result.map_reg, options.confidence, "fmap", test + " -> " + reference + ": the regularised map",
-        solver_M.get(), solver_R.get());
+        solvers.M.get(), solvers.R.get());
     log::info("C " + std::to_string(result.C_reg.rows()) + "x" + std::to_string(result.C_reg.cols()) + " from " +
-              std::to_string(p.size()) + " matches in " + std::to_string(total.seconds()) + " s");
+              std::to_string(matches.p.size()) + " matches in " + std::to_string(total.seconds()) + " s");
 
     std::vector<std::string> inputs = {test, reference, prediction};
     if (!matches_file.empty()) inputs.push_back(matches_file);
@@ -90,9 +76,9 @@ int main(int argc, char** argv) {
     if (!sym_file.empty()) inputs.push_back(sym_file);
     fmap::FmapRecord record;
     record.map_forest = std::move(forest_map);
-    record.num_matches = int(p.size());
+    record.num_matches = int(matches.p.size());
     record.reference_free = problem.reference_free();
-    record.seconds_solver_setup = seconds_setup;
+    record.seconds_solver_setup = solvers.seconds_setup;
     record.orientation_term = options.orientation_weight > 0;
     record.side = side;
     record.side_decided = !sym_file.empty();

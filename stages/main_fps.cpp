@@ -1,6 +1,6 @@
 // rfcorr-fps: farthest point samples of a mesh (paper Sec. 3.1), in the order they were taken.
 #include "api/steps.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "sampling/fps.hpp"
 #include "sampling/index_list.hpp"
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       spectral::refuse_point_cloud(mesh_path,
                                    "fps.geodesic_method = " + geodesic::method_name(options.geodesic_method) + " (CGAL)",
                                    "use fps.geodesic_method = heat or fps.metric = euclidean");
-    mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
+    mesh::TriMesh mesh = spectral::load_mesh(mesh_path);
     log::Timer timer;
     const sampling::FpsResult fps = api::farthest_points(mesh, options);
     const std::string& metric = config::enum_name(sampling::metric_names(), options.metric);

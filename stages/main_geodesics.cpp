@@ -3,7 +3,7 @@
 
 #include "geodesic/exact.hpp"
 #include "geodesic/heat.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/solver.hpp"
 #include "io/artifact.hpp"
 #include "io/output.hpp"
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     if (method != geodesic::Method::kHeat)
       spectral::refuse_point_cloud(mesh_path, "geodesics.method = " + geodesic::method_name(method) + " (CGAL)",
                                    "use geodesics.method = heat");
-    mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
+    mesh::TriMesh mesh = spectral::load_mesh(mesh_path);
     std::vector<int> sources = sampling::read_samples(sources_path, mesh, mesh_path);
     if (sources.empty()) throw InputError(sources_path, "", "no source vertices");
     // Held as double while computed, written as float32.

@@ -1,10 +1,8 @@
 // rfcorr-gtmatch: sparse, weighted matches between a test shape and a reference by game-theoretic matching
 // of the prediction's candidates at the test shape's farthest point samples (paper Sec. 3.1, Eq. 15).
-#include "geodesic/solver.hpp"
+#include "api/chain.hpp"
 #include "io/artifact.hpp"
 #include "match/matches_io.hpp"
-#include "match/problem.hpp"
-#include "match/sparse_matching.hpp"
 #include "sampling/index_list.hpp"
 #include "stage/cli.hpp"
 #include "util/log.hpp"
@@ -35,15 +33,9 @@ int main(int argc, char** argv) {
     log::Timer total;
     auto problem = match::load_problem(test, reference, prediction, reference_prediction);
     auto samples = sampling::read_samples(samples_file, problem.M.mesh, test);
-    Eigen::MatrixXd C;
-    if (problem.reference_free()) C = match::predicted_fmap(problem);
-    auto candidates = match::predicted_candidates(problem, C, samples, options.max_candidates_per_sample,
-                                                  options.min_probability);
-    log::Timer setup;
-    auto solver_M = geodesic::make_solver(problem.M.mesh, geodesics.method, geodesics.heat);
-    auto solver_R = geodesic::make_solver(problem.R.mesh, geodesics.method, geodesics.heat);
-    const double seconds_setup = setup.seconds();
-    auto result = match::sparse_matching(candidates, samples, *solver_M, *solver_R, options);
+    const Eigen::MatrixXd C = problem.reference_free() ? match::predicted_fmap(problem) : Eigen::MatrixXd();
+    const api::ShapeSolvers solvers = api::make_solvers(problem, geodesics);
+    const match::SparseMatches result = api::game_matches(problem, samples, C, options, solvers);
     log::info(std::to_string(result.p.size()) + " matches from " + std::to_string(result.num_candidates) +
               " candidates at " + std::to_string(samples.size()) + " samples (" + std::to_string(result.num_targets) +
               " targets on R) in " + std::to_string(total.seconds()) + " s");
@@ -53,7 +45,7 @@ int main(int argc, char** argv) {
     io::ArtifactWriter w(out, cli.provenance("matches", inputs));
     match::write_matches(w.root(), result,
                          {int(samples.size()), problem.reference_free(), geodesic::method_name(geodesics.method),
-                          seconds_setup, total.seconds()});
+                          solvers.seconds_setup, total.seconds()});
     w.commit();
   });
 }

@@ -214,10 +214,9 @@ int main(int argc, char** argv) {
     // With a reference, R's labels: its own file, else its --labels entry as a training mesh, else the
     // identity. Without one, R's prediction instead.
     std::vector<int> label_of_R;
-    std::optional<match::PredictionFile> X_R;
+    std::optional<match::Prediction> X_R;
     if (reference_free) {
-      forest::Prediction p = forest::predict(forest, reference.wks, predict, reference.wks_path);
-      X_R = match::PredictionFile{std::move(p.X), std::move(p.label), std::move(p.probability)};
+      X_R = forest::predict(forest, reference.wks, predict, reference.wks_path);
     } else {
       std::string reference_spec = reference_labels;
       for (size_t i = 0; reference_spec.empty() && i < train_paths.size(); ++i)
@@ -237,8 +236,7 @@ int main(int argc, char** argv) {
     for (size_t t = 0; t < test_paths.size(); ++t) {
       const std::string& test_path = test_paths[t];
       api::CachedShape test = api::cached_shape(test_path, spectrum_options, wks_options, cache);
-      forest::Prediction p = forest::predict(forest, test.wks, predict, test.wks_path);
-      match::PredictionFile X{std::move(p.X), std::move(p.label), std::move(p.probability)};
+      match::Prediction X = forest::predict(forest, test.wks, predict, test.wks_path);
       const auto problem = api::make_problem(std::move(test.spectrum), reference.spectrum, std::move(X), label_of_R,
                                              test_path, reference_path, X_R);
       const api::MatchResult r =

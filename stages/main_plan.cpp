@@ -194,6 +194,6 @@ int main(int argc, char** argv) {
     }
     log::info(plan.name + ": " + std::to_string(plan.runs.size()) + " runs, " + std::to_string(forests.size()) +
               " forests, " + std::to_string(tests) +
-              " matchings, methods " + nlohmann::json(plan.methods).dump() + " -> " + makefile_path);
+              " matchings, methods " + pipeline::method_list(plan.methods) + " -> " + makefile_path);
   });
 }

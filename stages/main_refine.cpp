@@ -1,4 +1,5 @@
 // rfcorr-refine: ZoomOut refinement of a point map (Melzi et al. 2019), beyond the paper.
+#include "api/chain.hpp"
 #include "api/steps.hpp"
 #include "eval/inputs.hpp"
 #include "fmap/map_io.hpp"
@@ -34,23 +35,14 @@ int main(int argc, char** argv) {
     auto M = spectral::read_spectrum(test);
     auto R = spectral::read_spectrum(reference);
     std::vector<int> T = fmap::read_point_map(map_file, dataset, M.num_vertices(), R.num_vertices());
-    const fmap::OrientationAt at = options.orientation_at;
     std::vector<int> sym;
     if (!sym_file.empty() && options.orientation.mode != fmap::OrientationMode::kNone)
       sym = eval::read_trusted_symmetry(sym_file, R.num_vertices(), options.orientation.max_symmetry_residual);
     const bool orient = !sym.empty();
-    fmap::SideDecision before, after;
-    auto decide = [&](std::vector<int>& map, const char* when) {
-      fmap::SideDecision d = fmap::choose_side(map, M.mesh, M.eigenvectors, M.mass, R.mesh, sym, options.orientation);
-      log::info(std::string("orientation ") + when + " ZoomOut " + std::to_string(d.score_before) + " -> " +
-                std::to_string(d.score_after) + (d.mirrored_whole ? " (mirrored whole)" : "") + ", " +
-                std::to_string(100 * d.mirrored_area) + "% of the area on the mirror side");
-      return d;
-    };
-    if (orient && at != fmap::OrientationAt::kAfter) before = decide(T, "before");
+    api::ZoomOutMap zoomed = api::zoomout_map(M, R, std::move(T), options, orient ? &sym : nullptr);
     fmap::RefinedMap refined;
-    refined.map = fmap::zoomout(T, M.eigenvectors, M.mass, R.eigenvectors, options, &refined.C, &R.mesh);
-    if (orient && at != fmap::OrientationAt::kBefore) after = decide(refined.map, "after");
+    refined.map = std::move(zoomed.map);
+    refined.C = std::move(zoomed.C);
     refined.confidence =
         api::point_map_confidence(M, R, refined.map, options.confidence, "refine", test + " -> " + reference + ": the refined map");
     log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
@@ -58,8 +50,8 @@ int main(int argc, char** argv) {
     std::vector<std::string> inputs = {test, reference, map_file};
     if (!sym_file.empty()) inputs.push_back(sym_file);
     refined.oriented = orient;
-    refined.before = before;
-    refined.after = after;
+    refined.before = zoomed.before;
+    refined.after = zoomed.after;
     refined.seconds_total = total.seconds();
     io::ArtifactWriter w(out, cli.provenance("map", inputs));
     fmap::write_refined_map(w.root(), refined);

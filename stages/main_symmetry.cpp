@@ -4,7 +4,7 @@
 
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     if (!compare_path.empty())
       spectral::refuse_point_cloud(mesh_path, "--compare (exact geodesic agreement, CGAL)",
                                    "compute the symmetry without --compare, or compare on a mesh of the shape");
-    mesh::TriMesh mesh = geodesic::load_mesh(mesh_path);
+    mesh::TriMesh mesh = spectral::load_mesh(mesh_path);
     log::Timer timer;
     symmetry::SymmetryResult sym = symmetry::compute_symmetry(mesh, options);
     log::info("plane n = (" + std::to_string(sym.normal.x()) + ", " + std::to_string(sym.normal.y()) + ", " +

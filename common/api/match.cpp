@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "api/chain.hpp"
 #include "api/steps.hpp"
 #include "eval/inputs.hpp"
 #include "util/error.hpp"
@@ -29,9 +30,9 @@ std::string method_name(MatchMethod method) {
   return "?";
 }
 
-match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, match::PredictionFile X_M,
+match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, match::Prediction X_M,
                                     std::vector<int> label_of_R, const std::string& test_name,
-                                    const std::string& reference_name, std::optional<match::PredictionFile> X_R) {
+                                    const std::string& reference_name, std::optional<match::Prediction> X_R) {
   if (X_R && !label_of_R.empty())
     throw UsageError("a labelling of " + reference_name +
                      " was given for matching without a reference: there the labels relate the two predictions, and "
@@ -72,11 +73,6 @@ const std::vector<int>* usable_symmetry(const ReferenceSymmetry& s, const fmap::
   return &s.map;
 }
 
-std::string side_text(const fmap::SideDecision& d) {
-  return std::to_string(d.score_before) + " -> " + std::to_string(d.score_after) +
-         (d.mirrored_whole ? " (mirrored whole)" : "") + ", " + std::to_string(100 * d.mirrored_area) +
-         "% of the area on the mirror side";
-}
 }  // namespace
 
 MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMethod method, const MatchOptions& o,
@@ -88,9 +84,9 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   MatchResult r;
   r.method = method;
   r.map_forest = match::forest_point_map(problem);
-  std::unique_ptr<geodesic::DistanceSolver> solver_M, solver_R;  // set up for the game, reused by the confidence
+  ShapeSolvers solvers;  // set up for the game, reused by the regularisation and the confidence
   auto confident = [&](const fmap::ConfidenceOptions& c, const char* section) {
-    r.confidence = point_map_confidence(problem.M, problem.R, r.map, c, section, what, solver_M.get(), solver_R.get());
+    r.confidence = point_map_confidence(problem.M, problem.R, r.map, c, section, what, solvers.M.get(), solvers.R.get());
     return r;
   };
   if (method == MatchMethod::kForest) {
@@ -103,31 +99,21 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   // Without a reference the candidates come from C_pred (Eq. 18), which the regularisation starts from too.
   Eigen::MatrixXd C_pred;
   if (problem.reference_free()) C_pred = match::predicted_fmap(problem);
-  auto candidates = match::predicted_candidates(problem, C_pred, r.samples, o.gtmatch.max_candidates_per_sample,
-                                                o.gtmatch.min_probability);
-  log::Timer setup;
-  solver_M = geodesic::make_solver(problem.M.mesh, o.geodesics.method, o.geodesics.heat);
-  solver_R = geodesic::make_solver(problem.R.mesh, o.geodesics.method, o.geodesics.heat);
-  const double seconds_setup = setup.seconds();
-  r.matches = match::sparse_matching(candidates, r.samples, *solver_M, *solver_R, o.gtmatch);
+  solvers = make_solvers(problem, o.geodesics);
+  r.matches = game_matches(problem, r.samples, C_pred, o.gtmatch, solvers);
   r.seconds_matching = total.seconds();
   // The rest costs mostly the landmark functions: one distance map per match on each shape, at the rate the
   // game's distances just took (samples on M, candidate targets on R).
   const double sources_done = double(r.samples.size() + size_t(r.matches.num_targets));
   const double per_source = sources_done > 0 ? r.matches.seconds_distances / sources_done : 0;
-  const double left = 2.0 * double(r.matches.p.size()) * per_source + 0.5 * seconds_setup;
+  const double left = 2.0 * double(r.matches.p.size()) * per_source + 0.5 * solvers.seconds_setup;
   log::info("regularisation: " + std::to_string(r.matches.p.size()) + " matches at " + std::to_string(r.samples.size()) +
             " samples in " + seconds_text(r.seconds_matching) + "; about " + seconds_text(left) +
             " left (functional map and point map)");
 
   log::Timer reg;
   if (!problem.reference_free()) C_pred = match::predicted_fmap(problem);
-  // The meshes as rfcorr-fmap passes them: the orientation term (fmap.orientation_weight > 0) needs both.
-  auto result = fmap::regularize(C_pred, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors,
-                                 problem.R.mass, r.matches.p, r.matches.q, r.matches.weight,
-                                 r.matches.p.empty() ? nullptr : solver_M.get(),
-                                 r.matches.p.empty() ? nullptr : solver_R.get(), o.fmap, &problem.R.mesh.F,
-                                 &problem.M.mesh, &problem.R.mesh);
+  auto result = regularized_map(problem, C_pred, r.matches, o.fmap, solvers);
   r.seconds_regularization = reg.seconds();
   r.C_pred = std::move(result.C_pred);
   r.C = std::move(result.C_reg);
@@ -135,10 +121,8 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   r.map_regularized = std::move(result.map_reg);
   // rfcorr-fmap --sym: the side of the regularised map, before its confidence and before ZoomOut starts from it.
   if (const std::vector<int>* sym = usable_symmetry(symmetry, o.fmap.orientation, r)) {
-    r.side = fmap::choose_side(r.map_regularized, problem.M.mesh, problem.M.eigenvectors, problem.M.mass,
-                               problem.R.mesh, *sym, o.fmap.orientation);
+    r.side = decide_side(r.map_regularized, problem.M, problem.R, *sym, o.fmap.orientation, "");
     r.side_decided = true;
-    log::info("orientation " + side_text(r.side));
   }
   log::info("regularised in " + seconds_text(r.seconds_matching + r.seconds_regularization) + " (estimate was " +
             seconds_text(r.seconds_matching + left) + ")");
@@ -150,21 +134,11 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   // rfcorr-refine --sym: the side before and/or after ZoomOut, as refine.orientation_at says.
   const std::vector<int>* sym = usable_symmetry(symmetry, o.refine.orientation, r);
   r.side_decided_zoomout = sym != nullptr;
-  auto decide = [&](std::vector<int>& map, const char* when) {
-    fmap::SideDecision d =
-        fmap::choose_side(map, problem.M.mesh, problem.M.eigenvectors, problem.M.mass, problem.R.mesh, *sym,
-                          o.refine.orientation);
-    log::info(std::string("orientation ") + when + " ZoomOut " + side_text(d));
-    return d;
-  };
-  std::vector<int> start = r.map_regularized;
-  if (sym && o.refine.orientation_at != fmap::OrientationAt::kAfter)
-    r.side_before_zoomout = decide(start, "before");
-  r.map_zoomout =
-      fmap::zoomout(start, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors, o.refine, &r.C_zoomout,
-                    &problem.R.mesh);
-  if (sym && o.refine.orientation_at != fmap::OrientationAt::kBefore)
-    r.side_after_zoomout = decide(r.map_zoomout, "after");
+  ZoomOutMap zoomed = zoomout_map(problem.M, problem.R, r.map_regularized, o.refine, sym);
+  r.map_zoomout = std::move(zoomed.map);
+  r.C_zoomout = std::move(zoomed.C);
+  r.side_before_zoomout = zoomed.before;
+  r.side_after_zoomout = zoomed.after;
   r.seconds_zoomout = zoom.seconds();
   log::info("ZoomOut " + std::to_string(o.refine.k_start) + " -> " + std::to_string(o.refine.k_end) + " in " +
             seconds_text(r.seconds_zoomout));

@@ -95,10 +95,10 @@ struct MatchResult {
 /// @param[in] X_R         the prediction of N by the same forest: match without a reference (Eq. 18);
 ///                        empty: R is a reference carrying the labels
 /// @throws InputError when the sizes do not fit, UsageError for a labelling of R without a reference
-match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, match::PredictionFile X_M,
+match::MatchingProblem make_problem(spectral::Spectrum M, spectral::Spectrum R, match::Prediction X_M,
                                     std::vector<int> label_of_R, const std::string& test_name,
                                     const std::string& reference_name,
-                                    std::optional<match::PredictionFile> X_R = std::nullopt);
+                                    std::optional<match::Prediction> X_R = std::nullopt);
 
 /// Matches a test shape to a reference, or to a second unseen shape when the problem has its prediction
 /// (problem.reference_free()): farthest point samples of M, the game's sparse matches at them (Eq. 15; without

@@ -7,7 +7,7 @@
 
 #include "fmap/orientation.hpp"
 #include "forest/labelling.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/solver.hpp"
 #include "mesh/read.hpp"
 #include "io/output.hpp"
@@ -143,14 +143,14 @@ std::vector<int> labels_from_correspondence(const mesh::TriMesh& shape, const co
 }
 
 mesh::TriMesh read_labelled_shape(const std::string& path) {
-  if (!geodesic::is_hdf5_path(path)) {
+  if (!spectral::is_hdf5_path(path)) {
     mesh::TriMesh m = mesh::read_mesh(path);
     if (m.is_point_cloud()) {
       if (!m.V.allFinite()) throw InputError(path, "", "a point cloud with non-finite coordinates");
       return m;
     }
   }
-  return geodesic::load_mesh(path);
+  return spectral::load_mesh(path);
 }
 
 void write_labelling(const std::string& path, const std::vector<int>& labels, const std::string& program) {

@@ -150,6 +150,15 @@ std::string OptionSet::check_defaults() const {
   return "";
 }
 
+void OptionSet::validate(const std::string& origin) const {
+  for (const auto& e : entries_) {
+    const nlohmann::json value = e.get();
+    const std::string why = violation(e, value);
+    if (!why.empty()) throw UsageError(origin + ": " + section_ + "." + e.key + " = " + value.dump() + ": " + why);
+  }
+  check_relations(origin);
+}
+
 void OptionSet::set_checked(const Entry& e, const nlohmann::json& value, const std::string& origin) const {
   if (e.fits(value)) {
     const std::string why = violation(e, value);

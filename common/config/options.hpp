@@ -98,6 +98,11 @@ class OptionSet {
   /// just bound): the empty string, or the first that fails (a test runs it over every stage's options).
   std::string check_defaults() const;
 
+  /// Every current value against its declared checks, then the relations: a UsageError "origin:
+  /// section.key = value: what is wrong" for the first that fails. What a library call runs on options
+  /// that came from code rather than from a config file or --set (config::validate below).
+  void validate(const std::string& origin) const;
+
   const std::string& section() const { return section_; }
   bool has(const std::string& key) const;
   /// The keys in declaration order.
@@ -148,6 +153,18 @@ OptionSet bind(const std::string& section, Options* options) {
   OptionSet set(section);
   options->declare(set);
   return set;
+}
+
+/// Runs the checks `Options::declare` declares on the values of `options` (OptionSet::validate): the rules
+/// of an option are written once, in its declaration, and hold for every front (config file, --set, Python
+/// keywords, a caller of the library).
+/// @param[in] section  the section's name, for the message
+/// @param[in] options  the values to check
+/// @param[in] origin   who passed them (a function's name), for the message
+template <class Options>
+void validate(const std::string& section, const Options& options, const std::string& origin) {
+  Options copy = options;  // bind() needs a pointer to fields; the checks only read them
+  bind(section, &copy).validate(origin);
 }
 
 // ---- implementation of the template -------------------------------------------------------------------

@@ -12,24 +12,13 @@
 #include "util/error.hpp"
 #include "util/log.hpp"
 #include "util/parallel.hpp"
+#include "util/random.hpp"
 
 namespace rfcorr::eval {
 
 namespace {
 
-uint64_t splitmix64(uint64_t& state) {
-  uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-void check_options(const EvalOptions& o) {
-  if (!(o.curve_max > 0)) throw UsageError("eval.curve_max must be positive");
-  if (o.curve_points < 2) throw UsageError("eval.curve_points must be at least 2");
-  if (o.num_samples < 0) throw UsageError("eval.num_samples must be 0 (all) or positive");
-  if (o.max_piece_vertices < 0) throw UsageError("eval.max_piece_vertices must be 0 (no limit) or positive");
-}
+void check_options(const EvalOptions& o) { config::validate("eval", o, "evaluation"); }
 
 // The distances one evaluated vertex m needs, for every map f_i: d(f_i(m), g(m)) and d(f_i(m), sym(g(m))).
 // They are solved from the truth side, so that the maps of one test share their sources: one bounded exact
@@ -140,18 +129,8 @@ double exact_range(const EvalOptions& options) {
 }
 
 std::vector<int> sample_points(int num_points, int count, uint64_t seed) {
-  std::vector<int> chosen(size_t(std::max(num_points, 0)));
-  for (int k = 0; k < num_points; ++k) chosen[size_t(k)] = k;
-  if (count <= 0 || size_t(count) >= chosen.size()) return chosen;
-  // Partial Fisher-Yates with splitmix64, so that the sample is the same on every platform.
-  uint64_t state = seed;
-  for (size_t i = 0; i < size_t(count); ++i) {
-    size_t j = i + size_t(splitmix64(state) % uint64_t(chosen.size() - i));
-    std::swap(chosen[i], chosen[j]);
-  }
-  chosen.resize(size_t(count));
-  std::sort(chosen.begin(), chosen.end());
-  return chosen;
+  util::SplitMix64 generator(seed);
+  return util::seeded_sorted_subset(num_points, count, generator);
 }
 
 std::vector<int> sample_vertices(const VertexMap& truth, int count, uint64_t seed) {
@@ -272,7 +251,6 @@ std::vector<EvalResult> evaluate_points(const mesh::TriMesh& target, const std::
     if (!points.mirror.empty() && points.mirror[k] >= n)
       throw InputError("ground truth", where, "mirror vertex " + std::to_string(points.mirror[k]) + " is not a vertex of the target");
   }
-  if (options.exact_max < 0) throw UsageError("eval.exact_max must be 0 (curve_max) or positive");
 
   const double sqrt_area = std::sqrt(mesh::surface_area(target));
   const std::vector<int> chosen = sample_points(int(points.source.size()), options.num_samples, options.seed);

@@ -1,7 +1,7 @@
 #include "eval/inputs.hpp"
 
 #include "correspondence/correspondence.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "io/hdf5.hpp"
 #include "sampling/index_list.hpp"
@@ -12,7 +12,7 @@
 namespace rfcorr::eval {
 
 VertexMap read_map(const std::string& path, int num_target, int base, const std::string& dataset) {
-  if (geodesic::is_hdf5_path(path)) return io::read_index_dataset(path, dataset, num_target, false);
+  if (spectral::is_hdf5_path(path)) return io::read_index_dataset(path, dataset, num_target, false);
   return sampling::read_vertex_list(path, base, num_target);
 }
 
@@ -28,7 +28,7 @@ VertexMap identity_truth(int num_source, int num_target, const std::string& hint
 
 VertexMap read_truth(const std::string& path, int num_source, int num_target, int base) {
   VertexMap g;
-  if (geodesic::is_hdf5_path(path)) {
+  if (spectral::is_hdf5_path(path)) {
     g = io::read_index_dataset(path, "map", num_target, true);
   } else {
     sampling::IndexTable table = sampling::read_index_table(path);
@@ -59,7 +59,7 @@ VertexMap read_truth(const std::string& path, int num_source, int num_target, in
 }
 
 VertexMap read_symmetry(const std::string& path, int num_vertices, int base) {
-  VertexMap s = geodesic::is_hdf5_path(path) ? symmetry::read_symmetry_map(path, num_vertices)
+  VertexMap s = spectral::is_hdf5_path(path) ? symmetry::read_symmetry_map(path, num_vertices)
                                              : sampling::read_vertex_list(path, base, num_vertices, true);
   if (int(s.size()) != num_vertices)
     throw InputError(path, "", "has " + std::to_string(s.size()) + " entries, but the target has " +
@@ -69,7 +69,7 @@ VertexMap read_symmetry(const std::string& path, int num_vertices, int base) {
 
 SymmetryWithQuality read_symmetry_with_quality(const std::string& path, int num_vertices) {
   SymmetryWithQuality s{read_symmetry(path, num_vertices, 0), std::nullopt};
-  if (!geodesic::is_hdf5_path(path)) return s;
+  if (!spectral::is_hdf5_path(path)) return s;
   io::ArtifactReader reader(path, "symmetry");
   if (io::has_attr(reader.root(), "mean_residual"))
     s.mean_residual = io::read_attr_double(reader.root(), "mean_residual");

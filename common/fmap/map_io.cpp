@@ -1,6 +1,6 @@
 #include "fmap/map_io.hpp"
 
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "mesh/geometry.hpp"
 #include "sampling/index_list.hpp"
@@ -50,7 +50,7 @@ void write_map_target(const io::Group& root, const mesh::TriMesh& target) {
 }
 
 void check_map_target(const std::string& path, const mesh::TriMesh& target, const std::string& target_name) {
-  if (!geodesic::is_hdf5_path(path)) return;
+  if (!spectral::is_hdf5_path(path)) return;
   io::ArtifactReader in(path, "");
   const io::Group root = in.root();
   if (!io::has_attr(root, "target_num_vertices")) return;
@@ -114,7 +114,7 @@ bool read_confidence(const io::Group& root, MapConfidence& c) {
 bool read_map_confidence(const std::string& path, const std::string& dataset, MapConfidence& c) {
   // Only /map carries the confidence (rfcorr-fmap's regularised map, rfcorr-refine's and rfcorr-match's
   // final map); a text map or another dataset has none.
-  if (dataset != "map" || !geodesic::is_hdf5_path(path)) return false;
+  if (dataset != "map" || !spectral::is_hdf5_path(path)) return false;
   io::ArtifactReader in(path, "");
   return read_confidence(in.root(), c);
 }

@@ -6,6 +6,7 @@
 
 #include "util/error.hpp"
 #include "util/parallel.hpp"
+#include "util/random.hpp"
 
 namespace rfcorr::fmap {
 
@@ -32,14 +33,8 @@ SurfaceNearest::SurfaceNearest(RowMatrixXf targets, const mesh::Faces& faces, co
   neighbours_.reserve(size_t(offsets_.back()));
   for (const auto& a : adj) neighbours_.insert(neighbours_.end(), a.begin(), a.end());
   // A seeded uniform subset for the coarse search (all vertices when the mesh is small).
-  coarse_.resize(size_t(n));
-  std::iota(coarse_.begin(), coarse_.end(), 0);
-  if (n > o.coarse_points) {
-    std::mt19937_64 rng(o.seed);
-    for (int i = 0; i < o.coarse_points; ++i) std::swap(coarse_[size_t(i)], coarse_[size_t(i) + size_t(rng() % uint64_t(n - i))]);
-    coarse_.resize(size_t(o.coarse_points));
-    std::sort(coarse_.begin(), coarse_.end());
-  }
+  std::mt19937_64 generator(o.seed);
+  coarse_ = util::seeded_sorted_subset(n, o.coarse_points, generator);
   coarse_targets_.resize(Eigen::Index(coarse_.size()), targets_.cols());
   for (size_t i = 0; i < coarse_.size(); ++i) coarse_targets_.row(Eigen::Index(i)) = targets_.row(coarse_[i]);
 }

@@ -10,6 +10,7 @@
 #include "mesh/geometry.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "util/random.hpp"
 
 namespace rfcorr::fmap {
 
@@ -63,14 +64,8 @@ std::vector<int> nearest_targets(const RowMatrixXf& queries, RowMatrixXf targets
 }
 
 std::vector<int> seeded_sample(int n, int count, uint64_t seed) {
-  std::vector<int> all(static_cast<size_t>(n));
-  std::iota(all.begin(), all.end(), 0);
-  if (count <= 0 || count >= n) return all;
-  std::mt19937_64 rng(seed);
-  for (int i = 0; i < count; ++i) std::swap(all[size_t(i)], all[size_t(i) + size_t(rng() % uint64_t(n - i))]);
-  all.resize(size_t(count));
-  std::sort(all.begin(), all.end());
-  return all;
+  std::mt19937_64 generator(seed);
+  return util::seeded_sorted_subset(n, count, generator);
 }
 }  // namespace
 

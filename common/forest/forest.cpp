@@ -48,29 +48,9 @@ constexpr int kBlock = 64;
 
 }  // namespace
 
-void validate(const TrainOptions& o) {
-  auto require = [](bool ok, const std::string& what) {
-    if (!ok) throw UsageError("forest option " + what);
-  };
-  require(o.num_trees >= 1, "num_trees must be >= 1, got " + std::to_string(o.num_trees));
-  require(o.max_depth >= 0, "max_depth must be >= 0, got " + std::to_string(o.max_depth));
-  require(o.min_samples_split >= 2, "min_samples_split must be >= 2, got " + std::to_string(o.min_samples_split));
-  require(o.min_entropy >= 0, "min_entropy must be >= 0, got " + std::to_string(o.min_entropy));
-  require(o.features_per_node >= 1, "features_per_node must be >= 1, got " + std::to_string(o.features_per_node));
-  require(o.thresholds_per_feature >= 1,
-          "thresholds_per_feature must be >= 1, got " + std::to_string(o.thresholds_per_feature));
-  require(o.sample_fraction > 0 && o.sample_fraction <= 1,
-          "sample_fraction must be in (0, 1], got " + std::to_string(o.sample_fraction));
-}
+void validate(const TrainOptions& o) { config::validate("train", o, "forest training"); }
 
-void validate(const PredictOptions& o) {
-  if (!(o.min_probability >= 0 && o.min_probability <= 1))
-    throw UsageError("prediction option min_probability must be in [0, 1], got " + std::to_string(o.min_probability));
-  if (o.max_support < 0)
-    throw UsageError("prediction option max_support must be >= 0 (0 = no limit), got " + std::to_string(o.max_support));
-  if (o.num_trees < 0)
-    throw UsageError("prediction option num_trees must be >= 0 (0 = all), got " + std::to_string(o.num_trees));
-}
+void validate(const PredictOptions& o) { config::validate("predict", o, "forest prediction"); }
 
 void TrainOptions::declare(config::OptionSet& s) {
   s.add("num_trees", &num_trees, "trees of the forest (paper: 15)").at_least(1);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "config/options.hpp"
+#include "match/prediction.hpp"
 #include "wks/wks_table.hpp"
 
 namespace rfcorr::forest {
@@ -48,7 +49,7 @@ struct TrainOptions {
   void declare(config::OptionSet& s);
 };
 
-/// Checks the ranges of the options. Throws UsageError naming the offending option.
+/// The checks declare() declares, on these values (config::validate). Throws UsageError naming the option.
 void validate(const TrainOptions& options);
 
 /// One reference shape R_i with its canonical labelling T_i (paper Sec. 2, "Learning").
@@ -190,18 +191,14 @@ struct PredictOptions {
   void declare(config::OptionSet& s);
 };
 
-/// Checks the ranges of the options. Throws UsageError naming the offending option.
+/// The checks declare() declares, on these values (config::validate). Throws UsageError naming the option.
 void validate(const PredictOptions& options);
 
 /// X_M as a sparse labels x vertices matrix in compressed rows (CSR); column m is P(. | m, F).
-using LabelMatrix = Eigen::SparseMatrix<float, Eigen::RowMajor, int>;
+using LabelMatrix = match::PredictionMatrix;
 
-/// The forest's prediction for a test shape M (Eqs. 1-2).
-struct Prediction {
-  LabelMatrix X;                  ///< |L| x |V_M|, left-stochastic (every column sums to 1)
-  Eigen::VectorXi label;          ///< most likely label of each vertex (ties: the smallest label)
-  Eigen::VectorXf probability;    ///< its probability
-};
+/// The forest's prediction for a test shape M (Eqs. 1-2): the type the regularisation reads.
+using Prediction = match::Prediction;
 
 /// Classifies every vertex of a shape. Uses every OpenMP thread; the result does not depend on their number.
 /// @param[in] forest      a trained forest

@@ -11,12 +11,12 @@
 #include <sstream>
 
 #include "forest/forest.hpp"
-#include "forest/random.hpp"
 #include "forest/split.hpp"
 #include "io/output.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 #include "util/parallel.hpp"
+#include "util/random.hpp"
 
 namespace rfcorr::forest {
 namespace {
@@ -89,7 +89,7 @@ void gather(const TrainingSet& set, const Sample* samples, std::int64_t n, int f
 }
 
 /// `count` distinct features out of `num_features` (Floyd's algorithm), in draw order.
-void draw_features(Rng& rng, int num_features, int count, Workspace& ws) {
+void draw_features(util::SplitMix64& rng, int num_features, int count, Workspace& ws) {
   ws.features.clear();
   for (int j = num_features - count; j < num_features; ++j) {
     const int t = int(rng.below(std::uint64_t(j) + 1));
@@ -108,7 +108,7 @@ Candidate evaluate_feature(const TrainingSet& set, const Sample* samples, const 
   ws.values.resize(std::size_t(n));
   gather(set, samples, n, feature, ws, ws.values.data());
   const float* v = ws.values.data();
-  Rng rng(seed);
+  util::SplitMix64 rng(seed);
   ws.thresholds.clear();
   if (options.threshold_sampling == ThresholdSampling::kSampleValue) {
     if (n <= options.thresholds_per_feature)  // small node: every value is a threshold, no draw needed
@@ -171,14 +171,14 @@ NodeResult process_node(const TrainingSet& set, std::vector<Sample>& samples, st
   const bool stop = task.depth >= options.max_depth || n < options.min_samples_split ||
                     own.touched.size() == 1 || entropy_from_sums(double(n), sum_nlogn) <= options.min_entropy;
   if (!stop) {
-    const std::uint64_t node_seed = derive_seed(tree_seed, std::uint64_t(task.id));
-    Rng rng(node_seed);
+    const std::uint64_t node_seed = util::derive_seed(tree_seed, std::uint64_t(task.id));
+    util::SplitMix64 rng(node_seed);
     const int count = std::min(options.features_per_node, set.num_features);
     draw_features(rng, set.num_features, count, own);
     const std::vector<std::int32_t> features = own.features;
     std::vector<Candidate> candidates(features.size());
     auto evaluate = [&](std::size_t k, Workspace& ws) {
-      candidates[k] = evaluate_feature(set, s, own.labels.data(), n, features[k], derive_seed(node_seed, k),
+      candidates[k] = evaluate_feature(set, s, own.labels.data(), n, features[k], util::derive_seed(node_seed, k),
                                        options, own.node_counts.data(), sum_nlogn, xlogx_counts, ws);
     };
     if (parallel_inside) {
@@ -211,7 +211,7 @@ NodeResult process_node(const TrainingSet& set, std::vector<Sample>& samples, st
 /// The samples one tree is grown on: all of them, or a Bernoulli subsample (bagging without replacement).
 std::vector<Sample> tree_samples(const TrainingSet& set, const TrainOptions& options, std::uint64_t tree_seed) {
   if (options.sample_fraction >= 1.0) return set.samples;
-  Rng rng(derive_seed(tree_seed, ~std::uint64_t(0)));  // node ids never reach this index
+  util::SplitMix64 rng(util::derive_seed(tree_seed, ~std::uint64_t(0)));  // node ids never reach this index
   std::vector<Sample> kept;
   kept.reserve(std::size_t(double(set.samples.size()) * options.sample_fraction * 1.05) + 16);
   for (const Sample& s : set.samples)
@@ -222,7 +222,7 @@ std::vector<Sample> tree_samples(const TrainingSet& set, const TrainOptions& opt
 Tree grow_tree(const TrainingSet& set, const TrainOptions& options, int tree_index,
                std::vector<Workspace>& workspaces, TreeStats& stats) {
   log::Timer timer;
-  const std::uint64_t tree_seed = derive_seed(options.seed, std::uint64_t(tree_index));
+  const std::uint64_t tree_seed = util::derive_seed(options.seed, std::uint64_t(tree_index));
   std::vector<Sample> samples = tree_samples(set, options, tree_seed);
   if (samples.empty())
     throw InputError("training set", "tree " + std::to_string(tree_index),

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "match/game.hpp"
+#include "match/prediction.hpp"
 
 namespace rfcorr::match {
 
-using PredictionMatrix = Eigen::SparseMatrix<float, Eigen::RowMajor, int>;  ///< |L| x |M|, columns sum to 1
 using SoftMap = Eigen::SparseMatrix<double, Eigen::ColMajor>;               ///< |R| x |M|, columns = distributions
 
 /// X_{M,R} of Eq. 7.

@@ -51,9 +51,9 @@ void write_prediction(const io::Group& root, const PredictionMatrix& X) {
   io::write_vector(root, "probability", probability);
 }
 
-PredictionFile read_prediction(const std::string& path) {
+Prediction read_prediction(const std::string& path) {
   io::ArtifactReader r(path, "prediction");
-  PredictionFile p;
+  Prediction p;
   io::CsrMatrix m = io::read_csr(r.root(), "X");
   for (size_t i = 0; i < m.data.size(); ++i)
     if (!std::isfinite(m.data[i]) || m.data[i] < 0)

@@ -7,17 +7,9 @@
 #include <string>
 
 #include "io/hdf5.hpp"
-#include "match/candidates.hpp"
+#include "match/prediction.hpp"
 
 namespace rfcorr::match {
-
-struct PredictionFile {
-  PredictionMatrix X;          ///< |L| x |M|
-  Eigen::VectorXi label;       ///< most likely label per vertex
-  Eigen::VectorXf probability; ///< its probability
-  int num_labels() const { return int(X.rows()); }
-  int num_vertices() const { return int(X.cols()); }
-};
 
 /// The CSR layout of common/io as an Eigen row-major sparse matrix, and back.
 PredictionMatrix from_csr(const io::CsrMatrix& m);
@@ -30,6 +22,6 @@ void most_likely_labels(const PredictionMatrix& X, Eigen::VectorXi& label, Eigen
 void write_prediction(const io::Group& root, const PredictionMatrix& X);
 
 /// Reads a prediction artifact and checks it (finite, non-negative, label in range).
-PredictionFile read_prediction(const std::string& path);
+Prediction read_prediction(const std::string& path);
 
 }  // namespace rfcorr::match

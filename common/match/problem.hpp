@@ -17,8 +17,8 @@ namespace rfcorr::match {
 struct MatchingProblem {
   spectral::Spectrum M;                    ///< test shape
   spectral::Spectrum R;                    ///< reference (or the second unseen shape N)
-  PredictionFile prediction_M;             ///< X_M
-  std::optional<PredictionFile> prediction_R;  ///< X_N when matching without a reference
+  Prediction prediction_M;             ///< X_M
+  std::optional<Prediction> prediction_R;  ///< X_N when matching without a reference
   std::vector<int> label_of_R;             ///< T_R (empty = identity); unused without a reference
   bool reference_free() const { return prediction_R.has_value(); }
 };

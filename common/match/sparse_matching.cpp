@@ -25,7 +25,7 @@ void SparseMatchingOptions::declare(config::OptionSet& s) {
 SparseMatches sparse_matching(std::vector<Candidate> candidates, const std::vector<int>& samples,
                               const geodesic::DistanceSolver& solver_M, const geodesic::DistanceSolver& solver_R,
                               const SparseMatchingOptions& options) {
-  if (!(options.distortion_scale > 0)) throw UsageError("gtmatch.distortion_scale must be positive");
+  config::validate("gtmatch", options, "sparse matching");
   SparseMatches out;
   out.num_candidates = int(candidates.size());
   if (candidates.empty()) return out;

@@ -16,9 +16,6 @@ namespace fs = std::filesystem;
 namespace rfcorr::pipeline {
 namespace {
 
-// The order in which a matching's maps are evaluated (and so listed in the curves).
-const std::vector<std::string> kMethodOrder = {"forest", "regularized", "zoomout", "wks"};
-
 std::string quote(const std::string& s) {
   // Make and the shell both see paths; our paths never hold spaces, but reject the ones that would break.
   if (s.find_first_of(" \t\n$#:'\"") != std::string::npos)
@@ -37,18 +34,20 @@ class Writer {
   std::string run_file(const Run& r, const std::string& name) const { return work_ + "/runs/" + r.id + "/" + name; }
 
   /// The artifact holding the point map `method` finds for a matching `stem` of run `r`, and its dataset.
-  std::pair<std::string, std::string> map_of(const Run& r, const std::string& stem, const std::string& method) const {
-    if (method == "forest") return {run_file(r, stem + ".fmap.h5"), "map_forest"};
-    if (method == "regularized") return {run_file(r, stem + ".fmap.h5"), "map"};
-    if (method == "zoomout") return {run_file(r, stem + ".zoomout.h5"), "map"};
-    if (method == "wks") return {run_file(r, stem + ".wks.fmap.h5"), "map"};
-    throw UsageError("no map artifact for method '" + method + "'");
+  std::pair<std::string, std::string> map_of(const Run& r, const std::string& stem, Method method) const {
+    switch (method) {
+      case Method::kForest: return {run_file(r, stem + ".fmap.h5"), "map_forest"};
+      case Method::kRegularized: return {run_file(r, stem + ".fmap.h5"), "map"};
+      case Method::kZoomOut: return {run_file(r, stem + ".zoomout.h5"), "map"};
+      case Method::kWks: return {run_file(r, stem + ".wks.fmap.h5"), "map"};
+    }
+    throw Error(ExitCode::kInternal, "no map artifact for method " + std::to_string(int(method)));
   }
 
   /// The files of an export: the coloured PLY pair (test shape, then reference) and, with viewer pages, the
   /// page; the test shape's PLY first (what the rule's `$@` names).
   std::vector<std::string> export_files(const Export& e) const {
-    const std::string stem = o_.out_dir + "/export/" + e.test + "." + e.method;
+    const std::string stem = o_.out_dir + "/export/" + e.test + "." + method_name(e.method);
     std::vector<std::string> files = {stem + ".test.ply", stem + ".reference.ply"};
     if (o_.viewer_pages) files.push_back(stem + ".html");
     return files;
@@ -164,7 +163,7 @@ void write_config_files(const Plan& plan, const MakefileOptions& o) {
 PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
   Writer w(plan, o);
   const std::string out = o.out_dir;
-  auto has = [&](const std::string& m) { return std::find(plan.methods.begin(), plan.methods.end(), m) != plan.methods.end(); };
+  auto has = [&](Method m) { return plan.has(m); };
   PlanRules result;
   result.all.push_back(out + "/summary.md");
   for (const auto& e : plan.exports)
@@ -179,7 +178,7 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
     for (const auto& [a, b] : r.pairs) {
       used.insert({a, b});
       tested.insert(a);
-      if (r.pair_matching == "via_reference") tested.insert(b);
+      if (r.pair_matching == PairMatching::kViaReference) tested.insert(b);
     }
   }
   for (const auto& name : used) {
@@ -244,11 +243,11 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
                        " --target " + w.shape_file(target_shape, "spectrum");
     const Shape& src = plan.shape(source_shape);
     const Shape& tgt = plan.shape(target_shape);
-    if (corr.kind == "common_points") {
+    if (corr.kind == CorrespondenceKind::kCommonPoints) {
       deps.push_back(quote(src.points));
       deps.push_back(quote(tgt.points));
       args += " --points " + src.points + " " + tgt.points;
-    } else if (corr.kind == "pairs") {
+    } else if (corr.kind == CorrespondenceKind::kPairs) {
       const std::string pairs = quote((fs::path(plan.dataset_dir) / corr.pair_file(source_shape, target_shape)).string());
       deps.push_back(pairs);
       args += " --truth-pairs " + pairs;
@@ -297,7 +296,7 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
           const std::string file = w.run_file(r, "labels/" + t + ".labels.txt");
           std::string args = "--mesh " + quote(s.path) + " --reference " + quote(ref.path);
           std::vector<std::string> ldeps = {s.path, ref.path};
-          if (corr.kind == "common_points") {
+          if (corr.kind == CorrespondenceKind::kCommonPoints) {
             args += " --points " + quote(s.points) + " --reference-points " + quote(ref.points);
             ldeps.insert(ldeps.end(), {s.points, ref.points});
           } else {
@@ -333,80 +332,80 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
     const std::string R = w.shape_file(r.reference, "spectrum");
     // The rules of the maps of a shape m to the reference, by method: (artifact, dataset).
     auto to_reference = [&](const std::string& m) {
-      std::map<std::string, std::pair<std::string, std::string>> maps;
+      std::map<Method, std::pair<std::string, std::string>> maps;
       const std::string M = w.shape_file(m, "spectrum"), pred = w.run_file(r, m + ".pred.h5");
       w.rule(pred, {forest, w.shape_file(m, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(m, "wks"), &r);
       const std::string matches = w.run_file(r, m + ".matches.h5"), fmap = w.run_file(r, m + ".fmap.h5");
       const std::string common = "--test " + M + " --reference " + R + " --prediction " + pred;
       w.rule(matches, {M, R, pred, w.shape_file(m, "fps")}, "gtmatch", common + " --samples " + w.shape_file(m, "fps"), &r);
-      // The reference's symmetry map lets fmap and refine keep the side the orientation says (issue 14).
+      // The reference's symmetry map lets fmap and refine keep the side the orientation says.
       const std::string sym = symmetry_of(r.reference), with_sym = sym.empty() ? "" : " --sym " + sym;
       std::vector<std::string> fmap_deps = {M, R, pred, matches}, refine_deps = {M, R, fmap};
       if (!sym.empty()) fmap_deps.push_back(sym), refine_deps.push_back(sym);
       w.rule(fmap, fmap_deps, "fmap", common + " --matches " + matches + with_sym, &r);
-      maps["forest"] = w.map_of(r, m, "forest");
-      maps["regularized"] = w.map_of(r, m, "regularized");
-      if (has("zoomout")) {
-        const std::string refined = w.map_of(r, m, "zoomout").first;
+      maps[Method::kForest] = w.map_of(r, m, Method::kForest);
+      maps[Method::kRegularized] = w.map_of(r, m, Method::kRegularized);
+      if (has(Method::kZoomOut)) {
+        const std::string refined = w.map_of(r, m, Method::kZoomOut).first;
         w.rule(refined, refine_deps, "refine", "--test " + M + " --reference " + R + " --map " + fmap + with_sym, &r);
-        maps["zoomout"] = {refined, "map"};
+        maps[Method::kZoomOut] = {refined, "map"};
       }
-      if (has("wks")) {
+      if (has(Method::kWks)) {
         const std::string aff = w.run_file(r, m + ".affinity.h5");
         w.rule(aff, {w.shape_file(m, "wks"), w.shape_file(r.reference, "wks")}, "affinity",
                "--test " + w.shape_file(m, "wks") + " --reference " + w.shape_file(r.reference, "wks"), &r);
-        const std::string wm = w.run_file(r, m + ".wks.matches.h5"), wf = w.map_of(r, m, "wks").first;
+        const std::string wm = w.run_file(r, m + ".wks.matches.h5"), wf = w.map_of(r, m, Method::kWks).first;
         const std::string wc = "--test " + M + " --reference " + R + " --prediction " + aff;
         w.rule(wm, {M, R, aff, w.shape_file(m, "fps")}, "gtmatch", wc + " --samples " + w.shape_file(m, "fps"), &r);
         w.rule(wf, {M, R, aff, wm}, "fmap", wc + " --matches " + wm, &r);
-        maps["wks"] = {wf, "map"};
+        maps[Method::kWks] = {wf, "map"};
       }
       return maps;
     };
     for (const auto& m : r.tests) {
       const auto maps = to_reference(m);
-      for (const auto& method : kMethodOrder)
-        if (has(method)) eval(method, maps.at(method).first, maps.at(method).second);
+      for (const auto& [name, method] : method_names())
+        if (has(method)) eval(name, maps.at(method).first, maps.at(method).second);
       flush_evals(r, m, m, r.reference);
     }
-    if (r.pair_matching == "via_reference")
+    if (r.pair_matching == PairMatching::kViaReference)
       for (const auto& [a, b] : r.pairs) {
         // Through the reference: both shapes mapped to R, each method's maps composed (A -> R -> B); ZoomOut
         // refines the composed regularised map between A and B.
         const auto ma = to_reference(a), mb = to_reference(b);
         const std::string A = w.shape_file(a, "spectrum"), B = w.shape_file(b, "spectrum"), stem = a + "~" + b;
-        for (const auto& method : kMethodOrder) {
-          if (method == "zoomout" || !has(method)) continue;
-          const std::string out = w.run_file(r, stem + "." + method + ".via.h5");
+        for (const auto& [name, method] : method_names()) {
+          if (method == Method::kZoomOut || !has(method)) continue;
+          const std::string out = w.run_file(r, stem + "." + name + ".via.h5");
           const auto& [fa, da] = ma.at(method);
           const auto& [fb, db] = mb.at(method);
           w.rule(out, {fa, fb, R}, "compose",
                  "--map " + fa + " --map-dataset " + da + " --inverse " + fb + " --inverse-dataset " + db + " --reference " + R, &r);
-          eval(method, out, "map");
+          eval(name, out, "map");
         }
-        if (has("zoomout")) {
+        if (has(Method::kZoomOut)) {
           const std::string composed = w.run_file(r, stem + ".regularized.via.h5"), refined = w.run_file(r, stem + ".zoomout.via.h5");
-          if (!has("regularized")) {
-            const auto& [fa, da] = ma.at("regularized");
-            const auto& [fb, db] = mb.at("regularized");
+          if (!has(Method::kRegularized)) {
+            const auto& [fa, da] = ma.at(Method::kRegularized);
+            const auto& [fb, db] = mb.at(Method::kRegularized);
             w.rule(composed, {fa, fb, R}, "compose",
                    "--map " + fa + " --map-dataset " + da + " --inverse " + fb + " --inverse-dataset " + db + " --reference " + R, &r);
           }
           w.rule(refined, {A, B, composed}, "refine", "--test " + A + " --reference " + B + " --map " + composed, &r);
           // Keep the methods' order in the evaluation (and so in the curves).
           std::vector<PendingEval> ordered;
-          for (const auto& method : kMethodOrder)
+          for (const auto& [name, method] : method_names())
             if (!has(method)) continue;
-            else if (method == "zoomout") ordered.push_back({"zoomout", refined, "map"});
+            else if (method == Method::kZoomOut) ordered.push_back({name, refined, "map"});
             else
               for (const auto& e : pending)
-                if (e.group == method) ordered.push_back(e);
+                if (e.group == name) ordered.push_back(e);
           pending = ordered;
         }
         flush_evals(r, stem, a, b);
       }
     for (const auto& [a, b] : r.pairs) {
-      if (r.pair_matching != "direct") break;
+      if (r.pair_matching != PairMatching::kDirect) break;
       // Matching without a reference: both shapes are predicted, N plays the reference's part.
       const std::string pa = w.run_file(r, a + ".pred.h5"), pb = w.run_file(r, b + ".pred.h5");
       w.rule(pa, {forest, w.shape_file(a, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(a, "wks"), &r);
@@ -419,14 +418,14 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
       std::vector<std::string> fmap_deps = {A, B, pa, pb, matches}, refine_deps = {A, B, fmap};
       if (!sym.empty()) fmap_deps.push_back(sym), refine_deps.push_back(sym);
       w.rule(fmap, fmap_deps, "fmap", common + " --matches " + matches + with_sym, &r);
-      if (has("forest")) eval("forest", fmap, "map_forest");
-      if (has("regularized")) eval("regularized", fmap, "map");
-      if (has("zoomout")) {
+      if (has(Method::kForest)) eval(method_name(Method::kForest), fmap, "map_forest");
+      if (has(Method::kRegularized)) eval(method_name(Method::kRegularized), fmap, "map");
+      if (has(Method::kZoomOut)) {
         const std::string refined = w.run_file(r, stem + ".zoomout.h5");
         w.rule(refined, refine_deps, "refine", "--test " + A + " --reference " + B + " --map " + fmap + with_sym, &r);
-        eval("zoomout", refined, "map");
+        eval(method_name(Method::kZoomOut), refined, "map");
       }
-      if (has("wks")) {
+      if (has(Method::kWks)) {
         // The WKS baseline between the two shapes: B plays the reference's part.
         const std::string aff = w.run_file(r, stem + ".affinity.h5");
         w.rule(aff, {w.shape_file(a, "wks"), w.shape_file(b, "wks")}, "affinity",
@@ -435,7 +434,7 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
         const std::string wc = "--test " + A + " --reference " + B + " --prediction " + aff;
         w.rule(wm, {A, B, aff, w.shape_file(a, "fps")}, "gtmatch", wc + " --samples " + w.shape_file(a, "fps"), &r);
         w.rule(wf, {A, B, aff, wm}, "fmap", wc + " --matches " + wm, &r);
-        eval("wks", wf, "map");
+        eval(method_name(Method::kWks), wf, "map");
       }
       flush_evals(r, stem, a, b);
     }
@@ -454,7 +453,7 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
     // quote (quote() refuses them in the paths they are part of).
     if (o.viewer_pages)
       command += " --html " + files[2] + " --title '" + plan.name + ": " + e.test + " -> " + r.reference + " (" +
-                 e.method + ")'";
+                 method_name(e.method) + ")'";
     w.raw_rule(files, {map, M, R}, {"@mkdir -p $(@D)", command}, "colorize");
   }
 

@@ -8,13 +8,13 @@
 
 #include "pipeline/validate.hpp"
 #include "util/error.hpp"
+#include "util/random.hpp"
 
 namespace fs = std::filesystem;
 
 namespace rfcorr::pipeline {
 namespace {
 
-const std::vector<std::string> kMethods = {"forest", "regularized", "zoomout", "wks"};
 const std::vector<std::string> kMeshExtensions = {".off", ".ply", ".obj", ".mat"};
 
 bool is_mesh(const fs::path& p) {
@@ -62,14 +62,10 @@ void deep_merge(nlohmann::json& base, const nlohmann::json& over) {
   }
 }
 
-// A seeded choice of `count` shapes among `pool` (std::mt19937_64 and a Fisher-Yates shuffle written out,
-// so that the plan is the same with every standard library).
+// A seeded choice of `count` shapes among `pool` (the same plan with every standard library).
 std::vector<std::string> choose(std::vector<std::string> pool, size_t count, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  for (size_t i = pool.size(); i > 1; --i) {
-    size_t j = size_t(rng() % i);
-    std::swap(pool[i - 1], pool[j]);
-  }
+  std::mt19937_64 generator(seed);
+  util::seeded_shuffle(pool, generator);
   pool.resize(std::min(count, pool.size()));
   return pool;
 }
@@ -91,17 +87,22 @@ std::vector<Export> parse_exports(const nlohmann::json& p, const Plan& plan, con
     for (auto it = j.begin(); it != j.end(); ++it)
       if (it.key() != "run" && it.key() != "test" && it.key() != "method" && it.key()[0] != '_')
         throw UsageError(origin + ": export: unknown key '" + it.key() + "' (run, test, method)");
-    Export e{get_or<std::string>(j, "run", "", origin), get_or<std::string>(j, "test", "", origin),
-             get_or<std::string>(j, "method", "regularized", origin)};
+    Export e;
+    e.run = get_or<std::string>(j, "run", "", origin);
+    e.test = get_or<std::string>(j, "test", "", origin);
+    const std::string method = get_or<std::string>(j, "method", "regularized", origin);
     auto run = std::find_if(plan.runs.begin(), plan.runs.end(), [&](const Run& r) { return r.id == e.run; });
     if (run == plan.runs.end()) throw UsageError(origin + ": export: no run called '" + e.run + "'");
     if (std::find(run->tests.begin(), run->tests.end(), e.test) == run->tests.end())
       throw UsageError(origin + ": export: '" + e.test + "' is not a test shape of run '" + e.run + "'");
-    if (std::find(plan.methods.begin(), plan.methods.end(), e.method) == plan.methods.end())
-      throw UsageError(origin + ": export: method '" + e.method + "' is not among the pipeline's methods " +
-                       nlohmann::json(plan.methods).dump());
-    if (!names.insert(e.test + "." + e.method).second)
-      throw UsageError(origin + ": export: '" + e.test + "' with method '" + e.method + "' is exported twice");
+    const auto known = std::find_if(method_names().begin(), method_names().end(),
+                                    [&](const auto& n) { return n.first == method; });
+    if (known == method_names().end() || !plan.has(known->second))
+      throw UsageError(origin + ": export: method '" + method + "' is not among the pipeline's methods " +
+                       method_list(plan.methods));
+    e.method = known->second;
+    if (!names.insert(e.test + "." + method).second)
+      throw UsageError(origin + ": export: '" + e.test + "' with method '" + method + "' is exported twice");
     exports.push_back(e);
   }
   return exports;
@@ -131,22 +132,25 @@ Correspondence parse_correspondence(const nlohmann::json& p, const std::string& 
     if (it.key() != "kind" && it.key() != "points" && it.key() != "sym" && it.key() != "pairs" && it.key() != "base" &&
         it.key()[0] != '_')
       throw UsageError(origin + ": correspondence: unknown key '" + it.key() + "' (kind, points, sym, pairs, base)");
-  c.kind = get_or<std::string>(j, "kind", "identity", origin);
+  const std::string kind = get_or<std::string>(j, "kind", "identity", origin);
   c.points = get_or<std::string>(j, "points", "", origin);
   c.sym = get_or<std::string>(j, "sym", "", origin);
   c.pairs = get_or<std::string>(j, "pairs", "", origin);
   c.base = get_or<int>(j, "base", 1, origin);
   if (c.base != 0 && c.base != 1) throw UsageError(origin + ": correspondence.base must be 0 or 1");
-  if (c.kind == "common_points") {
+  const auto kind_named = std::find_if(correspondence_kind_names().begin(), correspondence_kind_names().end(),
+                                       [&](const auto& n) { return n.first == kind; });
+  if (kind_named == correspondence_kind_names().end())
+    throw UsageError(origin + ": correspondence: unknown kind '" + kind + "' (identity, common_points, pairs)");
+  c.kind = kind_named->second;
+  if (c.kind == CorrespondenceKind::kCommonPoints) {
     if (c.points.find("{name}") == std::string::npos)
       throw UsageError(origin + ": correspondence: common_points needs 'points', a path pattern with {name}");
     if (!c.pairs.empty()) throw UsageError(origin + ": correspondence: 'pairs' belongs to kind pairs");
-  } else if (c.kind == "pairs") {
+  } else if (c.kind == CorrespondenceKind::kPairs) {
     if (c.pairs.find("{source}") == std::string::npos || c.pairs.find("{target}") == std::string::npos)
       throw UsageError(origin + ": correspondence: kind pairs needs 'pairs', a path pattern with {source} and {target}");
     if (!c.points.empty()) throw UsageError(origin + ": correspondence: 'points' belongs to kind common_points");
-  } else if (c.kind != "identity") {
-    throw UsageError(origin + ": correspondence: unknown kind '" + c.kind + "' (identity, common_points, pairs)");
   }
   if (!c.sym.empty() && c.sym.find("{name}") == std::string::npos)
     throw UsageError(origin + ": correspondence: 'sym' is a path pattern with {name}");
@@ -223,6 +227,37 @@ std::string class_of(const std::string& name) {
   return end == 0 ? name : name.substr(0, end);
 }
 
+const config::EnumNames<Method>& method_names() {
+  static const config::EnumNames<Method> names = {{"forest", Method::kForest},
+                                                  {"regularized", Method::kRegularized},
+                                                  {"zoomout", Method::kZoomOut},
+                                                  {"wks", Method::kWks}};
+  return names;
+}
+
+const std::string& method_name(Method method) { return config::enum_name(method_names(), method); }
+
+const config::EnumNames<CorrespondenceKind>& correspondence_kind_names() {
+  static const config::EnumNames<CorrespondenceKind> names = {{"identity", CorrespondenceKind::kIdentity},
+                                                              {"common_points", CorrespondenceKind::kCommonPoints},
+                                                              {"pairs", CorrespondenceKind::kPairs}};
+  return names;
+}
+
+const config::EnumNames<PairMatching>& pair_matching_names() {
+  static const config::EnumNames<PairMatching> names = {{"direct", PairMatching::kDirect},
+                                                        {"via_reference", PairMatching::kViaReference}};
+  return names;
+}
+
+std::string method_list(const std::vector<Method>& methods) {
+  nlohmann::json names = nlohmann::json::array();
+  for (Method m : methods) names.push_back(method_name(m));
+  return names.dump();
+}
+
+bool Plan::has(Method m) const { return std::find(methods.begin(), methods.end(), m) != methods.end(); }
+
 const Shape& Plan::shape(const std::string& name) const {
   for (const auto& s : shapes)
     if (s.name == name) return s;
@@ -245,7 +280,7 @@ void resolve_correspondence(Plan& plan, const std::string& origin) {
   const fs::path dir = plan.dataset_dir;
   for (auto& s : plan.shapes) {
     if (!used.count(s.name)) continue;
-    if (c.kind == "common_points") {
+    if (c.kind == CorrespondenceKind::kCommonPoints) {
       s.points = (dir / substitute(c.points, "{name}", s.name)).string();
       require_file(s.points, origin + ": the common points of shape '" + s.name + "'");
       if (!c.sym.empty()) {
@@ -257,7 +292,7 @@ void resolve_correspondence(Plan& plan, const std::string& origin) {
       require_file(s.symmetry, origin + ": the symmetry map of shape '" + s.name + "'");
     }
   }
-  if (c.kind == "pairs") {
+  if (c.kind == CorrespondenceKind::kPairs) {
     auto need = [&](const std::string& a, const std::string& b) {
       require_file((dir / c.pair_file(a, b)).string(), origin + ": the vertex pairs of '" + a + "' -> '" + b + "'");
     };
@@ -288,10 +323,12 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
   Plan plan;
   plan.name = get_or<std::string>(p, "name", "", origin);
   if (plan.name.empty()) throw UsageError(origin + ": 'name' is required");
-  plan.methods = get_or<std::vector<std::string>>(p, "methods", {"forest", "regularized"}, origin);
-  for (const auto& m : plan.methods)
-    if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
+  for (const auto& m : get_or<std::vector<std::string>>(p, "methods", {"forest", "regularized"}, origin)) {
+    const auto named = std::find_if(method_names().begin(), method_names().end(), [&](const auto& n) { return n.first == m; });
+    if (named == method_names().end())
       throw UsageError(origin + ": unknown method '" + m + "' (methods: forest, regularized, zoomout, wks)");
+    plan.methods.push_back(named->second);
+  }
   plan.symmetry = get_or<bool>(p, "symmetry", true, origin);
   plan.report = p.value("report", nlohmann::json::object());
   plan.symmetry_shape = get_or<std::string>(p, "symmetry_shape", "", origin);
@@ -301,7 +338,7 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
     // The files' index base reaches the stages that read them through their sections (a pipeline's own
     // config can still override it).
     deep_merge(plan.config, {{"labels", {{"base", plan.correspondence.base}}}, {"eval", {{"truth_base", plan.correspondence.base}}}});
-    if (plan.correspondence.kind == "pairs" && !plan.correspondence.sym.empty())
+    if (plan.correspondence.kind == CorrespondenceKind::kPairs && !plan.correspondence.sym.empty())
       deep_merge(plan.config, {{"eval", {{"sym_base", plan.correspondence.base}}}});
   }
   if (p.contains("config")) deep_merge(plan.config, p["config"]);
@@ -413,9 +450,12 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
           r.pairs.emplace_back(pr[0].get<std::string>(), pr[1].get<std::string>());
         }
       }
-      r.pair_matching = get_or<std::string>(j, "pair_matching", "direct", origin);
-      if (r.pair_matching != "direct" && r.pair_matching != "via_reference")
-        throw UsageError(origin + ": run '" + r.id + "': pair_matching '" + r.pair_matching + "' (direct, via_reference)");
+      const std::string matching = get_or<std::string>(j, "pair_matching", "direct", origin);
+      const auto named = std::find_if(pair_matching_names().begin(), pair_matching_names().end(),
+                                      [&](const auto& n) { return n.first == matching; });
+      if (named == pair_matching_names().end())
+        throw UsageError(origin + ": run '" + r.id + "': pair_matching '" + matching + "' (direct, via_reference)");
+      r.pair_matching = named->second;
       if (r.id.empty() || r.train.empty()) throw UsageError(origin + ": every run needs an 'id' and 'train' shapes");
       check_run_shapes(r, origin + ": runs[" + std::to_string(index) + "] ('" + r.id + "')");
       plan.runs.push_back(r);

@@ -6,7 +6,30 @@
 #include <string>
 #include <vector>
 
+#include "config/options.hpp"
+
 namespace rfcorr::pipeline {
+
+/// A map an experiment makes and evaluates (pipeline key "methods").
+enum class Method { kForest, kRegularized, kZoomOut, kWks };
+
+/// The methods' names (in pipelines, artifact names and curves), in the order a matching's maps are evaluated
+/// and listed: forest, regularized, zoomout, wks.
+const config::EnumNames<Method>& method_names();
+
+/// The name of a method ("regularized").
+const std::string& method_name(Method method);
+
+/// The names of `methods` as a JSON list, for messages: ["forest","regularized"].
+std::string method_list(const std::vector<Method>& methods);
+
+/// How the shapes of an experiment correspond (pipeline key "correspondence.kind").
+enum class CorrespondenceKind { kIdentity, kCommonPoints, kPairs };
+const config::EnumNames<CorrespondenceKind>& correspondence_kind_names();  ///< identity, common_points, pairs
+
+/// How a pair of unseen shapes is matched (a run's "pair_matching").
+enum class PairMatching { kDirect, kViaReference };
+const config::EnumNames<PairMatching>& pair_matching_names();  ///< direct, via_reference
 
 /// A shape of the experiment's dataset.
 struct Shape {
@@ -22,15 +45,15 @@ struct Shape {
 
 /// How the shapes of an experiment correspond (pipeline key "correspondence"; docs/correspondence.md).
 struct Correspondence {
-  /// "identity": vertex i is the same point on every shape (TOSCA within a class, KIDS, Vlasic);
-  /// "common_points": one file per shape, line k its vertex at common point k (FAUST_r NAME.vts);
-  /// "pairs": one file per (source, target) pair of shapes, "a b" per line.
-  std::string kind = "identity";
+  /// identity: vertex i is the same point on every shape (TOSCA within a class, KIDS, Vlasic);
+  /// common_points: one file per shape, line k its vertex at common point k (FAUST_r NAME.vts);
+  /// pairs: one file per (source, target) pair of shapes, "a b" per line.
+  CorrespondenceKind kind = CorrespondenceKind::kIdentity;
   std::string points;  ///< common_points: path pattern, "{name}" = the shape, relative to the dataset folder
   std::string sym;     ///< common_points: mirrored common points' pattern; pairs: per-vertex symmetry maps' ("")
   std::string pairs;   ///< pairs: path pattern with "{source}" and "{target}"
   int base = 1;        ///< index base of the files
-  bool identity() const { return kind == "identity"; }
+  bool identity() const { return kind == CorrespondenceKind::kIdentity; }
   /// The pair file of (source, target), for kind "pairs".
   std::string pair_file(const std::string& source, const std::string& target) const;
 };
@@ -44,9 +67,9 @@ struct Run {
   /// Pairs (M, N) of unseen shapes matched to each other (paper Sec. 3.2), M -> N. Written
   /// [[M, N], ...] or {"all": [S1, S2, ...]} (every pair Si -> Sj, i < j).
   std::vector<std::pair<std::string, std::string>> pairs;
-  /// How a pair is matched: "direct" (Eq. 18 without a reference, ZoomOut between the two shapes) or
-  /// "via_reference" (both mapped to the reference, composed, ZoomOut between the two shapes).
-  std::string pair_matching = "direct";
+  /// How a pair is matched: direct (Eq. 18 without a reference, ZoomOut between the two shapes) or
+  /// via_reference (both mapped to the reference, composed, ZoomOut between the two shapes).
+  PairMatching pair_matching = PairMatching::kDirect;
   std::string group;               ///< curve the run's evaluations join (default: the method name)
   /// Per-run config overrides (e.g. train.num_trees), on top of the pipeline's; an object (the protocols that
   /// make their runs give none, which validation must see as no overrides, not as a malformed value).
@@ -58,7 +81,7 @@ struct Run {
 struct Export {
   std::string run;     ///< id of the run
   std::string test;    ///< one of the run's tests
-  std::string method;  ///< one of the plan's methods
+  Method method = Method::kRegularized;  ///< one of the plan's methods
 };
 
 /// An expanded experiment.
@@ -66,7 +89,8 @@ struct Plan {
   std::string name;
   std::vector<Shape> shapes;
   std::vector<Run> runs;
-  std::vector<std::string> methods;  ///< of "forest", "regularized", "zoomout", "wks"
+  std::vector<Method> methods;       ///< in the pipeline's order
+  bool has(Method m) const;          ///< whether `methods` holds m
   bool symmetry = true;              ///< evaluate symmetry-aware errors too (per-class maps)
   /// Shape whose symmetry map serves every shape of the experiment (datasets with one connectivity, e.g.
   /// KIDS); empty: one map per class, computed on the class's first shape (its null pose).

@@ -4,17 +4,11 @@
 
 #include "util/error.hpp"
 #include "util/parallel.hpp"
+#include "util/random.hpp"
 
 namespace rfcorr::sampling {
 
 namespace {
-
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 void check_count(int count, int n) {
   if (n < 1) throw UsageError("farthest point sampling: the mesh has no vertices");
@@ -52,7 +46,7 @@ FpsResult sample(int n, int count, uint64_t seed, const Update& update) {
 }  // namespace
 
 int first_sample(int num_vertices, uint64_t seed) {
-  return int(splitmix64(seed) % uint64_t(num_vertices));
+  return int(util::mix64(seed) % uint64_t(num_vertices));
 }
 
 FpsResult farthest_points_euclidean(const mesh::TriMesh& mesh, int count, uint64_t seed) {

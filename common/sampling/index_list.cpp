@@ -6,9 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "io/artifact.hpp"
 #include "util/error.hpp"
+#include "util/random.hpp"
 
 namespace rfcorr::sampling {
 
@@ -82,19 +83,11 @@ std::string hex(std::uint64_t x) {
   return text;
 }
 
-uint64_t mix(uint64_t x) {  // splitmix64's finaliser
-  x ^= x >> 30;
-  x *= 0xbf58476d1ce4e5b9ull;
-  x ^= x >> 27;
-  x *= 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 /// The samples (and, for an artifact, what it records of the mesh it sampled), checked against `num_vertices`.
 std::vector<int> read_checked(const std::string& path, int num_vertices, const mesh::TriMesh* mesh,
                               const std::string& mesh_name) {
   std::vector<int> samples;
-  if (!geodesic::is_hdf5_path(path)) {
+  if (!spectral::is_hdf5_path(path)) {
     samples = read_vertex_list(path, 0, num_vertices);
   } else {
     io::ArtifactReader reader(path, "fps");
@@ -128,14 +121,14 @@ std::vector<int> read_checked(const std::string& path, int num_vertices, const m
 
 std::uint64_t connectivity_fingerprint(const mesh::TriMesh& mesh) {
   // A sum over faces of a hash of the face's sorted vertices: independent of face order and orientation.
-  std::uint64_t sum = mix(std::uint64_t(mesh.num_vertices()));
+  std::uint64_t sum = util::splitmix64_finalize(std::uint64_t(mesh.num_vertices()));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     std::uint64_t v[3] = {std::uint64_t(std::uint32_t(mesh.F(f, 0))), std::uint64_t(std::uint32_t(mesh.F(f, 1))),
                           std::uint64_t(std::uint32_t(mesh.F(f, 2)))};
     if (v[0] > v[1]) std::swap(v[0], v[1]);
     if (v[1] > v[2]) std::swap(v[1], v[2]);
     if (v[0] > v[1]) std::swap(v[0], v[1]);
-    sum += mix(mix(mix(v[0]) ^ v[1]) ^ v[2]);
+    sum += util::splitmix64_finalize(util::splitmix64_finalize(util::splitmix64_finalize(v[0]) ^ v[1]) ^ v[2]);
   }
   return sum;
 }

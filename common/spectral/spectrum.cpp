@@ -167,7 +167,7 @@ LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const Spectru
 
 Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name) {
   const int n = problem.num_operator_vertices(), k = options.num_eigenpairs;
-  if (k < 1) throw UsageError("spectrum.num_eigenpairs = " + std::to_string(k) + ": expected at least 1");
+  config::validate("spectrum", options, name);  // the declared rules (k >= 2, ncv > k, ...), whoever set the values
   if (n <= k)
     throw InputError(name, "", std::to_string(n) + " vertices are too few for " + std::to_string(k) +
                                    " eigenpairs (spectrum.num_eigenpairs must be below the vertex count)");

@@ -80,8 +80,7 @@ Plane refine(const mesh::TriMesh& m, const geodesic::PointIndex& index, Plane pl
 }  // namespace
 
 SymmetryResult compute_symmetry(const mesh::TriMesh& m, const SymmetryOptions& o) {
-  if (o.iterations < 0) throw UsageError("symmetry.iterations must be >= 0");
-  if (!(o.trim > 0 && o.trim <= 1)) throw UsageError("symmetry.trim must be in (0, 1]");
+  config::validate("symmetry", o, "symmetry plane");
   const int n = m.num_vertices();
   if (n < 3 || m.num_faces() < 1) throw InputError("mesh", "", "too small for a symmetry plane");
   SymmetryResult r;

@@ -25,6 +25,7 @@
 #include "mesh/validate.hpp"
 #include "tools/dataset_tools.hpp"
 #include "util/error.hpp"
+#include "util/random.hpp"
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 namespace SMS = CGAL::Surface_mesh_simplification;
@@ -33,7 +34,7 @@ namespace rfcorr::experiments::discretise {
 namespace {
 
 // Uniform in [0, 1) from the generator's bits, so that a seed gives the same draws with every standard library.
-double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * (1.0 / 9007199254740992.0); }
+using util::uniform01;
 
 mesh::TriMesh oriented(mesh::TriMesh m) {
   mesh::orient_faces(m);

@@ -43,7 +43,7 @@ mesh::TriMesh midpoint_subdivision(const mesh::TriMesh& coarse) {
 
 // A forest-like prediction of `test` onto the labels of `reference` (its vertices): each vertex to the label
 // of the reference vertex nearest in space, except a seeded 20% of them, sent to a random label.
-match::PredictionFile noisy_prediction(const mesh::TriMesh& test, const mesh::TriMesh& reference, unsigned seed) {
+match::Prediction noisy_prediction(const mesh::TriMesh& test, const mesh::TriMesh& reference, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::uniform_int_distribution<int> any(0, reference.num_vertices() - 1);
@@ -54,7 +54,7 @@ match::PredictionFile noisy_prediction(const mesh::TriMesh& test, const mesh::Tr
     entries.emplace_back(int(nearest), m, 0.6f);
     entries.emplace_back(u(rng) < 0.2 ? any(rng) : int(nearest), m, 0.4f);
   }
-  match::PredictionFile p;
+  match::Prediction p;
   p.X.resize(reference.num_vertices(), test.num_vertices());
   p.X.setFromTriplets(entries.begin(), entries.end());
   match::most_likely_labels(p.X, p.label, p.probability);

@@ -285,3 +285,36 @@ TEST_CASE("check_config_values refuses what each section's declaration refuses, 
                          {"_comment", "sections of every stage"}};
   CHECK_NOTHROW(check_config_values(good, "p.json"));
 }
+
+namespace {
+struct CheckedOptions {
+  int k = 10;
+  double tolerance = 0.1;
+  int ncv = 0;
+  void declare(rfcorr::config::OptionSet& s) {
+    s.add("k", &k, "count").at_least(2);
+    s.add("tolerance", &tolerance, "small").above(0).below(1);
+    s.add("ncv", &ncv, "subspace").at_least(0);
+    s.relation("ncv = 0 or ncv > k", [this]() -> std::string {
+      return ncv == 0 || ncv > k ? "" : "ncv = " + std::to_string(ncv) + " must exceed k = " + std::to_string(k);
+    });
+  }
+};
+}  // namespace
+
+TEST_CASE("config::validate runs the declared checks and relations on values set in code", "[config]") {
+  CheckedOptions o;
+  CHECK_NOTHROW(rfcorr::config::validate("toy", o, "a call"));
+  o.k = 1;  // what no config file or --set could give, set by a caller of the library
+  CHECK(message_of([&] { rfcorr::config::validate("toy", o, "a call"); }) == "a call: toy.k = 1: must be >= 2");
+  o.k = 10;
+  o.tolerance = 1.0;
+  CHECK_THAT(message_of([&] { rfcorr::config::validate("toy", o, "a call"); }),
+             Catch::StartsWith("a call: toy.tolerance = 1.0: "));
+  o.tolerance = std::nan("");
+  CHECK_THAT(message_of([&] { rfcorr::config::validate("toy", o, "a call"); }), Catch::Contains("must be finite"));
+  o.tolerance = 0.1;
+  o.ncv = 5;  // each value is in range, the relation between them is not
+  CHECK(message_of([&] { rfcorr::config::validate("toy", o, "a call"); }) == "a call: toy: ncv = 5 must exceed k = 10");
+  CHECK(o.ncv == 5);  // validation reads the values, it does not change them
+}

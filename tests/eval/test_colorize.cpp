@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "eval/colorize.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/shapes.hpp"
 #include "io/artifact.hpp"
 #include "mesh/read.hpp"
@@ -162,7 +162,7 @@ TEST_CASE("rfcorr-colorize writes the coloured pair and rejects a map that does 
                           test::q(test::source_file(std::string("data/demo/") + mesh + ".off")) + " --out " + test::q(out) +
                           " --set spectrum.num_eigenpairs=6",
                       dir / "spectrum.err") == 0);
-  const auto test_mesh = geodesic::load_mesh(M.string()), reference_mesh = geodesic::load_mesh(R.string());
+  const auto test_mesh = spectral::load_mesh(M.string()), reference_mesh = spectral::load_mesh(R.string());
   const int nm = test_mesh.num_vertices(), nr = reference_mesh.num_vertices();
   auto colorize = [&](const fs::path& map, const std::string& extra = "") {
     return run_quiet(test::q(test::stage("colorize")) + " --test " + test::q(M) + " --reference " + test::q(R) +

@@ -6,7 +6,7 @@
 #include "eval/evaluate.hpp"
 #include "eval/inputs.hpp"
 #include "eval/output.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/solver.hpp"
 #include "geodesic/shapes.hpp"
 #include "symmetry/symmetry.hpp"
@@ -159,7 +159,7 @@ TEST_CASE("the symmetric error is the smaller of both exact distances, also wher
 
 TEST_CASE("exact evaluation on a TOSCA shape agrees with full exact distance maps", "[eval][data]") {
   RFCORR_REQUIRE_DATA("tosca/wolf0.off");
-  auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
+  auto wolf = spectral::load_mesh(test::data_file("tosca/wolf0.off").string());
   const int n = wolf.num_vertices();
   const eval::VertexMap map = nearby_map(n, 2);
   eval::EvalOptions o;
@@ -185,7 +185,7 @@ TEST_CASE("exact evaluation on a TOSCA shape agrees with full exact distance map
 
 TEST_CASE("exact_max keeps the errors below it exact and puts the others beyond it", "[eval][data]") {
   RFCORR_REQUIRE_DATA("tosca/wolf0.off");
-  auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
+  auto wolf = spectral::load_mesh(test::data_file("tosca/wolf0.off").string());
   const int n = wolf.num_vertices();
   const eval::VertexMap map = nearby_map(n, 3);
   eval::EvalOptions full;

@@ -75,7 +75,7 @@ TEST_CASE("rfcorr-train and rfcorr-predict give the library's forest and predict
   REQUIRE(run(q(test::stage("predict")) + " --forest " + q(dir / "f1.h5") + " --wks " + q(dir / "s0.wks.h5") +
                   " --out " + q(pred),
               err) == 0);
-  const match::PredictionFile p = match::read_prediction(pred.string());
+  const match::Prediction p = match::read_prediction(pred.string());
   const forest::Prediction expected = forest::predict(f1, read[0]);
   CHECK(forest::LabelMatrix(p.X - expected.X).norm() == 0.0f);
   CHECK((p.label.array() == expected.label.array()).all());

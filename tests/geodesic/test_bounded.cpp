@@ -4,7 +4,7 @@
 
 #include "geodesic/bounded.hpp"
 #include "geodesic/exact.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/shapes.hpp"
 #include "mesh/geometry.hpp"
 #include "test_support.hpp"
@@ -66,6 +66,6 @@ TEST_CASE("bounded exact distances on the unit square are Euclidean", "[geodesic
 TEST_CASE("bounded exact distances on a TOSCA shape with holes", "[geodesic][bounded][data]") {
   // wolf0 is small enough for full exact maps; its bound 0.25 sqrt(area) is the evaluation's.
   RFCORR_REQUIRE_DATA("tosca/wolf0.off");
-  auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
+  auto wolf = spectral::load_mesh(test::data_file("tosca/wolf0.off").string());
   check_against_exact(wolf, 0.25 * std::sqrt(mesh::surface_area(wolf)), 4, 60);
 }

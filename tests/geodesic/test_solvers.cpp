@@ -8,7 +8,7 @@
 
 #include "geodesic/exact.hpp"
 #include "geodesic/heat.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/shapes.hpp"
 #include "geodesic/solver.hpp"
 #include "test_support.hpp"
@@ -164,7 +164,7 @@ TEST_CASE("heat against exact on a TOSCA shape", "[geodesic][data]") {
   // Delaunay the cotangent Laplacian loses its maximum principle on TOSCA meshes and the error is several times
   // larger (wolf0: 5.8% mean; david0: 14%), which the last check keeps visible.
   RFCORR_REQUIRE_DATA("tosca/wolf0.off");
-  auto wolf = geodesic::load_mesh(test::data_file("tosca/wolf0.off").string());
+  auto wolf = spectral::load_mesh(test::data_file("tosca/wolf0.off").string());
   std::vector<int> sources = {0, 1500, 3000};
   Eigen::MatrixXd exact = geodesic::distance_maps(wolf, sources, Method::kExact);
   Eigen::MatrixXd heat = geodesic::distance_maps(wolf, sources, Method::kHeat);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/solver.hpp"
 #include "io/artifact.hpp"
 #include "sampling/fps.hpp"
@@ -33,7 +33,7 @@ TEST_CASE("rfcorr-fps and rfcorr-geodesics write what the library computes", "[g
   REQUIRE(run(q(test::stage("fps")) + " --mesh " + q(mesh_path) + " --out " + q(fps) + " --set fps.num_samples=8") == 0);
   REQUIRE(run(q(test::stage("geodesics")) + " --mesh " + q(mesh_path) + " --sources " + q(fps) + " --out " + q(geo)) == 0);
 
-  auto wolf = geodesic::load_mesh(mesh_path.string());
+  auto wolf = spectral::load_mesh(mesh_path.string());
   auto expected = sampling::farthest_points_euclidean(wolf, 8, 0);
   io::ArtifactReader f(fps.string(), "fps");
   Eigen::VectorXi samples = io::read_vector<int32_t>(f.root(), "samples");

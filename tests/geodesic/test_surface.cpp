@@ -5,7 +5,7 @@
 #include <string>
 
 #include "geodesic/intrinsic.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/shapes.hpp"
 #include "geodesic/surface.hpp"
 #include "test_support.hpp"
@@ -70,7 +70,7 @@ TEST_CASE("repair of TOSCA meshes with inconsistent orientation", "[geodesic][re
   for (const char* name : {"tosca/centaur3.off", "tosca/michael0.off", "tosca/david0.off"}) {
     RFCORR_REQUIRE_DATA(name);
     INFO(name);
-    auto soup = geodesic::load_mesh(test::data_file(name).string());
+    auto soup = spectral::load_mesh(test::data_file(name).string());
     auto r = geodesic::repair_surface(soup);
     check_repair(soup, r);
     CHECK(r.num_reversed_faces > 0);

@@ -20,8 +20,8 @@ spectral::Spectrum random_spectrum(int n, int k, unsigned seed) {
   return s;
 }
 
-match::PredictionFile one_hot(const std::vector<int>& label_of_vertex, int num_labels) {
-  match::PredictionFile p;
+match::Prediction one_hot(const std::vector<int>& label_of_vertex, int num_labels) {
+  match::Prediction p;
   p.X.resize(num_labels, int(label_of_vertex.size()));
   std::vector<Eigen::Triplet<float>> t;
   for (size_t v = 0; v < label_of_vertex.size(); ++v)

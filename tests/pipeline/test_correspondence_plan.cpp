@@ -109,7 +109,7 @@ TEST_CASE("common points: labels, ground truth and symmetric truth come from the
   auto root = test::scratch_dir("plan_common_points");
   SquareData data(root);
   auto plan = pipeline::make_plan(square_pipeline(), root.string(), read_json(test::source_file("configs/default.json")));
-  CHECK(plan.correspondence.kind == "common_points");
+  CHECK(plan.correspondence.kind == pipeline::CorrespondenceKind::kCommonPoints);
   CHECK(plan.shape("sq6").points == (data.dir / "corres/sq6.vts").string());
   CHECK(plan.shape("sq8").sym_points == (data.dir / "corres/sq8.sym.vts").string());
   CHECK(plan.config["labels"]["base"] == 1);

@@ -202,14 +202,14 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
   auto plan = pipeline::make_plan(p, data.string(), nlohmann::json::object());
   REQUIRE(plan.exports.size() == 4);
   CHECK(plan.exports[1].test == "cat3");
-  CHECK(plan.exports[1].method == "forest");
+  CHECK(plan.exports[1].method == pipeline::Method::kForest);
   auto rules = parse_rules(pipeline::makefile(plan, {"BIN", "OUT", "p.json"}));
   const auto& all = rules.at("all").deps;
   const std::map<std::string, std::string> stage_of = {
       {"regularized", "rfcorr-fmap"}, {"forest", "rfcorr-fmap"}, {"zoomout", "rfcorr-refine"}, {"wks", "rfcorr-fmap"}};
   for (const auto& e : plan.exports) {
-    INFO(e.test + " " + e.method);
-    const std::string stem = "OUT/export/" + e.test + "." + e.method;
+    INFO(e.test + " " + pipeline::method_name(e.method));
+    const std::string stem = "OUT/export/" + e.test + "." + pipeline::method_name(e.method);
     REQUIRE(rules.count(stem + ".test.ply"));
     const auto& rule = rules.at(stem + ".test.ply");
     CHECK(rule.grouped);
@@ -217,17 +217,17 @@ TEST_CASE("an export colours the map its method's evaluation reads, as part of a
     for (const auto& file : rule.targets) CHECK(std::count(all.begin(), all.end(), file) == 1);
     CHECK_THAT(rule.recipe, Catch::Contains("rfcorr-colorize"));
     CHECK(argument(rule.recipe, "--html") == stem + ".html");
-    CHECK_THAT(rule.recipe, Catch::Contains("--title 'x: " + e.test + " -> cat0 (" + e.method + ")'"));
+    CHECK_THAT(rule.recipe, Catch::Contains("--title 'x: " + e.test + " -> cat0 (" + pipeline::method_name(e.method) + ")'"));
     // The same map artifact and dataset as the method's evaluation, made by the method's stage.
-    const std::string eval_file = "OUT/work/runs/a/" + e.test + "." + e.method + ".eval.h5";
+    const std::string eval_file = "OUT/work/runs/a/" + e.test + "." + pipeline::method_name(e.method) + ".eval.h5";
     const auto& eval = rules.at(eval_file);
     const std::string map = argument_for(eval.recipe, "--map", eval_file);
     CHECK(argument(rule.recipe, "--map") == map);
     CHECK(argument(rule.recipe, "--map-dataset") == argument_for(eval.recipe, "--map-dataset", eval_file));
-    CHECK(argument_for(eval.recipe, "--label", eval_file) == e.method);
+    CHECK(argument_for(eval.recipe, "--label", eval_file) == pipeline::method_name(e.method));
     CHECK(std::count(rule.deps.begin(), rule.deps.end(), map) == 1);
     REQUIRE(rules.count(map));
-    CHECK_THAT(rules.at(map).recipe, Catch::Contains(stage_of.at(e.method)));
+    CHECK_THAT(rules.at(map).recipe, Catch::Contains(stage_of.at(pipeline::method_name(e.method))));
     // M and R: the test's spectrum and the run's reference's.
     for (const auto& [flag, shape] : {std::pair{"--test", e.test}, std::pair{"--reference", std::string("cat0")}}) {
       const std::string spectrum = "OUT/work/shapes/" + shape + ".spectrum.h5";

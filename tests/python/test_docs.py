@@ -5,7 +5,7 @@ These tests read the checkout only (RFCORR_SOURCE_DIR, else this file's ../..): 
 the rfcorr module, and take well under a second. Every failure names the file, the line and the offending text.
 
 1. No development-process words in what a user reads (README.md, docs/, pipelines/, configs/, examples/, the
-   string literals of stages/, common/ and python/*.cpp -- the --help texts, messages and the bindings'
+   string literals of stages/, common/ and python/bindings/*.cpp -- the --help texts, messages and the bindings'
    docstrings -- and the docstrings of python/rfcorr/).
 2. Every key of configs/default.json is documented in README.md or docs/, and every pipeline key in
    pipelines/README.md.
@@ -350,7 +350,7 @@ def place_in(path, text, origin, offset):
 def test_no_development_process_words_in_what_a_user_reads():
     """README.md, docs/, pipelines/ (README and every JSON string: descriptions and reports go into the users'
     summaries, and the files are the experiments' documentation), configs/, examples/, the string literals of
-    stages/, common/ and python/*.cpp (the --help texts, the messages, the bindings' docstrings), and the
+    stages/, common/ and python/bindings/*.cpp (the --help texts, the messages, the bindings' docstrings), and the
     docstrings of python/rfcorr/ speak of the software only: no issue numbers or tracker references, commit
     hashes, branches, absolute paths of one machine (/work/, /home/, /root/...; /tmp/NAME only inside Markdown
     code or an example, as a scratch folder to type), 'this machine' or 'this VM' (where something was measured
@@ -789,3 +789,59 @@ def test_the_default_patterns():
                                            ("wks", "normalisation", "none"), ("fmap", "pred_map", False),
                                            ("eval", "num_samples", 1000.0), ("gtmatch", "tolerance", 1e-10)], key=str)
     assert not agrees(False, True) and agrees(1000.0, 1000) and agrees([5.0, 9.0], [5, 9]) and not agrees(5.0, [5, 9])
+
+
+# ----------------------------------------------------------------------------------------------------------
+# 5. Tables of recorded results are the recorded results
+
+
+def _results_table_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("results_table", ROOT / "scripts" / "results_table.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_docs_tables_of_recorded_results_are_those_results():
+    """A page that links a recorded table (tests/e2e/golden/NAME.table.csv) shows, as the next table after the
+    link, exactly what scripts/results_table.py prints from that file: a rerun that records new figures fails
+    here until the page shows them."""
+    render = _results_table_module().render
+    link = re.compile(r"\]\(([^)]*tests/e2e/golden/[\w.-]+\.table\.csv)\)")
+    problems, checked = [], 0
+    for page in [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]:
+        lines = page.read_text(encoding="utf-8").splitlines()
+        for number, line in enumerate(lines):
+            for target in link.findall(line):
+                csv_path = (page.parent / target).resolve()
+                if not csv_path.exists():
+                    problems.append(f"{rel(page)}:{number + 1}: {target} does not exist")
+                    continue
+                start = next((k for k in range(number + 1, len(lines)) if lines[k].startswith("|")), None)
+                if start is None or any(lines[k].startswith("#") for k in range(number + 1, start)):
+                    problems.append(f"{rel(page)}:{number + 1}: no table follows the link to {target} in its section")
+                    continue
+                end = start
+                while end < len(lines) and lines[end].startswith("|"):
+                    end += 1
+                expected = render(str(csv_path))
+                if lines[start:end] != expected:
+                    problems.append(f"{rel(page)}:{start + 1}: the table is not {target}'s; "
+                                    f"scripts/results_table.py {rel(csv_path)} prints:\n" + "\n".join(expected))
+                checked += 1
+    assert not problems, "\n".join(problems)
+    assert checked >= 2, "the demo's and tosca-quick's recorded tables are shown in docs/results.md"
+
+
+def test_results_table_renders_each_method_plain_and_symmetric(tmp_path):
+    """The renderer itself, on a table written here: the rows in the docs' order, plain before symmetric."""
+    csv_file = tmp_path / "table.csv"
+    csv_file.write_text("curve,errors,evaluations,vertices,mean,within_0.05,within_0.10,auc\n"
+                        "zoomout,plain,1,100,0.0123,0.95,0.99,0.9\n"
+                        "zoomout,symmetric,1,100,0.01,0.97,1,0.9\n"
+                        "forest,plain,1,100,0.2,0.5,0.6,0.5\n")
+    lines = _results_table_module().render(str(csv_file))
+    assert lines[2] == "| forest (most likely labels) | 20.00 / 50.0% / 60.0% | - | 100 |"
+    assert lines[3] == "| forest + regularisation + ZoomOut | 1.23 / 95.0% / 99.0% | 1.00 / 97.0% / 100.0% | 100 |"
+    assert len(lines) == 4

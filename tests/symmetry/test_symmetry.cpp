@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "eval/inputs.hpp"
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/shapes.hpp"
 #include "symmetry/symmetry.hpp"
 #include "test_support.hpp"
@@ -58,7 +58,7 @@ TEST_CASE("the symmetry quality check sees an asymmetric shape", "[symmetry]") {
 TEST_CASE("the symmetry map of TOPKIDS kid00 is the shipped one", "[symmetry][data]") {
   RFCORR_REQUIRE_DATA("topkids_lowres/kid00.off");
   RFCORR_REQUIRE_DATA("topkids_lowres/kid00_sym.txt");
-  auto kid = geodesic::load_mesh(test::data_file("topkids_lowres/kid00.off").string());
+  auto kid = spectral::load_mesh(test::data_file("topkids_lowres/kid00.off").string());
   auto shipped = eval::read_symmetry(test::data_file("topkids_lowres/kid00_sym.txt").string(), kid.num_vertices(), 1);
   auto sym = symmetry::compute_symmetry(kid);
   long equal = 0;

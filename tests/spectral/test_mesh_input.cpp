@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 #include "geodesic/shapes.hpp"
 #include "io/artifact.hpp"
 #include "mesh/write.hpp"
@@ -20,11 +20,11 @@ TEST_CASE("the mesh input is a mesh file or the mesh of a spectrum artifact", "[
     io::write_matrix(g, "faces", sphere.F);
     w.commit();
   }
-  auto from_h5 = geodesic::load_mesh((dir / "spectrum.h5").string());
+  auto from_h5 = spectral::load_mesh((dir / "spectrum.h5").string());
   CHECK(from_h5.V == sphere.V);
   CHECK(from_h5.F == sphere.F);
   mesh::write_off((dir / "sphere.off").string(), sphere);
-  auto from_off = geodesic::load_mesh((dir / "sphere.off").string());
+  auto from_off = spectral::load_mesh((dir / "sphere.off").string());
   CHECK((from_off.V - sphere.V).cwiseAbs().maxCoeff() < 1e-6);
   CHECK(from_off.F == sphere.F);
   // Another artifact kind is named in the error.
@@ -32,5 +32,5 @@ TEST_CASE("the mesh input is a mesh file or the mesh of a spectrum artifact", "[
     io::ArtifactWriter w((dir / "fps.h5").string(), io::Provenance{"fps", "test", {}, {}});
     w.commit();
   }
-  CHECK_THROWS_AS(geodesic::load_mesh((dir / "fps.h5").string()), InputError);
+  CHECK_THROWS_AS(spectral::load_mesh((dir / "fps.h5").string()), InputError);
 }

@@ -1,4 +1,4 @@
-#include "geodesic/mesh_input.hpp"
+#include "spectral/mesh_input.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,7 +8,7 @@
 #include "mesh/validate.hpp"
 #include "util/error.hpp"
 
-namespace rfcorr::geodesic {
+namespace rfcorr::spectral {
 
 bool is_hdf5_path(const std::string& path) {
   auto dot = path.find_last_of('.');
@@ -33,4 +33,4 @@ mesh::TriMesh load_mesh(const std::string& path) {
   return m;
 }
 
-}  // namespace rfcorr::geodesic
+}  // namespace rfcorr::spectral
