@@ -160,99 +160,133 @@ void write_config_files(const Plan& plan, const MakefileOptions& o) {
                        nlohmann::json{{it.key(), run_section(plan, r, it.key())}}.dump(2) + "\n");
 }
 
-PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
-  Writer w(plan, o);
-  const std::string out = o.out_dir;
-  auto has = [&](Method m) { return plan.has(m); };
-  PlanRules result;
-  result.all.push_back(out + "/summary.md");
-  for (const auto& e : plan.exports)
-    for (const auto& file : w.export_files(e)) result.all.push_back(quote(file));
+namespace {
 
-  // Per shape: spectrum, WKS table, farthest point samples.
-  std::set<std::string> used, tested;
-  for (const auto& r : plan.runs) {
-    used.insert(r.train.begin(), r.train.end());
-    used.insert(r.tests.begin(), r.tests.end());
-    tested.insert(r.tests.begin(), r.tests.end());
-    for (const auto& [a, b] : r.pairs) {
-      used.insert({a, b});
-      tested.insert(a);
-      if (r.pair_matching == PairMatching::kViaReference) tested.insert(b);
+/// The rules of one plan, made in the order the Makefile lists them: the shapes' artifacts, then per run its
+/// forest, its tests' maps and evaluations and its pairs', then the exports and the summary. Rules shared by
+/// several runs (a shape's spectrum, a class's symmetry map) are made once, where they are first needed.
+class PlanRuleMaker {
+ public:
+  PlanRuleMaker(const Plan& plan, const MakefileOptions& o) : plan_(plan), o_(o), w_(plan, o), corr_(plan.correspondence) {}
+
+  PlanRules make() {
+    PlanRules result;
+    result.all.push_back(o_.out_dir + "/summary.md");
+    for (const auto& e : plan_.exports)
+      for (const auto& file : w_.export_files(e)) result.all.push_back(quote(file));
+    shape_rules();
+    for (const auto& r : plan_.runs) {
+      const std::string forest = forest_of(r);
+      for (const auto& m : r.tests) {
+        const MethodMaps maps = to_reference(r, forest, m);
+        for (const auto& [name, method] : method_names())
+          if (plan_.has(method)) eval(name, maps.at(method).first, maps.at(method).second);
+        flush_evals(r, m, m, r.reference);
+      }
+      if (r.pair_matching == PairMatching::kViaReference)
+        for (const auto& [a, b] : r.pairs) pair_via_reference(r, forest, a, b);
+      if (r.pair_matching == PairMatching::kDirect)
+        for (const auto& [a, b] : r.pairs) pair_direct(r, forest, a, b);
+    }
+    export_rules();
+    summary_rules();
+    result.rules = w_.take_rules();
+    return result;
+  }
+
+ private:
+  /// The artifact and dataset of each method's map of one matching.
+  using MethodMaps = std::map<Method, std::pair<std::string, std::string>>;
+
+  /// Per shape: spectrum, WKS table, and farthest point samples for the shapes that are matched.
+  void shape_rules() {
+    std::set<std::string> used, tested;
+    for (const auto& r : plan_.runs) {
+      used.insert(r.train.begin(), r.train.end());
+      used.insert(r.tests.begin(), r.tests.end());
+      tested.insert(r.tests.begin(), r.tests.end());
+      for (const auto& [a, b] : r.pairs) {
+        used.insert({a, b});
+        tested.insert(a);
+        if (r.pair_matching == PairMatching::kViaReference) tested.insert(b);
+      }
+    }
+    for (const auto& name : used) {
+      const Shape& s = plan_.shape(name);
+      w_.rule(w_.shape_file(name, "spectrum"), {s.path}, "spectrum", "--mesh " + quote(s.path));
+      w_.rule(w_.shape_file(name, "wks"), {w_.shape_file(name, "spectrum")}, "wks", "--spectrum " + w_.shape_file(name, "spectrum"));
+      if (tested.count(name))
+        w_.rule(w_.shape_file(name, "fps"), {w_.shape_file(name, "spectrum")}, "fps", "--mesh " + w_.shape_file(name, "spectrum"));
     }
   }
-  for (const auto& name : used) {
-    const Shape& s = plan.shape(name);
-    w.rule(w.shape_file(name, "spectrum"), {s.path}, "spectrum", "--mesh " + quote(s.path));
-    w.rule(w.shape_file(name, "wks"), {w.shape_file(name, "spectrum")}, "wks", "--spectrum " + w.shape_file(name, "spectrum"));
-    if (tested.count(name))
-      w.rule(w.shape_file(name, "fps"), {w.shape_file(name, "spectrum")}, "fps", "--mesh " + w.shape_file(name, "spectrum"));
-  }
-  // Symmetry maps: one per class on its first shape (or one for all), for symmetry-aware errors.
-  const Correspondence& corr = plan.correspondence;
-  auto symmetry_of = [&](const std::string& shape) -> std::string {
-    if (!plan.symmetry) return "";
-    if (!corr.identity()) {
+
+  /// The symmetry map of a target (for symmetry-aware errors and the side decision): one per class on its
+  /// first shape (or one for all) for shapes in vertex correspondence, else the target's own; "" without.
+  std::string symmetry_of(const std::string& shape) {
+    if (!plan_.symmetry) return "";
+    if (!corr_.identity()) {
       // Shapes with their own meshes: the symmetry map of the target itself, shipped or computed on it.
-      const Shape& s = plan.shape(shape);
+      const Shape& s = plan_.shape(shape);
       if (!s.symmetry.empty()) return s.symmetry;
       // On the spectrum artifact's mesh: a point cloud has no faces of its own but its spectrum holds the
       // points' local triangles, and the method is scale-covariant, so the unit-area copy gives the same map.
-      const std::string file = w.work() + "/symmetry/" + shape + ".sym.h5", spectrum = w.shape_file(shape, "spectrum");
-      w.rule(file, {spectrum}, "symmetry", "--mesh " + spectrum);
+      const std::string file = w_.work() + "/symmetry/" + shape + ".sym.h5", spectrum = w_.shape_file(shape, "spectrum");
+      w_.rule(file, {spectrum}, "symmetry", "--mesh " + spectrum);
       return file;
     }
-    std::string source = plan.symmetry_shape;
+    std::string source = plan_.symmetry_shape;
     if (source.empty())
-      for (const auto& s : plan.shapes)
-        if (s.klass == plan.shape(shape).klass) {
+      for (const auto& s : plan_.shapes)
+        if (s.klass == plan_.shape(shape).klass) {
           source = s.name;
           break;
         }
-    std::string file = w.work() + "/symmetry/" + source + ".sym.h5";
-    const Shape& s = plan.shape(source);
-    w.rule(file, {s.path}, "symmetry", "--mesh " + quote(s.path));
+    std::string file = w_.work() + "/symmetry/" + source + ".sym.h5";
+    const Shape& s = plan_.shape(source);
+    w_.rule(file, {s.path}, "symmetry", "--mesh " + quote(s.path));
     return file;
-  };
+  }
 
   // The maps of one matching (one per method) are evaluated by one rfcorr-eval: the same sampled vertices,
   // and each geodesic solve from the truth side serves every method (about the cost of the worst map instead
   // of the sum). A changed map therefore re-evaluates its matching's other maps too.
-  std::vector<std::pair<std::string, std::string>> evals;  // (curve, eval file)
   struct PendingEval {
     std::string group, map_file, dataset;
   };
-  std::vector<PendingEval> pending;
-  auto eval = [&](const std::string& group, const std::string& map_file, const std::string& dataset) {
-    pending.push_back({group, map_file, dataset});
-  };
-  auto flush_evals = [&](const Run& r, const std::string& stem, const std::string& source_shape,
-                         const std::string& target_shape) {
-    if (pending.empty()) return;
+
+  /// Queues a map for the matching's evaluation.
+  void eval(const std::string& group, const std::string& map_file, const std::string& dataset) {
+    pending_.push_back({group, map_file, dataset});
+  }
+
+  /// The one rfcorr-eval of the queued maps of a matching source -> target.
+  void flush_evals(const Run& r, const std::string& stem, const std::string& source_shape,
+                   const std::string& target_shape) {
+    if (pending_.empty()) return;
     std::vector<std::string> outs, deps, maps, datasets, labels;
-    for (const auto& e : pending) {
-      outs.push_back(w.run_file(r, stem + "." + e.group + ".eval.h5"));
+    for (const auto& e : pending_) {
+      outs.push_back(w_.run_file(r, stem + "." + e.group + ".eval.h5"));
       if (std::find(deps.begin(), deps.end(), e.map_file) == deps.end()) deps.push_back(e.map_file);
       maps.push_back(e.map_file);
       datasets.push_back(e.dataset);
       labels.push_back(r.group.empty() ? e.group : r.group + "/" + e.group);
-      evals.emplace_back(labels.back(), outs.back());
+      evals_.emplace_back(labels.back(), outs.back());
     }
-    deps.push_back(w.shape_file(target_shape, "spectrum"));
+    deps.push_back(w_.shape_file(target_shape, "spectrum"));
     std::string args = "--map " + join(maps) + " --map-dataset " + join(datasets) + " --label " + join(labels) +
-                       " --target " + w.shape_file(target_shape, "spectrum");
-    const Shape& src = plan.shape(source_shape);
-    const Shape& tgt = plan.shape(target_shape);
-    if (corr.kind == CorrespondenceKind::kCommonPoints) {
+                       " --target " + w_.shape_file(target_shape, "spectrum");
+    const Shape& src = plan_.shape(source_shape);
+    const Shape& tgt = plan_.shape(target_shape);
+    if (corr_.kind == CorrespondenceKind::kCommonPoints) {
       deps.push_back(quote(src.points));
       deps.push_back(quote(tgt.points));
       args += " --points " + src.points + " " + tgt.points;
-    } else if (corr.kind == CorrespondenceKind::kPairs) {
-      const std::string pairs = quote((fs::path(plan.dataset_dir) / corr.pair_file(source_shape, target_shape)).string());
+    } else if (corr_.kind == CorrespondenceKind::kPairs) {
+      const std::string pairs = quote((fs::path(plan_.dataset_dir) / corr_.pair_file(source_shape, target_shape)).string());
       deps.push_back(pairs);
       args += " --truth-pairs " + pairs;
     }
-    if (plan.symmetry && !tgt.sym_points.empty()) {
+    if (plan_.symmetry && !tgt.sym_points.empty()) {
       deps.push_back(quote(tgt.sym_points));
       args += " --sym-points " + tgt.sym_points;
     } else {
@@ -262,217 +296,228 @@ PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) {
         args += " --sym " + sym;
       }
     }
-    w.grouped_rule(outs, deps, "eval", args + " --out " + join(outs), &r);
-    pending.clear();
-  };
+    w_.grouped_rule(outs, deps, "eval", args + " --out " + join(outs), &r);
+    pending_.clear();
+  }
 
-  // Runs with the same training share one forest, the first such run's (an experiment that maps several sets of
-  // tests with one forest, each set its own curve, trains it once).
-  std::map<std::string, std::string> forests;  // training_of(run) -> its forest file
-  for (const auto& r : plan.runs) {
-    const auto [known, fresh] = forests.emplace(training_of(plan, r), w.run_file(r, "forest.h5"));
+  /// The forest of a run, with its rules when it is the first run of its training: runs with the same training
+  /// share one forest (an experiment that maps several sets of tests with one forest, each set its own curve,
+  /// trains it once).
+  std::string forest_of(const Run& r) {
+    const auto [known, fresh] = forests_.emplace(training_of(plan_, r), w_.run_file(r, "forest.h5"));
     const std::string forest = known->second;
-    if (fresh) {
-      std::vector<std::string> train_wks;
-      // The training set: the WKS tables and, for shapes with their own meshes, the labellings derived from
-      // their correspondence files.
-      std::vector<std::string> train_deps;
-      std::string train_args;
-      if (corr.identity()) {
-        for (const auto& t : r.train) train_wks.push_back(w.shape_file(t, "wks"));
-        train_deps = train_wks;
-        train_args = "--wks " + join(train_wks);
-      } else {
-        // Labels are the reference's vertices: the reference first (it sets the label count) with the identity
-        // labelling, every other training shape with the labels its correspondence files give.
-        std::vector<std::string> order = {r.reference}, labels = {"identity"}, deps;
-        for (const auto& t : r.train)
-          if (t != r.reference) order.push_back(t);
-        const Shape& ref = plan.shape(r.reference);
-        for (const auto& t : order) {
-          train_wks.push_back(w.shape_file(t, "wks"));
-          if (t == r.reference) continue;
-          const Shape& s = plan.shape(t);
-          const std::string file = w.run_file(r, "labels/" + t + ".labels.txt");
-          std::string args = "--mesh " + quote(s.path) + " --reference " + quote(ref.path);
-          std::vector<std::string> ldeps = {s.path, ref.path};
-          if (corr.kind == CorrespondenceKind::kCommonPoints) {
-            args += " --points " + quote(s.points) + " --reference-points " + quote(ref.points);
-            ldeps.insert(ldeps.end(), {s.points, ref.points});
-          } else {
-            const std::string pairs = quote((fs::path(plan.dataset_dir) / corr.pair_file(t, r.reference)).string());
-            args += " --pairs " + pairs;
-            ldeps.push_back(pairs);
-          }
-          w.rule(file, ldeps, "labels", args, &r);
-          labels.push_back(file);
-          deps.push_back(file);
+    if (!fresh) return forest;
+    std::vector<std::string> train_wks;
+    // The training set: the WKS tables and, for shapes with their own meshes, the labellings derived from
+    // their correspondence files.
+    std::vector<std::string> train_deps;
+    std::string train_args;
+    if (corr_.identity()) {
+      for (const auto& t : r.train) train_wks.push_back(w_.shape_file(t, "wks"));
+      train_deps = train_wks;
+      train_args = "--wks " + join(train_wks);
+    } else {
+      // Labels are the reference's vertices: the reference first (it sets the label count) with the identity
+      // labelling, every other training shape with the labels its correspondence files give.
+      std::vector<std::string> order = {r.reference}, labels = {"identity"}, deps;
+      for (const auto& t : r.train)
+        if (t != r.reference) order.push_back(t);
+      const Shape& ref = plan_.shape(r.reference);
+      for (const auto& t : order) {
+        train_wks.push_back(w_.shape_file(t, "wks"));
+        if (t == r.reference) continue;
+        const Shape& s = plan_.shape(t);
+        const std::string file = w_.run_file(r, "labels/" + t + ".labels.txt");
+        std::string args = "--mesh " + quote(s.path) + " --reference " + quote(ref.path);
+        std::vector<std::string> ldeps = {s.path, ref.path};
+        if (corr_.kind == CorrespondenceKind::kCommonPoints) {
+          args += " --points " + quote(s.points) + " --reference-points " + quote(ref.points);
+          ldeps.insert(ldeps.end(), {s.points, ref.points});
+        } else {
+          const std::string pairs = quote((fs::path(plan_.dataset_dir) / corr_.pair_file(t, r.reference)).string());
+          args += " --pairs " + pairs;
+          ldeps.push_back(pairs);
         }
-        deps.insert(deps.begin(), train_wks.begin(), train_wks.end());
-        train_deps = deps;
-        train_args = "--wks " + join(train_wks) + " --labels " + join(labels);
+        w_.rule(file, ldeps, "labels", args, &r);
+        labels.push_back(file);
+        deps.push_back(file);
       }
-      // train.pieces > 1: the trees train in that many calls (on several machines), joined by --merge.
-      const nlohmann::json train = run_section(plan, r, "train");
-      const int trees = train.value("num_trees", 15), pieces = std::min(train.value("pieces", 1), trees);
-      if (pieces <= 1) {
-        w.rule(forest, train_deps, "train", train_args, &r);
-      } else {
-        std::vector<std::string> piece_files;
-        for (int p = 0, first = 0; p < pieces; ++p) {
-          const int count = trees / pieces + (p < trees % pieces ? 1 : 0);
-          piece_files.push_back(w.run_file(r, "forest.piece" + std::to_string(p) + ".h5"));
-          w.rule(piece_files.back(), train_deps, "train",
-                 train_args + " --trees " + std::to_string(first) + ":" + std::to_string(count), &r);
-          first += count;
-        }
-        w.rule(forest, piece_files, "train", "--merge " + join(piece_files), &r);
-      }
+      deps.insert(deps.begin(), train_wks.begin(), train_wks.end());
+      train_deps = deps;
+      train_args = "--wks " + join(train_wks) + " --labels " + join(labels);
     }
-    const std::string R = w.shape_file(r.reference, "spectrum");
-    // The rules of the maps of a shape m to the reference, by method: (artifact, dataset).
-    auto to_reference = [&](const std::string& m) {
-      std::map<Method, std::pair<std::string, std::string>> maps;
-      const std::string M = w.shape_file(m, "spectrum"), pred = w.run_file(r, m + ".pred.h5");
-      w.rule(pred, {forest, w.shape_file(m, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(m, "wks"), &r);
-      const std::string matches = w.run_file(r, m + ".matches.h5"), fmap = w.run_file(r, m + ".fmap.h5");
-      const std::string common = "--test " + M + " --reference " + R + " --prediction " + pred;
-      w.rule(matches, {M, R, pred, w.shape_file(m, "fps")}, "gtmatch", common + " --samples " + w.shape_file(m, "fps"), &r);
-      // The reference's symmetry map lets fmap and refine keep the side the orientation says.
-      const std::string sym = symmetry_of(r.reference), with_sym = sym.empty() ? "" : " --sym " + sym;
-      std::vector<std::string> fmap_deps = {M, R, pred, matches}, refine_deps = {M, R, fmap};
-      if (!sym.empty()) fmap_deps.push_back(sym), refine_deps.push_back(sym);
-      w.rule(fmap, fmap_deps, "fmap", common + " --matches " + matches + with_sym, &r);
-      maps[Method::kForest] = w.map_of(r, m, Method::kForest);
-      maps[Method::kRegularized] = w.map_of(r, m, Method::kRegularized);
-      if (has(Method::kZoomOut)) {
-        const std::string refined = w.map_of(r, m, Method::kZoomOut).first;
-        w.rule(refined, refine_deps, "refine", "--test " + M + " --reference " + R + " --map " + fmap + with_sym, &r);
-        maps[Method::kZoomOut] = {refined, "map"};
+    // train.pieces > 1: the trees train in that many calls (on several machines), joined by --merge.
+    const nlohmann::json train = run_section(plan_, r, "train");
+    const int trees = train.value("num_trees", 15), pieces = std::min(train.value("pieces", 1), trees);
+    if (pieces <= 1) {
+      w_.rule(forest, train_deps, "train", train_args, &r);
+    } else {
+      std::vector<std::string> piece_files;
+      for (int p = 0, first = 0; p < pieces; ++p) {
+        const int count = trees / pieces + (p < trees % pieces ? 1 : 0);
+        piece_files.push_back(w_.run_file(r, "forest.piece" + std::to_string(p) + ".h5"));
+        w_.rule(piece_files.back(), train_deps, "train",
+                train_args + " --trees " + std::to_string(first) + ":" + std::to_string(count), &r);
+        first += count;
       }
-      if (has(Method::kWks)) {
-        const std::string aff = w.run_file(r, m + ".affinity.h5");
-        w.rule(aff, {w.shape_file(m, "wks"), w.shape_file(r.reference, "wks")}, "affinity",
-               "--test " + w.shape_file(m, "wks") + " --reference " + w.shape_file(r.reference, "wks"), &r);
-        const std::string wm = w.run_file(r, m + ".wks.matches.h5"), wf = w.map_of(r, m, Method::kWks).first;
-        const std::string wc = "--test " + M + " --reference " + R + " --prediction " + aff;
-        w.rule(wm, {M, R, aff, w.shape_file(m, "fps")}, "gtmatch", wc + " --samples " + w.shape_file(m, "fps"), &r);
-        w.rule(wf, {M, R, aff, wm}, "fmap", wc + " --matches " + wm, &r);
-        maps[Method::kWks] = {wf, "map"};
+      w_.rule(forest, piece_files, "train", "--merge " + join(piece_files), &r);
+    }
+    return forest;
+  }
+
+  /// The rules of the maps of a shape m to the run's reference, by method: (artifact, dataset).
+  MethodMaps to_reference(const Run& r, const std::string& forest, const std::string& m) {
+    const std::string R = w_.shape_file(r.reference, "spectrum");
+    MethodMaps maps;
+    const std::string M = w_.shape_file(m, "spectrum"), pred = w_.run_file(r, m + ".pred.h5");
+    w_.rule(pred, {forest, w_.shape_file(m, "wks")}, "predict", "--forest " + forest + " --wks " + w_.shape_file(m, "wks"), &r);
+    const std::string matches = w_.run_file(r, m + ".matches.h5"), fmap = w_.run_file(r, m + ".fmap.h5");
+    const std::string common = "--test " + M + " --reference " + R + " --prediction " + pred;
+    w_.rule(matches, {M, R, pred, w_.shape_file(m, "fps")}, "gtmatch", common + " --samples " + w_.shape_file(m, "fps"), &r);
+    // The reference's symmetry map lets fmap and refine keep the side the orientation says.
+    const std::string sym = symmetry_of(r.reference), with_sym = sym.empty() ? "" : " --sym " + sym;
+    std::vector<std::string> fmap_deps = {M, R, pred, matches}, refine_deps = {M, R, fmap};
+    if (!sym.empty()) fmap_deps.push_back(sym), refine_deps.push_back(sym);
+    w_.rule(fmap, fmap_deps, "fmap", common + " --matches " + matches + with_sym, &r);
+    maps[Method::kForest] = w_.map_of(r, m, Method::kForest);
+    maps[Method::kRegularized] = w_.map_of(r, m, Method::kRegularized);
+    if (plan_.has(Method::kZoomOut)) {
+      const std::string refined = w_.map_of(r, m, Method::kZoomOut).first;
+      w_.rule(refined, refine_deps, "refine", "--test " + M + " --reference " + R + " --map " + fmap + with_sym, &r);
+      maps[Method::kZoomOut] = {refined, "map"};
+    }
+    if (plan_.has(Method::kWks)) {
+      const std::string aff = w_.run_file(r, m + ".affinity.h5");
+      w_.rule(aff, {w_.shape_file(m, "wks"), w_.shape_file(r.reference, "wks")}, "affinity",
+              "--test " + w_.shape_file(m, "wks") + " --reference " + w_.shape_file(r.reference, "wks"), &r);
+      const std::string wm = w_.run_file(r, m + ".wks.matches.h5"), wf = w_.map_of(r, m, Method::kWks).first;
+      const std::string wc = "--test " + M + " --reference " + R + " --prediction " + aff;
+      w_.rule(wm, {M, R, aff, w_.shape_file(m, "fps")}, "gtmatch", wc + " --samples " + w_.shape_file(m, "fps"), &r);
+      w_.rule(wf, {M, R, aff, wm}, "fmap", wc + " --matches " + wm, &r);
+      maps[Method::kWks] = {wf, "map"};
+    }
+    return maps;
+  }
+
+  /// A pair through the reference: both shapes mapped to R, each method's maps composed (A -> R -> B);
+  /// ZoomOut refines the composed regularised map between A and B.
+  void pair_via_reference(const Run& r, const std::string& forest, const std::string& a, const std::string& b) {
+    const std::string R = w_.shape_file(r.reference, "spectrum");
+    const MethodMaps ma = to_reference(r, forest, a), mb = to_reference(r, forest, b);
+    const std::string A = w_.shape_file(a, "spectrum"), B = w_.shape_file(b, "spectrum"), stem = a + "~" + b;
+    for (const auto& [name, method] : method_names()) {
+      if (method == Method::kZoomOut || !plan_.has(method)) continue;
+      const std::string out = w_.run_file(r, stem + "." + name + ".via.h5");
+      const auto& [fa, da] = ma.at(method);
+      const auto& [fb, db] = mb.at(method);
+      w_.rule(out, {fa, fb, R}, "compose",
+              "--map " + fa + " --map-dataset " + da + " --inverse " + fb + " --inverse-dataset " + db + " --reference " + R, &r);
+      eval(name, out, "map");
+    }
+    if (plan_.has(Method::kZoomOut)) {
+      const std::string composed = w_.run_file(r, stem + ".regularized.via.h5"), refined = w_.run_file(r, stem + ".zoomout.via.h5");
+      if (!plan_.has(Method::kRegularized)) {
+        const auto& [fa, da] = ma.at(Method::kRegularized);
+        const auto& [fb, db] = mb.at(Method::kRegularized);
+        w_.rule(composed, {fa, fb, R}, "compose",
+                "--map " + fa + " --map-dataset " + da + " --inverse " + fb + " --inverse-dataset " + db + " --reference " + R, &r);
       }
-      return maps;
-    };
-    for (const auto& m : r.tests) {
-      const auto maps = to_reference(m);
+      w_.rule(refined, {A, B, composed}, "refine", "--test " + A + " --reference " + B + " --map " + composed, &r);
+      // Keep the methods' order in the evaluation (and so in the curves).
+      std::vector<PendingEval> ordered;
       for (const auto& [name, method] : method_names())
-        if (has(method)) eval(name, maps.at(method).first, maps.at(method).second);
-      flush_evals(r, m, m, r.reference);
+        if (!plan_.has(method)) continue;
+        else if (method == Method::kZoomOut) ordered.push_back({name, refined, "map"});
+        else
+          for (const auto& e : pending_)
+            if (e.group == name) ordered.push_back(e);
+      pending_ = ordered;
     }
-    if (r.pair_matching == PairMatching::kViaReference)
-      for (const auto& [a, b] : r.pairs) {
-        // Through the reference: both shapes mapped to R, each method's maps composed (A -> R -> B); ZoomOut
-        // refines the composed regularised map between A and B.
-        const auto ma = to_reference(a), mb = to_reference(b);
-        const std::string A = w.shape_file(a, "spectrum"), B = w.shape_file(b, "spectrum"), stem = a + "~" + b;
-        for (const auto& [name, method] : method_names()) {
-          if (method == Method::kZoomOut || !has(method)) continue;
-          const std::string out = w.run_file(r, stem + "." + name + ".via.h5");
-          const auto& [fa, da] = ma.at(method);
-          const auto& [fb, db] = mb.at(method);
-          w.rule(out, {fa, fb, R}, "compose",
-                 "--map " + fa + " --map-dataset " + da + " --inverse " + fb + " --inverse-dataset " + db + " --reference " + R, &r);
-          eval(name, out, "map");
-        }
-        if (has(Method::kZoomOut)) {
-          const std::string composed = w.run_file(r, stem + ".regularized.via.h5"), refined = w.run_file(r, stem + ".zoomout.via.h5");
-          if (!has(Method::kRegularized)) {
-            const auto& [fa, da] = ma.at(Method::kRegularized);
-            const auto& [fb, db] = mb.at(Method::kRegularized);
-            w.rule(composed, {fa, fb, R}, "compose",
-                   "--map " + fa + " --map-dataset " + da + " --inverse " + fb + " --inverse-dataset " + db + " --reference " + R, &r);
-          }
-          w.rule(refined, {A, B, composed}, "refine", "--test " + A + " --reference " + B + " --map " + composed, &r);
-          // Keep the methods' order in the evaluation (and so in the curves).
-          std::vector<PendingEval> ordered;
-          for (const auto& [name, method] : method_names())
-            if (!has(method)) continue;
-            else if (method == Method::kZoomOut) ordered.push_back({name, refined, "map"});
-            else
-              for (const auto& e : pending)
-                if (e.group == name) ordered.push_back(e);
-          pending = ordered;
-        }
-        flush_evals(r, stem, a, b);
-      }
-    for (const auto& [a, b] : r.pairs) {
-      if (r.pair_matching != PairMatching::kDirect) break;
-      // Matching without a reference: both shapes are predicted, N plays the reference's part.
-      const std::string pa = w.run_file(r, a + ".pred.h5"), pb = w.run_file(r, b + ".pred.h5");
-      w.rule(pa, {forest, w.shape_file(a, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(a, "wks"), &r);
-      w.rule(pb, {forest, w.shape_file(b, "wks")}, "predict", "--forest " + forest + " --wks " + w.shape_file(b, "wks"), &r);
-      const std::string A = w.shape_file(a, "spectrum"), B = w.shape_file(b, "spectrum"), stem = a + "~" + b;
-      const std::string common = "--test " + A + " --reference " + B + " --prediction " + pa + " --reference-prediction " + pb;
-      const std::string matches = w.run_file(r, stem + ".matches.h5"), fmap = w.run_file(r, stem + ".fmap.h5");
-      w.rule(matches, {A, B, pa, pb, w.shape_file(a, "fps")}, "gtmatch", common + " --samples " + w.shape_file(a, "fps"), &r);
-      const std::string sym = symmetry_of(b), with_sym = sym.empty() ? "" : " --sym " + sym;
-      std::vector<std::string> fmap_deps = {A, B, pa, pb, matches}, refine_deps = {A, B, fmap};
-      if (!sym.empty()) fmap_deps.push_back(sym), refine_deps.push_back(sym);
-      w.rule(fmap, fmap_deps, "fmap", common + " --matches " + matches + with_sym, &r);
-      if (has(Method::kForest)) eval(method_name(Method::kForest), fmap, "map_forest");
-      if (has(Method::kRegularized)) eval(method_name(Method::kRegularized), fmap, "map");
-      if (has(Method::kZoomOut)) {
-        const std::string refined = w.run_file(r, stem + ".zoomout.h5");
-        w.rule(refined, refine_deps, "refine", "--test " + A + " --reference " + B + " --map " + fmap + with_sym, &r);
-        eval(method_name(Method::kZoomOut), refined, "map");
-      }
-      if (has(Method::kWks)) {
-        // The WKS baseline between the two shapes: B plays the reference's part.
-        const std::string aff = w.run_file(r, stem + ".affinity.h5");
-        w.rule(aff, {w.shape_file(a, "wks"), w.shape_file(b, "wks")}, "affinity",
-               "--test " + w.shape_file(a, "wks") + " --reference " + w.shape_file(b, "wks"), &r);
-        const std::string wm = w.run_file(r, stem + ".wks.matches.h5"), wf = w.run_file(r, stem + ".wks.fmap.h5");
-        const std::string wc = "--test " + A + " --reference " + B + " --prediction " + aff;
-        w.rule(wm, {A, B, aff, w.shape_file(a, "fps")}, "gtmatch", wc + " --samples " + w.shape_file(a, "fps"), &r);
-        w.rule(wf, {A, B, aff, wm}, "fmap", wc + " --matches " + wm, &r);
-        eval(method_name(Method::kWks), wf, "map");
-      }
-      flush_evals(r, stem, a, b);
+    flush_evals(r, stem, a, b);
+  }
+
+  /// A pair matched without a reference: both shapes are predicted, N plays the reference's part.
+  void pair_direct(const Run& r, const std::string& forest, const std::string& a, const std::string& b) {
+    const std::string pa = w_.run_file(r, a + ".pred.h5"), pb = w_.run_file(r, b + ".pred.h5");
+    w_.rule(pa, {forest, w_.shape_file(a, "wks")}, "predict", "--forest " + forest + " --wks " + w_.shape_file(a, "wks"), &r);
+    w_.rule(pb, {forest, w_.shape_file(b, "wks")}, "predict", "--forest " + forest + " --wks " + w_.shape_file(b, "wks"), &r);
+    const std::string A = w_.shape_file(a, "spectrum"), B = w_.shape_file(b, "spectrum"), stem = a + "~" + b;
+    const std::string common = "--test " + A + " --reference " + B + " --prediction " + pa + " --reference-prediction " + pb;
+    const std::string matches = w_.run_file(r, stem + ".matches.h5"), fmap = w_.run_file(r, stem + ".fmap.h5");
+    w_.rule(matches, {A, B, pa, pb, w_.shape_file(a, "fps")}, "gtmatch", common + " --samples " + w_.shape_file(a, "fps"), &r);
+    const std::string sym = symmetry_of(b), with_sym = sym.empty() ? "" : " --sym " + sym;
+    std::vector<std::string> fmap_deps = {A, B, pa, pb, matches}, refine_deps = {A, B, fmap};
+    if (!sym.empty()) fmap_deps.push_back(sym), refine_deps.push_back(sym);
+    w_.rule(fmap, fmap_deps, "fmap", common + " --matches " + matches + with_sym, &r);
+    if (plan_.has(Method::kForest)) eval(method_name(Method::kForest), fmap, "map_forest");
+    if (plan_.has(Method::kRegularized)) eval(method_name(Method::kRegularized), fmap, "map");
+    if (plan_.has(Method::kZoomOut)) {
+      const std::string refined = w_.run_file(r, stem + ".zoomout.h5");
+      w_.rule(refined, refine_deps, "refine", "--test " + A + " --reference " + B + " --map " + fmap + with_sym, &r);
+      eval(method_name(Method::kZoomOut), refined, "map");
+    }
+    if (plan_.has(Method::kWks)) {
+      // The WKS baseline between the two shapes: B plays the reference's part.
+      const std::string aff = w_.run_file(r, stem + ".affinity.h5");
+      w_.rule(aff, {w_.shape_file(a, "wks"), w_.shape_file(b, "wks")}, "affinity",
+              "--test " + w_.shape_file(a, "wks") + " --reference " + w_.shape_file(b, "wks"), &r);
+      const std::string wm = w_.run_file(r, stem + ".wks.matches.h5"), wf = w_.run_file(r, stem + ".wks.fmap.h5");
+      const std::string wc = "--test " + A + " --reference " + B + " --prediction " + aff;
+      w_.rule(wm, {A, B, aff, w_.shape_file(a, "fps")}, "gtmatch", wc + " --samples " + w_.shape_file(a, "fps"), &r);
+      w_.rule(wf, {A, B, aff, wm}, "fmap", wc + " --matches " + wm, &r);
+      eval(method_name(Method::kWks), wf, "map");
+    }
+    flush_evals(r, stem, a, b);
+  }
+
+  /// Coloured PLY pairs (paper Fig. 1) and their viewer pages. One rule makes the files (a grouped target, GNU
+  /// make >= 4.3); rfcorr-colorize renames the test shape's file last, so the export is complete when it exists.
+  void export_rules() {
+    for (const auto& e : plan_.exports) {
+      const Run& r = *std::find_if(plan_.runs.begin(), plan_.runs.end(), [&](const Run& x) { return x.id == e.run; });
+      const auto [map, dataset] = w_.map_of(r, e.test, e.method);
+      const std::string M = w_.shape_file(e.test, "spectrum"), R = w_.shape_file(r.reference, "spectrum");
+      const std::vector<std::string> files = w_.export_files(e);
+      std::string command = "$(LAUNCH) $(BIN)/rfcorr-colorize --quiet --test " + M + " --reference " + R + " --map " + map +
+                            " --map-dataset " + dataset + " --out-test " + files[0] + " --out-reference " + files[1];
+      // In the shell's single quotes: the pipeline's name is a plain name (make_plan) and shape names hold no
+      // quote (quote() refuses them in the paths they are part of).
+      if (o_.viewer_pages)
+        command += " --html " + files[2] + " --title '" + plan_.name + ": " + e.test + " -> " + r.reference + " (" +
+                   method_name(e.method) + ")'";
+      w_.raw_rule(files, {map, M, R}, {"@mkdir -p $(@D)", command}, "colorize");
     }
   }
 
-  // Coloured PLY pairs (paper Fig. 1) and their viewer pages. One rule makes the files (a grouped target, GNU
-  // make >= 4.3); rfcorr-colorize renames the test shape's file last, so the export is complete when it exists.
-  for (const auto& e : plan.exports) {
-    const Run& r = *std::find_if(plan.runs.begin(), plan.runs.end(), [&](const Run& x) { return x.id == e.run; });
-    const auto [map, dataset] = w.map_of(r, e.test, e.method);
-    const std::string M = w.shape_file(e.test, "spectrum"), R = w.shape_file(r.reference, "spectrum");
-    const std::vector<std::string> files = w.export_files(e);
-    std::string command = "$(LAUNCH) $(BIN)/rfcorr-colorize --quiet --test " + M + " --reference " + R + " --map " + map +
-                          " --map-dataset " + dataset + " --out-test " + files[0] + " --out-reference " + files[1];
-    // In the shell's single quotes: the pipeline's name is a plain name (make_plan) and shape names hold no
-    // quote (quote() refuses them in the paths they are part of).
-    if (o.viewer_pages)
-      command += " --html " + files[2] + " --title '" + plan.name + ": " + e.test + " -> " + r.reference + " (" +
-                 method_name(e.method) + ")'";
-    w.raw_rule(files, {map, M, R}, {"@mkdir -p $(@D)", command}, "colorize");
+  /// The curves of every method (pooled over the matchings), their table, plot and the summary.
+  void summary_rules() {
+    const std::string out = o_.out_dir;
+    std::vector<std::string> files;
+    for (const auto& e : evals_) files.push_back(e.second);
+    const std::string eval_config = w_.config_file("eval", nullptr);
+    files.push_back(eval_config);
+    w_.raw_rule({out + "/table.csv"}, files,
+                {"$(BIN)/rfcorr-eval combine --quiet --config " + eval_config + " $(filter %.eval.h5,$^) --out " + out +
+                 "/curves.h5 --csv " + out + "/curves.csv --table $@.tmp --plot " + out + "/curves.png --title " +
+                 plan_.name + " && mv $@.tmp $@"});
+    w_.raw_rule({out + "/summary.md"}, {out + "/table.csv", o_.pipeline, eval_config},
+                {"$(BIN)/rfcorr-plan summary --quiet --pipeline " + o_.pipeline + " --curves " + out +
+                 "/table.csv --eval-config " + eval_config + (o_.viewer_pages && !plan_.exports.empty() ? " --viewer-pages" : "") +
+                 " --out $@"});
   }
 
-  // The curves of every method (pooled over the matchings), their table, plot and the summary.
-  std::vector<std::string> files;
-  for (const auto& e : evals) files.push_back(e.second);
-  const std::string eval_config = w.config_file("eval", nullptr);
-  files.push_back(eval_config);
-  w.raw_rule({out + "/table.csv"}, files,
-             {"$(BIN)/rfcorr-eval combine --quiet --config " + eval_config + " $(filter %.eval.h5,$^) --out " + out +
-              "/curves.h5 --csv " + out + "/curves.csv --table $@.tmp --plot " + out + "/curves.png --title " +
-              plan.name + " && mv $@.tmp $@"});
-  w.raw_rule({out + "/summary.md"}, {out + "/table.csv", o.pipeline, eval_config},
-             {"$(BIN)/rfcorr-plan summary --quiet --pipeline " + o.pipeline + " --curves " + out +
-              "/table.csv --eval-config " + eval_config + (o.viewer_pages && !plan.exports.empty() ? " --viewer-pages" : "") +
-              " --out $@"});
-  result.rules = w.take_rules();
-  return result;
-}
+  const Plan& plan_;
+  const MakefileOptions& o_;
+  Writer w_;
+  const Correspondence& corr_;
+  std::vector<PendingEval> pending_;
+  std::vector<std::pair<std::string, std::string>> evals_;  // (curve, eval file)
+  std::map<std::string, std::string> forests_;             // training_of(run) -> its forest file
+};
+
+}  // namespace
+
+PlanRules plan_rules(const Plan& plan, const MakefileOptions& o) { return PlanRuleMaker(plan, o).make(); }
 
 std::string makefile(const Plan& plan, const MakefileOptions& o) {
   const PlanRules rules = plan_rules(plan, o);

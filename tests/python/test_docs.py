@@ -845,3 +845,65 @@ def test_results_table_renders_each_method_plain_and_symmetric(tmp_path):
     assert lines[2] == "| forest (most likely labels) | 20.00 / 50.0% / 60.0% | - | 100 |"
     assert lines[3] == "| forest + regularisation + ZoomOut | 1.23 / 95.0% / 99.0% | 1.00 / 97.0% / 100.0% | 100 |"
     assert len(lines) == 4
+
+
+# ----------------------------------------------------------------------------------------------------------
+# 6. The README's headline figures and the library's layering
+
+
+def test_the_readmes_headline_figures_are_those_of_docs_results():
+    """Every figure in a row of the README's headline table (the final maps of the experiments) appears in the
+    section of docs/results.md for that experiment: the README restates the measured tables, it does not keep
+    figures of its own that could drift from them."""
+    readme = (ROOT / "README.md").read_text(encoding="utf-8").splitlines()
+    results = (ROOT / "docs" / "results.md").read_text(encoding="utf-8")
+    sections = {}
+    for part in re.split(r"\n(?=### )", results):
+        heading = part.splitlines()[0]
+        name = re.match(r"### ([\w-]+)", heading)
+        if name:
+            sections.setdefault(name.group(1), part)
+    start = next(i for i, line in enumerate(readme) if line.startswith("| experiment | rfcorr |"))
+    problems, rows = [], 0
+    for number in range(start + 2, len(readme)):
+        line = readme[number]
+        if not line.startswith("|"):
+            break
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        experiment = re.match(r"`([\w-]+)`", cells[0])
+        assert experiment, f"README.md:{number + 1}: the row does not start with an experiment's name"
+        section = sections.get(experiment.group(1))
+        if section is None:
+            problems.append(f"README.md:{number + 1}: docs/results.md has no section '### {experiment.group(1)}'")
+            continue
+        rows += 1
+        for figure in re.findall(r"\d+\.\d+", cells[1]):
+            if figure not in section:
+                problems.append(f"README.md:{number + 1}: {figure} ({experiment.group(1)}) is not in docs/results.md's "
+                                f"section of that experiment")
+    assert not problems, "\n".join(problems)
+    assert rows >= 3
+
+
+def test_the_library_modules_include_each_other_without_a_cycle():
+    """common/<module>/ files include other modules' headers in one direction only (docs/layout.md)."""
+    deps = {}
+    for path in (ROOT / "common").glob("*/*.[ch]pp"):
+        module = path.parent.name
+        for included in re.findall(r'#include "([a-z_]+)/', path.read_text(encoding="utf-8")):
+            if included != module:
+                deps.setdefault(module, set()).add(included)
+    state = {}
+
+    def visit(module, trail):
+        if state.get(module) == "done":
+            return
+        assert state.get(module) != "open", "include cycle: " + " -> ".join(trail + [module])
+        state[module] = "open"
+        for d in sorted(deps.get(module, ())):
+            visit(d, trail + [module])
+        state[module] = "done"
+
+    for module in sorted(deps):
+        visit(module, [])
+    assert len(deps) >= 10
