@@ -78,6 +78,7 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
                           const geodesic::DistanceSolver* solver_M, const geodesic::DistanceSolver* solver_R,
                           const RegularizeOptions& o, const mesh::Faces* faces_R, const mesh::TriMesh* mesh_M,
                           const mesh::TriMesh* mesh_R) {
+  config::validate("fmap", o, "regularisation");
   const int available = int(std::min({C_pred.rows(), C_pred.cols(), phi_M.cols(), phi_R.cols()}));
   const int k = o.num_eigenpairs > 0 ? o.num_eigenpairs : available;
   if (k > available)
@@ -85,7 +86,6 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
                      " eigenpairs are available");
   if (p.size() != q.size() || p.size() != w.size()) throw Error(ExitCode::kInternal, "regularize: match lists differ in length");
   const NearestMethod nearest = o.nearest;
-  if (o.landmark_function == LandmarkFunction::kGaussian && !(o.landmark_width > 0)) throw UsageError("fmap.landmark_width must be positive");
   RegularizedMap r;
   r.C_pred = C_pred.topLeftCorner(k, k);
   log::Timer timer;

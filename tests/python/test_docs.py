@@ -863,21 +863,21 @@ def test_the_readmes_headline_figures_are_those_of_docs_results():
         name = re.match(r"### ([\w-]+)", heading)
         if name:
             sections.setdefault(name.group(1), part)
-    start = next(i for i, line in enumerate(readme) if line.startswith("| experiment | rfcorr |"))
+    start = next(i for i, line in enumerate(readme) if line.startswith("| experiment | what it measures | rfcorr |"))
     problems, rows = [], 0
     for number in range(start + 2, len(readme)):
         line = readme[number]
         if not line.startswith("|"):
             break
         cells = [c.strip() for c in line.strip("|").split("|")]
-        experiment = re.match(r"`([\w-]+)`", cells[0])
+        experiment = re.search(r"`([\w-]+)`", cells[0])
         assert experiment, f"README.md:{number + 1}: the row does not start with an experiment's name"
         section = sections.get(experiment.group(1))
         if section is None:
             problems.append(f"README.md:{number + 1}: docs/results.md has no section '### {experiment.group(1)}'")
             continue
         rows += 1
-        for figure in re.findall(r"\d+\.\d+", cells[1]):
+        for figure in re.findall(r"\d+\.\d+", cells[2]):
             if figure not in section:
                 problems.append(f"README.md:{number + 1}: {figure} ({experiment.group(1)}) is not in docs/results.md's "
                                 f"section of that experiment")
