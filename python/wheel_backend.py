@@ -15,6 +15,7 @@ packages), so pip's isolated build works offline: Debian's python3-pip, or pip i
 """
 import base64
 import hashlib
+import io
 import os
 import re
 import shutil
@@ -214,7 +215,6 @@ def build_sdist(sdist_directory, config_settings=None):
         pkg_info = _metadata().encode()
         info = tarfile.TarInfo(base + "/PKG-INFO")
         info.size = len(pkg_info)
-        import io
         tar.addfile(info, io.BytesIO(pkg_info))
     os.replace(target + ".partial", target)
     return name

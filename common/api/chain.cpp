@@ -16,9 +16,8 @@ ShapeSolvers make_solvers(const match::MatchingProblem& problem, const geodesic:
 match::SparseMatches game_matches(const match::MatchingProblem& problem, const std::vector<int>& samples,
                                   const Eigen::MatrixXd& C_pred, const match::SparseMatchingOptions& options,
                                   const ShapeSolvers& solvers) {
-  const Eigen::MatrixXd no_fmap;
-  auto candidates = match::predicted_candidates(problem, problem.reference_free() ? C_pred : no_fmap, samples,
-                                                options.max_candidates_per_sample, options.min_probability);
+  auto candidates = match::predicted_candidates(problem, C_pred, samples, options.max_candidates_per_sample,
+                                                options.min_probability);
   return match::sparse_matching(std::move(candidates), samples, *solvers.M, *solvers.R, options);
 }
 

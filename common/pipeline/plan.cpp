@@ -17,6 +17,16 @@ namespace {
 
 const std::vector<std::string> kMeshExtensions = {".off", ".ply", ".obj", ".mat"};
 
+// The value called `name` (config::parse_enum), or a UsageError "origin: `what`" naming the accepted names.
+template <class E>
+E parse_named(const config::EnumNames<E>& names, const std::string& name, const std::string& what) {
+  try {
+    return config::parse_enum(names, name);
+  } catch (const std::invalid_argument&) {
+    throw UsageError(what);
+  }
+}
+
 bool is_mesh(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
@@ -95,12 +105,10 @@ std::vector<Export> parse_exports(const nlohmann::json& p, const Plan& plan, con
     if (run == plan.runs.end()) throw UsageError(origin + ": export: no run called '" + e.run + "'");
     if (std::find(run->tests.begin(), run->tests.end(), e.test) == run->tests.end())
       throw UsageError(origin + ": export: '" + e.test + "' is not a test shape of run '" + e.run + "'");
-    const auto known = std::find_if(method_names().begin(), method_names().end(),
-                                    [&](const auto& n) { return n.first == method; });
-    if (known == method_names().end() || !plan.has(known->second))
-      throw UsageError(origin + ": export: method '" + method + "' is not among the pipeline's methods " +
-                       method_list(plan.methods));
-    e.method = known->second;
+    const std::string not_among = origin + ": export: method '" + method + "' is not among the pipeline's methods " +
+                                  method_list(plan.methods);
+    e.method = parse_named(method_names(), method, not_among);
+    if (!plan.has(e.method)) throw UsageError(not_among);
     if (!names.insert(e.test + "." + method).second)
       throw UsageError(origin + ": export: '" + e.test + "' with method '" + method + "' is exported twice");
     exports.push_back(e);
@@ -138,11 +146,8 @@ Correspondence parse_correspondence(const nlohmann::json& p, const std::string& 
   c.pairs = get_or<std::string>(j, "pairs", "", origin);
   c.base = get_or<int>(j, "base", 1, origin);
   if (c.base != 0 && c.base != 1) throw UsageError(origin + ": correspondence.base must be 0 or 1");
-  const auto kind_named = std::find_if(correspondence_kind_names().begin(), correspondence_kind_names().end(),
-                                       [&](const auto& n) { return n.first == kind; });
-  if (kind_named == correspondence_kind_names().end())
-    throw UsageError(origin + ": correspondence: unknown kind '" + kind + "' (identity, common_points, pairs)");
-  c.kind = kind_named->second;
+  c.kind = parse_named(correspondence_kind_names(), kind,
+                       origin + ": correspondence: unknown kind '" + kind + "' (identity, common_points, pairs)");
   if (c.kind == CorrespondenceKind::kCommonPoints) {
     if (c.points.find("{name}") == std::string::npos)
       throw UsageError(origin + ": correspondence: common_points needs 'points', a path pattern with {name}");
@@ -324,10 +329,8 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
   plan.name = get_or<std::string>(p, "name", "", origin);
   if (plan.name.empty()) throw UsageError(origin + ": 'name' is required");
   for (const auto& m : get_or<std::vector<std::string>>(p, "methods", {"forest", "regularized"}, origin)) {
-    const auto named = std::find_if(method_names().begin(), method_names().end(), [&](const auto& n) { return n.first == m; });
-    if (named == method_names().end())
-      throw UsageError(origin + ": unknown method '" + m + "' (methods: forest, regularized, zoomout, wks)");
-    plan.methods.push_back(named->second);
+    plan.methods.push_back(
+        parse_named(method_names(), m, origin + ": unknown method '" + m + "' (methods: forest, regularized, zoomout, wks)"));
   }
   plan.symmetry = get_or<bool>(p, "symmetry", true, origin);
   plan.report = p.value("report", nlohmann::json::object());
@@ -451,11 +454,8 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
         }
       }
       const std::string matching = get_or<std::string>(j, "pair_matching", "direct", origin);
-      const auto named = std::find_if(pair_matching_names().begin(), pair_matching_names().end(),
-                                      [&](const auto& n) { return n.first == matching; });
-      if (named == pair_matching_names().end())
-        throw UsageError(origin + ": run '" + r.id + "': pair_matching '" + matching + "' (direct, via_reference)");
-      r.pair_matching = named->second;
+      r.pair_matching = parse_named(pair_matching_names(), matching,
+                                    origin + ": run '" + r.id + "': pair_matching '" + matching + "' (direct, via_reference)");
       if (r.id.empty() || r.train.empty()) throw UsageError(origin + ": every run needs an 'id' and 'train' shapes");
       check_run_shapes(r, origin + ": runs[" + std::to_string(index) + "] ('" + r.id + "')");
       plan.runs.push_back(r);
