@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Prints an experiment's summary table (its table.csv, as rfcorr-eval combine --table writes it) as the
-Markdown table the docs show: one row per method, plain and symmetric errors side by side (mean x 100, then
+Markdown table the docs show: one row per method (per group and method for grouped runs), plain and
+symmetric errors side by side (mean x 100, then
 the share within 0.05 and within 0.10 of sqrt(area)).
 
     scripts/results_table.py results/tosca-quick/table.csv
@@ -14,7 +15,9 @@ import sys
 
 # The methods in the order the docs list them, with the names the docs give them.
 METHODS = [("forest", "forest (most likely labels)"), ("regularized", "forest + regularisation (paper Sec. 3)"),
-           ("zoomout", "forest + regularisation + ZoomOut"), ("wks", "WKS affinity + regularisation")]
+           ("zoomout", "forest + regularisation + ZoomOut"), ("wks", "WKS affinity + regularisation"),
+           ("unsupervised", "unsupervised (WKS functional map + ZoomOut)"),
+           ("chosen", "chosen: ZoomOut or unsupervised, by confidence")]
 
 
 def rows_of(path):
@@ -33,11 +36,20 @@ def render(path):
     lines = ["| method | plain: mean x 100 / within 0.05 / within 0.10 | "
              "symmetric: mean x 100 / within 0.05 / within 0.10 | evaluated points |",
              "|---|---|---|---:|"]
-    for method, label in METHODS:
-        plain, sym = rows.get((method, "plain")), rows.get((method, "symmetric"))
-        if plain is None:
-            continue
-        lines.append(f"| {label} | {cell(plain)} | {cell(sym) if sym else '-'} | {int(plain['vertices']):,} |")
+    # Curves of grouped runs are GROUP/METHOD: the ungrouped ones first, then each group in the table's order.
+    groups = [""]
+    for curve, _ in rows:
+        group = curve.rsplit("/", 1)[0] if "/" in curve else ""
+        if group not in groups:
+            groups.append(group)
+    for group in groups:
+        for method, label in METHODS:
+            curve = f"{group}/{method}" if group else method
+            plain, sym = rows.get((curve, "plain")), rows.get((curve, "symmetric"))
+            if plain is None:
+                continue
+            name = f"{group}: {label}" if group else label
+            lines.append(f"| {name} | {cell(plain)} | {cell(sym) if sym else '-'} | {int(plain['vertices']):,} |")
     return lines
 
 

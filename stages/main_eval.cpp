@@ -2,6 +2,7 @@
 // cumulative curve and summary figures. rfcorr-eval combine: many evaluations pooled into one curve per
 // method, its table and plot.
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "geodesic/coverage.hpp"
@@ -34,9 +35,10 @@ int combine(int argc, char** argv) {
                  "symmetry-aware, with its mean, fractions within 0.05 and 0.1, area under the curve and flip counts\n"
                  "('eval-combined' artifact; CSV of the curves with --csv, summary table with --table, PNG with --plot).");
   std::vector<std::string> eval_paths;
-  std::string out_path, csv_path, table_path, plot_path, title;
+  std::string list_path, out_path, csv_path, table_path, plot_path, title;
   eval::EvalOptions options;
-  cli.add_positional_paths("EVAL.h5", &eval_paths, "the evaluations to pool (rfcorr-eval --out)");
+  cli.add_positional_paths("EVAL.h5", &eval_paths, "the evaluations to pool (rfcorr-eval --out)", false);
+  cli.add_path("--list", &list_path, "a text file naming more evaluations, one per line (the plans' list)", false);
   cli.add_path("--out", &out_path, "output artifact (.h5)");
   cli.add_output("--csv", &csv_path, "the curves as CSV (one column per curve and error kind)", false);
   cli.add_output("--table", &table_path, "summary table (CSV: one row per curve and error kind)", false);
@@ -44,6 +46,13 @@ int combine(int argc, char** argv) {
   cli.add_value("--title", &title, "plot title");
   cli.add_section("eval", &options);
   return stage::run(cli, argc, argv, [&] {
+    if (!list_path.empty()) {
+      std::ifstream in(list_path);
+      if (!in) throw IoError(list_path + ": cannot read the list of evaluations");
+      std::string path;
+      while (in >> path) eval_paths.push_back(path);
+    }
+    if (eval_paths.empty()) throw UsageError("no evaluations to pool: name them, or a --list file that names them");
     std::vector<eval::StoredEval> evals;
     for (const auto& p : eval_paths) evals.push_back(eval::read_eval(p));
     auto curves = eval::combine(evals, options.curve_max, options.curve_points);

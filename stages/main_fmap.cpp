@@ -1,5 +1,6 @@
 // rfcorr-fmap: the functional map induced by the prediction and its least-squares regularisation by the
-// sparse matches (paper Eqs. 8, 13-16), with the point maps before and after.
+// sparse matches (paper Eqs. 8, 13-16), with the point maps before and after. rfcorr-fmap unsupervised: the
+// map without training that the learned ones are measured against and fall back to.
 #include "api/chain.hpp"
 #include "api/steps.hpp"
 #include "eval/inputs.hpp"
@@ -11,14 +12,54 @@
 #include "io/artifact.hpp"
 #include "match/matches_io.hpp"
 #include "match/problem.hpp"
+#include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "wks/wks_io.hpp"
 
 using namespace rfcorr;
 
+namespace {
+
+int unsupervised(int argc, char** argv) {
+  fmap::UnsupervisedOptions options;
+  std::string test, reference, test_wks, reference_wks, out;
+  stage::Cli cli(stage::stage_info("fmap"), "unsupervised",
+                 "Maps M to R without training: the functional map of the two shapes' WKS descriptors (descriptor\n"
+                 "preservation, commutativity with the Laplacians and with the descriptors, and the orientation term\n"
+                 "that keeps left and right; one exact k^2 solve), converted to a point map. Writes /map (int32 [|M|])\n"
+                 "and /C (float64 [k, k]) with the map's confidence; rfcorr-refine refines it.");
+  cli.add_path("--test", &test, "spectrum artifact of the test shape M");
+  cli.add_path("--reference", &reference, "spectrum artifact of the reference R (or of N)");
+  cli.add_path("--test-wks", &test_wks, "WKS artifact of M (rfcorr-wks)");
+  cli.add_path("--reference-wks", &reference_wks, "WKS artifact of R, on the same grid");
+  cli.add_path("--out", &out, "output map artifact (.h5)");
+  cli.add_section("unsupervised", &options);
+  return stage::run(cli, argc, argv, [&] {
+    log::Timer total;
+    const auto M = spectral::read_spectrum(test);
+    const auto R = spectral::read_spectrum(reference);
+    const auto wM = wks::read_wks_table(test_wks), wR = wks::read_wks_table(reference_wks);
+    api::UnsupervisedMap u = api::unsupervised_map(M, R, wM, wR, options.map);
+    fmap::RefinedMap record;
+    record.map = std::move(u.map);
+    record.C = std::move(u.C);
+    record.confidence = api::point_map_confidence(M, R, record.map, options.confidence, "unsupervised",
+                                                  test + " -> " + reference + ": the unsupervised map");
+    record.seconds_total = total.seconds();
+    io::ArtifactWriter writer(out, cli.provenance("map", {test, reference, test_wks, reference_wks}));
+    fmap::write_refined_map(writer.root(), record);
+    fmap::write_map_target(writer.root(), R.mesh);
+    writer.commit();
+  });
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   stage::tune_process(argv);
+  if (argc > 1 && std::string(argv[1]) == "unsupervised") return unsupervised(argc - 1, argv + 1);
   fmap::RegularizeOptions options;
   geodesic::GeodesicsOptions geodesics;
   std::string test, reference, prediction, matches_file, reference_prediction, sym_file, out;

@@ -15,6 +15,7 @@
 #include "eval/inputs.hpp"
 #include "forest/forest.hpp"
 #include "io/artifact.hpp"
+#include "mesh/stretch.hpp"
 #include "io/output.hpp"
 #include "match/prediction_file.hpp"
 #include "stage/cli.hpp"
@@ -207,6 +208,26 @@ int main(int argc, char** argv) {
             by_points ? api::CorrespondenceFiles{f, reference_points, ""} : api::CorrespondenceFiles{"", "", f};
         label_specs.push_back(api::cached_labelling(train_paths[i], reference_path, num_R, files, labels_options, cache));
       }
+    }
+    // train.augment: each training mesh followed by its stretched copies, with its labelling, as the plans
+    // train (the copies drawn from the same seed and the mesh's name, so the forest is the pipeline's).
+    if (train.augment > 0) {
+      std::vector<api::CachedShape> with_copies;
+      std::vector<std::string> labels_with_copies;
+      for (size_t i = 0; i < training.size(); ++i) {
+        with_copies.push_back(training[i]);
+        if (!label_specs.empty()) labels_with_copies.push_back(label_specs[i]);
+        for (int c = 1; c <= train.augment; ++c) {
+          const auto factors = mesh::stretch_factors(std::uint64_t(train.augment_seed), training[i].name, c,
+                                                     train.augment_girth, train.augment_length);
+          with_copies.push_back(api::cached_shape(train_paths[i], spectrum_options, wks_options, cache, factors));
+          if (!label_specs.empty()) labels_with_copies.push_back(label_specs[i]);
+        }
+      }
+      training = std::move(with_copies);
+      label_specs = std::move(labels_with_copies);
+      shapes.clear();
+      for (const auto& s : training) shapes.push_back(&s);
     }
     std::string forest_path;
     const forest::Forest forest = api::cached_forest(shapes, label_specs, train, cache, &forest_path);

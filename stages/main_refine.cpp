@@ -13,8 +13,59 @@
 
 using namespace rfcorr;
 
+namespace {
+
+int choose(int argc, char** argv) {
+  std::vector<std::string> maps, labels;
+  std::string reference, out;
+  std::string tie_text = "0.05";
+  stage::Cli cli(stage::stage_info("refine"), "choose",
+                 "Keeps, of several maps M -> R of one matching (rfcorr-refine's, rfcorr-fmap unsupervised's), the one\n"
+                 "its confidence trusts most: among the maps whose confidence is within --tie of the highest, the one\n"
+                 "of the lowest distortion. Writes that /map with its confidence, and which map it is (attribute\n"
+                 "chosen, the label).");
+  cli.add_paths("--map", &maps, "the candidate maps (artifacts whose /map carries a confidence)");
+  cli.add_values("--label", &labels, "one name per map, recorded for the one kept (default: map0, map1, ...)");
+  cli.add_path("--reference", &reference, "spectrum artifact of R, the mesh the maps go to (recorded in the output)");
+  cli.add_value("--tie", &tie_text, "confidences this close to the highest count as equal (default 0.05)");
+  cli.add_path("--out", &out, "output map artifact (.h5)");
+  return stage::run(cli, argc, argv, [&] {
+    double tie = 0;
+    try {
+      size_t used = 0;
+      tie = std::stod(tie_text, &used);
+      if (used != tie_text.size() || !(tie >= 0 && tie <= 1)) throw std::invalid_argument("range");
+    } catch (const std::exception&) {
+      throw UsageError("--tie " + tie_text + ": must be a number in [0, 1]");
+    }
+    if (!labels.empty() && labels.size() != maps.size())
+      throw UsageError("--label: " + std::to_string(labels.size()) + " labels for " + std::to_string(maps.size()) + " maps");
+    std::vector<fmap::MapConfidence> confidences(maps.size());
+    for (size_t i = 0; i < maps.size(); ++i)
+      if (!fmap::read_map_confidence(maps[i], "map", confidences[i]))
+        throw InputError(maps[i] + ": its /map carries no confidence (a map of rfcorr-refine, rfcorr-fmap or rfcorr-match)");
+    const size_t best = fmap::most_trusted(confidences, tie);
+    const std::string name = labels.empty() ? "map" + std::to_string(best) : labels[best];
+    const spectral::Spectrum R = spectral::read_spectrum(reference);
+    const std::vector<int> map = fmap::read_point_map(maps[best], "map", -1, R.num_vertices());
+    for (size_t i = 0; i < maps.size(); ++i)
+      log::info((labels.empty() ? "map" + std::to_string(i) : labels[i]) + ": " + fmap::describe(confidences[i]) +
+                (i == best ? " (kept)" : ""));
+    io::ArtifactWriter w(out, cli.provenance("map", maps));
+    fmap::write_point_map(w.root(), "map", map);
+    fmap::write_confidence(w.root(), confidences[best]);
+    io::write_attr(w.root(), "chosen", name);
+    io::write_attr(w.root(), "chosen_index", int64_t(best));
+    fmap::write_map_target(w.root(), R.mesh);
+    w.commit();
+  });
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   stage::tune_process(argv);
+  if (argc > 1 && std::string(argv[1]) == "choose") return choose(argc - 1, argv + 1);
   fmap::ZoomOutOptions options;
   std::string test, reference, map_file, dataset = "map", sym_file, out;
   stage::Cli cli(stage::stage_info("refine"),

@@ -5,6 +5,7 @@
 #include "io/artifact.hpp"
 #include "mesh/orient.hpp"
 #include "mesh/read.hpp"
+#include "mesh/stretch.hpp"
 #include "spectral/spectrum.hpp"
 #include "stage/cli.hpp"
 #include "util/log.hpp"
@@ -13,7 +14,7 @@ using namespace rfcorr;
 
 int main(int argc, char** argv) {
   stage::tune_process(argv, /*passive_openmp_wait=*/true);
-  std::string mesh_path, out_path, operators_path;
+  std::string mesh_path, out_path, operators_path, stretch;
   spectral::SpectrumOptions options;
   stage::Cli cli(stage::stage_info("spectrum"),
                  "Scales a mesh to unit area and computes the first k eigenpairs of its Laplacian (W phi = lambda A "
@@ -24,9 +25,14 @@ int main(int argc, char** argv) {
   cli.add_output("--out", &out_path, "output spectrum artifact (.h5)");
   cli.add_output("--operators", &operators_path,
                "also write W and A of the unit-area mesh here (for running another solver on them)", false);
+  cli.add_value("--stretch", &stretch,
+                "A,B,C: first stretch the shape by these factors along its principal axes (a training copy of another "
+                "build; train.augment makes the plans pass it)");
   cli.add_section("spectrum", &options);
   return stage::run(cli, argc, argv, [&] {
+    const auto factors = stretch.empty() ? std::array<double, 3>{1, 1, 1} : mesh::parse_stretch(stretch, "--stretch");
     mesh::TriMesh mesh = mesh::read_mesh(mesh_path);
+    if (!stretch.empty()) mesh::stretch_along_principal_axes(mesh.V, factors);
     options.laplacian = spectral::resolve_laplacian(mesh, options, mesh_path);
     mesh::OrientationReport oriented;
     if (options.orient) {
@@ -60,6 +66,7 @@ int main(int argc, char** argv) {
     spectral::write_spectrum(out.root(), spectrum);
     io::write_attr(out.root(), "oriented", int64_t(options.orient));
     io::write_attr(out.root(), "flipped_faces", int64_t(oriented.flipped_faces));
+    if (!stretch.empty()) io::write_attr(out.root(), "stretch", mesh::format_stretch(factors));
     out.commit();
   });
 }

@@ -1,5 +1,8 @@
 #include "api/chain.hpp"
 
+#include <algorithm>
+
+#include "util/error.hpp"
 #include "util/log.hpp"
 
 namespace rfcorr::api {
@@ -51,6 +54,29 @@ ZoomOutMap zoomout_map(const spectral::Spectrum& M, const spectral::Spectrum& R,
   if (sym && options.orientation_at != fmap::OrientationAt::kBefore)
     z.after = decide_side(z.map, M, R, *sym, options.orientation, "after ZoomOut");
   return z;
+}
+
+UnsupervisedMap unsupervised_map(const spectral::Spectrum& M, const spectral::Spectrum& R, const wks::WksTable& wks_M,
+                                 const wks::WksTable& wks_R, const fmap::DescriptorMapOptions& options) {
+  if (wks_M.num_vertices() != M.num_vertices() || wks_R.num_vertices() != R.num_vertices())
+    throw InputError("unsupervised map: a WKS table has " + std::to_string(wks_M.num_vertices()) + " / " +
+                     std::to_string(wks_R.num_vertices()) + " vertices, its spectrum " +
+                     std::to_string(M.num_vertices()) + " / " + std::to_string(R.num_vertices()));
+  if (wks_M.num_energies() != wks_R.num_energies() || wks_M.num_k() != wks_R.num_k())
+    throw InputError("unsupervised map: the two WKS tables have different grids (" +
+                     std::to_string(wks_M.num_energies()) + " and " + std::to_string(wks_R.num_energies()) +
+                     " energies): compute both with the same wks section");
+  log::Timer timer;
+  const fmap::DescriptorShape sM{&M.mesh, &M.eigenvectors, &M.mass, &M.eigenvalues,
+                                 fmap::wks_descriptors(wks_M, options.num_descriptors)};
+  const fmap::DescriptorShape sR{&R.mesh, &R.eigenvectors, &R.mass, &R.eigenvalues,
+                                 fmap::wks_descriptors(wks_R, options.num_descriptors)};
+  UnsupervisedMap u;
+  u.C = fmap::descriptor_fmap(sM, sR, options);
+  u.map = fmap::p2p_from_fmap(u.C, M.eigenvectors, R.eigenvectors, fmap::NearestMethod::kAuto, &R.mesh.F);
+  log::info("descriptor map " + std::to_string(u.C.rows()) + "x" + std::to_string(u.C.cols()) + " in " +
+            std::to_string(timer.seconds()) + " s");
+  return u;
 }
 
 }  // namespace rfcorr::api

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "fmap/descriptor_map.hpp"
 #include "fmap/orientation.hpp"
 #include "fmap/regularize.hpp"
 #include "fmap/zoomout.hpp"
@@ -16,6 +17,7 @@
 #include "match/problem.hpp"
 #include "match/sparse_matching.hpp"
 #include "spectral/spectrum.hpp"
+#include "wks/wks_table.hpp"
 
 namespace rfcorr::api {
 
@@ -78,5 +80,21 @@ struct ZoomOutMap {
 /// @param[in] sym      R's symmetry map, or null: no side decision
 ZoomOutMap zoomout_map(const spectral::Spectrum& M, const spectral::Spectrum& R, std::vector<int> start,
                        const fmap::ZoomOutOptions& options, const std::vector<int>* sym);
+
+/// What unsupervised_map gives.
+struct UnsupervisedMap {
+  Eigen::MatrixXd C;     ///< the descriptor functional map C_MR (k x k)
+  std::vector<int> map;  ///< the point map M -> R it encodes
+};
+
+/// rfcorr-fmap unsupervised: a map without training (fmap::descriptor_fmap on both shapes' WKS tables, with the
+/// orientation term that keeps left and right), for classes no forest was trained on and as the map a learned
+/// one must beat; rfcorr-refine then refines it as it refines the learned maps.
+/// @param[in] M, R          the spectra of the test shape and of the reference
+/// @param[in] wks_M, wks_R  their WKS tables (the same grid)
+/// @param[in] options       the "unsupervised" section's descriptor map keys
+/// @throws InputError when the tables do not match their spectra or each other's grid
+UnsupervisedMap unsupervised_map(const spectral::Spectrum& M, const spectral::Spectrum& R, const wks::WksTable& wks_M,
+                                 const wks::WksTable& wks_R, const fmap::DescriptorMapOptions& options);
 
 }  // namespace rfcorr::api

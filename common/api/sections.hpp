@@ -12,6 +12,7 @@
 #include "config/options.hpp"
 #include "correspondence/correspondence.hpp"
 #include "eval/evaluate.hpp"
+#include "fmap/descriptor_map.hpp"
 #include "fmap/regularize.hpp"
 #include "fmap/zoomout.hpp"
 #include "forest/forest.hpp"
@@ -37,6 +38,7 @@ struct AllSections {
   symmetry::SymmetryOptions symmetry;
   match::SparseMatchingOptions gtmatch;
   fmap::RegularizeOptions fmap;
+  fmap::UnsupervisedOptions unsupervised;
   fmap::ZoomOutOptions refine;
   eval::EvalOptions eval;
   correspondence::LabelsOptions labels;
@@ -54,6 +56,7 @@ struct AllSections {
     f("symmetry", symmetry);
     f("gtmatch", gtmatch);
     f("fmap", fmap);
+    f("unsupervised", unsupervised);
     f("refine", refine);
     f("eval", eval);
     f("labels", labels);

@@ -70,6 +70,10 @@ struct TrainSection {
   int num_labels = 0;
   int label_base = 0;
   int pieces = 1;
+  int augment = 0;
+  double augment_girth = 1.2;
+  double augment_length = 1.08;
+  int augment_seed = 1;
 
   void declare(config::OptionSet& s) {
     forest.declare(s);
@@ -81,6 +85,19 @@ struct TrainSection {
           "for rfcorr-plan: train each forest in this many calls of --trees ranges (e.g. on several cluster "
           "nodes), joined by --merge into the same forest; 1 = one call. A single rfcorr-train call ignores it")
         .at_least(1);
+    s.add("augment", &augment,
+          "for rfcorr-plan: train also on this many copies of each labelled shape, each stretched along its "
+          "principal axes (another build, the same labels); 0 = none. A single rfcorr-train call ignores it")
+        .at_least(0);
+    s.add("augment_girth", &augment_girth,
+          "a copy's factor across its second and third principal axes (its girth) is drawn log-uniformly in "
+          "[1 / this, this], each axis's then varied by up to 5%")
+        .at_least(1);
+    s.add("augment_length", &augment_length,
+          "a copy's factor along its first principal axis (its length or height) is drawn log-uniformly in "
+          "[1 / this, this]")
+        .at_least(1);
+    s.add("augment_seed", &augment_seed, "seed of the copies' factors (with the shape's name and the copy)").at_least(0);
   }
   /// |L|: num_labels, or the vertex count of the first training shape when it is 0.
   int resolved_num_labels(int first_shape_vertices) const {

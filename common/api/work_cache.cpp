@@ -8,6 +8,7 @@
 #include "forest/forest_io.hpp"
 #include "io/artifact.hpp"
 #include "mesh/read.hpp"
+#include "mesh/stretch.hpp"
 #include "symmetry/symmetry_io.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -40,16 +41,19 @@ nlohmann::json section_json(const std::string& name, Options options) {
 }  // namespace
 
 CachedShape cached_shape(const std::string& mesh_path, const spectral::SpectrumOptions& spectrum_options,
-                         const wks::WksOptions& wks_options, CacheContext& context) {
+                         const wks::WksOptions& wks_options, CacheContext& context,
+                         const std::array<double, 3>& stretch) {
   ensure_dir(context.work_dir);
   // The cache's files are read back within this call (and by the next): in place as soon as each is whole.
   io::ImmediateOutputs immediate;
   CachedShape s;
   s.mesh_path = mesh_path;
-  s.name = fs::path(mesh_path).stem().string();
+  const bool stretched = stretch != std::array<double, 3>{1, 1, 1};
+  s.name = fs::path(mesh_path).stem().string() + (stretched ? ".stretch" + mesh::format_stretch(stretch) : "");
   const nlohmann::json spectrum_config = {{"spectrum", section_json("spectrum", spectrum_options)}};
   const nlohmann::json wks_config = {{"wks", section_json("wks", wks_options)}};
-  const std::string content = io::describe_input(mesh_path)["hash64"];
+  const std::string content =
+      io::describe_input(mesh_path)["hash64"].get<std::string>() + (stretched ? mesh::format_stretch(stretch) : "");
   const std::string spectrum_key = text_key(content + spectrum_config.dump());
   s.key = text_key(spectrum_key + wks_config.dump());
   s.spectrum_path = (fs::path(context.work_dir) / (s.name + "." + spectrum_key + ".spectrum.h5")).string();
@@ -60,7 +64,9 @@ CachedShape cached_shape(const std::string& mesh_path, const spectral::SpectrumO
     s.spectrum = spectral::read_spectrum(s.spectrum_path);
   } else {
     log::Timer t;
-    s.spectrum = stored_spectrum(mesh::read_mesh(mesh_path), spectrum_options, mesh_path);
+    mesh::TriMesh mesh = mesh::read_mesh(mesh_path);
+    if (stretched) mesh::stretch_along_principal_axes(mesh.V, stretch);
+    s.spectrum = stored_spectrum(mesh, spectrum_options, mesh_path);
     io::ArtifactWriter out(s.spectrum_path, {"spectrum", context.program, spectrum_config, {mesh_path}});
     spectral::write_spectrum(out.root(), s.spectrum);
     out.commit();

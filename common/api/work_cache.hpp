@@ -6,6 +6,7 @@
 // ordinary stage artifacts (docs/artifacts.md): rfcorr-predict, rfcorr-fmap, h5py read them as they read the
 // stages' own.
 #include <nlohmann/json.hpp>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -43,8 +44,11 @@ struct CacheContext {
 /// @param[in] mesh_path  the mesh file
 /// @param[in] spectrum_options, wks_options  the sections
 /// @param[in,out] context  the work folder; context.reused tells whether both were read
+/// @param[in] stretch  factors to stretch the mesh by along its principal axes first (a training copy,
+///                     train.augment; rfcorr-spectrum --stretch), or 1, 1, 1
 CachedShape cached_shape(const std::string& mesh_path, const spectral::SpectrumOptions& spectrum_options,
-                         const wks::WksOptions& wks_options, CacheContext& context);
+                         const wks::WksOptions& wks_options, CacheContext& context,
+                         const std::array<double, 3>& stretch = {1, 1, 1});
 
 /// The forest of training shapes with their labellings ("identity" or a labelling file, as rfcorr-train's
 /// --labels): read from the work folder when trained before on the same tables, labellings and "train"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include "fmap/orientation.hpp"
 #include "sampling/fps.hpp"
@@ -107,6 +108,17 @@ std::string describe(const MapConfidence& c) {
   std::snprintf(text, sizeof text, "confidence %.2f (consistent %.2f, orientation %+.2f, distortion %.3f)", c.value,
                 c.consistency, c.orientation, c.distortion);
   return text;
+}
+
+size_t most_trusted(const std::vector<MapConfidence>& candidates, double tie) {
+  if (candidates.empty()) throw std::invalid_argument("most_trusted: no candidates");
+  double highest = candidates.front().value;
+  for (const auto& c : candidates) highest = std::max(highest, c.value);
+  size_t best = candidates.size();
+  for (size_t i = 0; i < candidates.size(); ++i)
+    if (candidates[i].value >= highest - tie && (best == candidates.size() || candidates[i].distortion < candidates[best].distortion))
+      best = i;
+  return best;
 }
 
 }  // namespace rfcorr::fmap

@@ -64,6 +64,14 @@ MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const E
 MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
                                         const ConfidenceOptions& options);
 
+/// Which of several maps of one matching (M -> R, their confidences computed at the same samples of M) to
+/// trust most, without ground truth: among the maps whose value is within `tie` of the highest, the one of the
+/// lowest distortion (the value saturates at 1 for good maps; the distortion still tells them apart).
+/// @param[in] candidates  one confidence per map (at least one)
+/// @param[in] tie         values this close to the highest count as equal
+/// @return the index of the map to keep (the first of equals)
+size_t most_trusted(const std::vector<MapConfidence>& candidates, double tie);
+
 /// One line for logs and summaries: "confidence 0.93 (consistent 0.95, orientation +0.81, distortion 0.021)".
 std::string describe(const MapConfidence& c);
 

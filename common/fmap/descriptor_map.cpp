@@ -25,6 +25,23 @@ void DescriptorMapOptions::declare(config::OptionSet& s, const std::string& pref
       .at_least(0);
 }
 
+void UnsupervisedOptions::declare(config::OptionSet& s) {
+  map.declare(s, "");
+  confidence.declare(s);
+}
+
+Eigen::MatrixXd wks_descriptors(const wks::WksTable& table, int count) {
+  if (table.num_energies() < 1 || table.num_k() < 1) throw InputError("descriptor map: the WKS table has no features");
+  const int n_e = table.num_energies();
+  count = std::min(count, n_e);
+  Eigen::MatrixXd D(table.num_vertices(), count);
+  for (int i = 0; i < count; ++i) {
+    const int ie = count == 1 ? n_e - 1 : int((long(i) * (n_e - 1)) / (count - 1));
+    D.col(i) = table.values.row(table.feature_index(table.num_k() - 1, ie)).transpose().cast<double>();
+  }
+  return D;
+}
+
 namespace {
 
 // The per-shape pieces: projected descriptors (k x d) and, per descriptor, its multiplication and orientation

@@ -15,8 +15,10 @@
 #include <vector>
 
 #include "config/options.hpp"
+#include "fmap/confidence.hpp"
 #include "fmap/functional_map.hpp"
 #include "mesh/mesh.hpp"
+#include "wks/wks_table.hpp"
 
 namespace rfcorr::fmap {
 
@@ -27,8 +29,18 @@ struct DescriptorMapOptions {
   double descriptor_weight = 1.0;     ///< w_d
   double laplacian_weight = 1e-2;     ///< w_l
   double commutativity_weight = 1e-1; ///< w_c
-  double orientation_weight = 1.0;    ///< w_o (0: no orientation term; a symmetric shape's map may then be mirrored)
+  /// w_o (0: no orientation term; a symmetric shape's map may then be mirrored). 0.1 rather than pyFM's 1: on
+  /// 12 FAUST_r pairs of unseen people the maps after ZoomOut were 66% within 0.05 against 53% with 1.
+  double orientation_weight = 0.1;
   void declare(config::OptionSet& s, const std::string& prefix);
+};
+
+/// The section "unsupervised" (rfcorr-fmap unsupervised): the descriptor map's keys and the confidence of the
+/// point map it gives.
+struct UnsupervisedOptions {
+  DescriptorMapOptions map;
+  ConfidenceOptions confidence;
+  void declare(config::OptionSet& s);
 };
 
 /// One shape's side of the problem.
@@ -43,5 +55,13 @@ struct DescriptorShape {
 /// The descriptor functional map C_MR (k x k).
 /// @throws InputError when the shapes have different descriptor counts or too few eigenpairs
 Eigen::MatrixXd descriptor_fmap(const DescriptorShape& M, const DescriptorShape& R, const DescriptorMapOptions& options);
+
+/// The descriptors of a WKS table for descriptor_fmap: `count` of its energies, spread evenly over the grid
+/// (the first and the last included), at the table's largest k; the orientation rows are left out. The rows'
+/// scaling does not matter: descriptor_fmap gives every descriptor unit norm.
+/// @param[in] table  a shape's WKS table (rfcorr-wks)
+/// @param[in] count  descriptors wanted (at most the table's energies)
+/// @return |V| x count
+Eigen::MatrixXd wks_descriptors(const wks::WksTable& table, int count);
 
 }  // namespace rfcorr::fmap

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/output.hpp"
+#include "mesh/stretch.hpp"
 #include "stage/registry.hpp"
 #include "util/error.hpp"
 
@@ -40,8 +41,19 @@ class Writer {
       case Method::kRegularized: return {run_file(r, stem + ".fmap.h5"), "map"};
       case Method::kZoomOut: return {run_file(r, stem + ".zoomout.h5"), "map"};
       case Method::kWks: return {run_file(r, stem + ".wks.fmap.h5"), "map"};
+      case Method::kUnsupervised: return {unsupervised_file(r, stem, ""), "map"};
+      case Method::kChosen: return {run_file(r, stem + ".chosen.h5"), "map"};
     }
     throw Error(ExitCode::kInternal, "no map artifact for method " + std::to_string(int(method)));
+  }
+
+  /// The unsupervised map of a matching (`part` "start": before ZoomOut). It does not depend on the forest, so
+  /// the runs share one, unless a run's own config changes a section it reads.
+  std::string unsupervised_file(const Run& r, const std::string& stem, const std::string& part) const {
+    const std::string name = stem + ".unsupervised" + (part.empty() ? "" : "." + part) + ".h5";
+    for (const char* section : {"spectrum", "wks", "unsupervised", "refine", "symmetry"})
+      if (r.config.contains(section)) return run_file(r, name);
+    return work_ + "/unsupervised/" + name;
   }
 
   /// The files of an export: the coloured PLY pair (test shape, then reference) and, with viewer pages, the
@@ -69,15 +81,18 @@ class Writer {
   /// name the outputs.
   void grouped_rule(const std::vector<std::string>& targets, std::vector<std::string> deps, const std::string& stage,
                     const std::string& args, const Run* run = nullptr) {
-    if (!done_.insert(targets.front()).second) return;
-    std::string configs;
     const stage::StageInfo& info = stage::stage_info(stage);
-    for (const auto& section : info.sections) {
-      deps.push_back(config_file(section, run));
-      configs += " --config " + config_file(section, run);
-    }
-    raw_rule(targets, std::move(deps),
-             {"@mkdir -p $(@D)", "$(LAUNCH) $(BIN)/" + info.executable() + " --quiet" + configs + " " + args}, stage, run);
+    stage_rule(targets, std::move(deps), stage, info.executable(), info.sections, args, run);
+  }
+
+  /// Adds a rule once that runs one of a stage's commands (`rfcorr-fmap unsupervised ...`) with that
+  /// command's sections.
+  void command_rule(const std::string& target, std::vector<std::string> deps, const std::string& stage,
+                    const std::string& command, const std::string& args, const Run* run = nullptr) {
+    const stage::StageInfo& info = stage::stage_info(stage);
+    const stage::CommandInfo* c = info.find_command(command);
+    if (!c) throw Error(ExitCode::kInternal, "rfcorr-" + stage + " has no command '" + command + "'");
+    stage_rule({target}, std::move(deps), stage, info.executable() + " " + command, c->sections, args + " --out $@", run);
   }
 
   /// Adds a rule with its recipe as written (make's $@, $^ and $(BIN) allowed): the plan's own steps.
@@ -92,6 +107,19 @@ class Writer {
   std::vector<Rule> take_rules() { return std::move(rules_); }
 
  private:
+  void stage_rule(const std::vector<std::string>& targets, std::vector<std::string> deps, const std::string& stage,
+                  const std::string& command_line, const std::vector<std::string>& sections, const std::string& args,
+                  const Run* run) {
+    if (!done_.insert(targets.front()).second) return;
+    std::string configs;
+    for (const auto& section : sections) {
+      deps.push_back(config_file(section, run));
+      configs += " --config " + config_file(section, run);
+    }
+    raw_rule(targets, std::move(deps), {"@mkdir -p $(@D)", "$(LAUNCH) $(BIN)/" + command_line + " --quiet" + configs + " " + args},
+             stage, run);
+  }
+
   /// The shapes a rule reads (their meshes or shape artifacts among its inputs): what its cost scales with.
   std::vector<std::string> shapes_of(const std::vector<std::string>& deps) const {
     const std::string prefix = work_ + "/shapes/";
@@ -158,6 +186,7 @@ void write_config_files(const Plan& plan, const MakefileOptions& o) {
     for (auto it = r.config.begin(); it != r.config.end(); ++it)
       write_if_changed(work + "/runs/" + r.id + "/config/" + it.key() + ".json",
                        nlohmann::json{{it.key(), run_section(plan, r, it.key())}}.dump(2) + "\n");
+  for (const auto& [path, text] : plan_rules(plan, o).files) write_if_changed(path, text);
 }
 
 namespace {
@@ -191,6 +220,7 @@ class PlanRuleMaker {
     export_rules();
     summary_rules();
     result.rules = w_.take_rules();
+    result.files = std::move(files_);
     return result;
   }
 
@@ -309,11 +339,16 @@ class PlanRuleMaker {
     if (!fresh) return forest;
     std::vector<std::string> train_wks;
     // The training set: the WKS tables and, for shapes with their own meshes, the labellings derived from
-    // their correspondence files.
+    // their correspondence files; with train.augment, stretched copies of each shape with its labels.
+    const nlohmann::json train = run_section(plan_, r, "train");
+    const auto copies = [&](const std::string& t) { return stretched_copies(t, train); };
     std::vector<std::string> train_deps;
     std::string train_args;
     if (corr_.identity()) {
-      for (const auto& t : r.train) train_wks.push_back(w_.shape_file(t, "wks"));
+      for (const auto& t : r.train) {
+        train_wks.push_back(w_.shape_file(t, "wks"));
+        for (const auto& c : copies(t)) train_wks.push_back(c);
+      }
       train_deps = train_wks;
       train_args = "--wks " + join(train_wks);
     } else {
@@ -325,7 +360,11 @@ class PlanRuleMaker {
       const Shape& ref = plan_.shape(r.reference);
       for (const auto& t : order) {
         train_wks.push_back(w_.shape_file(t, "wks"));
-        if (t == r.reference) continue;
+        const std::vector<std::string> stretched = copies(t);
+        if (t == r.reference) {
+          for (const auto& c : stretched) train_wks.push_back(c), labels.push_back("identity");
+          continue;
+        }
         const Shape& s = plan_.shape(t);
         const std::string file = w_.run_file(r, "labels/" + t + ".labels.txt");
         std::string args = "--mesh " + quote(s.path) + " --reference " + quote(ref.path);
@@ -341,13 +380,13 @@ class PlanRuleMaker {
         w_.rule(file, ldeps, "labels", args, &r);
         labels.push_back(file);
         deps.push_back(file);
+        for (const auto& c : stretched) train_wks.push_back(c), labels.push_back(file);
       }
       deps.insert(deps.begin(), train_wks.begin(), train_wks.end());
       train_deps = deps;
       train_args = "--wks " + join(train_wks) + " --labels " + join(labels);
     }
     // train.pieces > 1: the trees train in that many calls (on several machines), joined by --merge.
-    const nlohmann::json train = run_section(plan_, r, "train");
     const int trees = train.value("num_trees", 15), pieces = std::min(train.value("pieces", 1), trees);
     if (pieces <= 1) {
       w_.rule(forest, train_deps, "train", train_args, &r);
@@ -363,6 +402,26 @@ class PlanRuleMaker {
       w_.rule(forest, piece_files, "train", "--merge " + join(piece_files), &r);
     }
     return forest;
+  }
+
+  /// The WKS tables of the stretched copies of a training shape (train.augment of them), with their rules. A
+  /// copy's files are named by its factors, so runs that draw the same copy share it.
+  std::vector<std::string> stretched_copies(const std::string& t, const nlohmann::json& train) {
+    std::vector<std::string> out;
+    const int count = train.value("augment", 0);
+    const double girth = train.value("augment_girth", 1.2), length = train.value("augment_length", 1.08);
+    const auto seed = std::uint64_t(train.value("augment_seed", 1));
+    const Shape& s = plan_.shape(t);
+    for (int c = 1; c <= count; ++c) {
+      const std::string factors = mesh::format_stretch(mesh::stretch_factors(seed, t, c, girth, length));
+      std::string tag = factors;
+      std::replace(tag.begin(), tag.end(), ',', 'x');
+      const std::string stem = w_.work() + "/augment/" + t + ".stretch" + tag;
+      w_.rule(stem + ".spectrum.h5", {s.path}, "spectrum", "--mesh " + quote(s.path) + " --stretch " + factors);
+      w_.rule(stem + ".wks.h5", {stem + ".spectrum.h5"}, "wks", "--spectrum " + stem + ".spectrum.h5");
+      out.push_back(stem + ".wks.h5");
+    }
+    return out;
   }
 
   /// The rules of the maps of a shape m to the run's reference, by method: (artifact, dataset).
@@ -396,7 +455,39 @@ class PlanRuleMaker {
       w_.rule(wf, {M, R, aff, wm}, "fmap", wc + " --matches " + wm, &r);
       maps[Method::kWks] = {wf, "map"};
     }
+    unsupervised_rules(r, m, m, r.reference, maps);
     return maps;
+  }
+
+  /// The unsupervised map of a matching A -> B (B the reference, or the pair's second shape) and the chosen
+  /// one, when the plan has them: rfcorr-fmap unsupervised, rfcorr-refine on its map (with B's symmetry map),
+  /// and rfcorr-refine choose between it and maps[kZoomOut].
+  void unsupervised_rules(const Run& r, const std::string& stem, const std::string& a, const std::string& b,
+                          MethodMaps& maps) {
+    if (!plan_.has(Method::kUnsupervised) && !plan_.has(Method::kChosen)) return;
+    const std::string A = w_.shape_file(a, "spectrum"), B = w_.shape_file(b, "spectrum");
+    const std::string start = w_.unsupervised_file(r, stem, "start"), refined = w_.unsupervised_file(r, stem, "");
+    w_.command_rule(start, {A, B, w_.shape_file(a, "wks"), w_.shape_file(b, "wks")}, "fmap", "unsupervised",
+                    "--test " + A + " --reference " + B + " --test-wks " + w_.shape_file(a, "wks") +
+                        " --reference-wks " + w_.shape_file(b, "wks"),
+                    &r);
+    const std::string sym = symmetry_of(b), with_sym = sym.empty() ? "" : " --sym " + sym;
+    std::vector<std::string> deps = {A, B, start};
+    if (!sym.empty()) deps.push_back(sym);
+    w_.rule(refined, deps, "refine", "--test " + A + " --reference " + B + " --map " + start + with_sym, &r);
+    maps[Method::kUnsupervised] = {refined, "map"};
+    if (plan_.has(Method::kChosen)) {
+      const std::string learned = maps.at(Method::kZoomOut).first, chosen = w_.run_file(r, stem + ".chosen.h5");
+      w_.command_rule(chosen, {learned, refined, B}, "refine", "choose",
+                      "--map " + learned + " " + refined + " --label zoomout unsupervised --reference " + B, &r);
+      maps[Method::kChosen] = {chosen, "map"};
+    }
+  }
+
+  /// Queues the evaluations of the unsupervised and chosen maps of `maps`, as the plan has them.
+  void eval_unsupervised(const MethodMaps& maps) {
+    for (Method method : {Method::kUnsupervised, Method::kChosen})
+      if (plan_.has(method)) eval(method_name(method), maps.at(method).first, maps.at(method).second);
   }
 
   /// A pair through the reference: both shapes mapped to R, each method's maps composed (A -> R -> B);
@@ -406,7 +497,8 @@ class PlanRuleMaker {
     const MethodMaps ma = to_reference(r, forest, a), mb = to_reference(r, forest, b);
     const std::string A = w_.shape_file(a, "spectrum"), B = w_.shape_file(b, "spectrum"), stem = a + "~" + b;
     for (const auto& [name, method] : method_names()) {
-      if (method == Method::kZoomOut || !plan_.has(method)) continue;
+      if (method == Method::kZoomOut || method == Method::kUnsupervised || method == Method::kChosen || !plan_.has(method))
+        continue;
       const std::string out = w_.run_file(r, stem + "." + name + ".via.h5");
       const auto& [fa, da] = ma.at(method);
       const auto& [fb, db] = mb.at(method);
@@ -414,6 +506,11 @@ class PlanRuleMaker {
               "--map " + fa + " --map-dataset " + da + " --inverse " + fb + " --inverse-dataset " + db + " --reference " + R, &r);
       eval(name, out, "map");
     }
+    // The unsupervised map needs no reference: between A and B directly.
+    MethodMaps pair_maps;
+    if (plan_.has(Method::kZoomOut)) pair_maps[Method::kZoomOut] = {w_.run_file(r, stem + ".zoomout.via.h5"), "map"};
+    unsupervised_rules(r, stem, a, b, pair_maps);
+    eval_unsupervised(pair_maps);
     if (plan_.has(Method::kZoomOut)) {
       const std::string composed = w_.run_file(r, stem + ".regularized.via.h5"), refined = w_.run_file(r, stem + ".zoomout.via.h5");
       if (!plan_.has(Method::kRegularized)) {
@@ -467,6 +564,10 @@ class PlanRuleMaker {
       w_.rule(wf, {A, B, aff, wm}, "fmap", wc + " --matches " + wm, &r);
       eval(method_name(Method::kWks), wf, "map");
     }
+    MethodMaps pair_maps;
+    if (plan_.has(Method::kZoomOut)) pair_maps[Method::kZoomOut] = {w_.run_file(r, stem + ".zoomout.h5"), "map"};
+    unsupervised_rules(r, stem, a, b, pair_maps);
+    eval_unsupervised(pair_maps);
     flush_evals(r, stem, a, b);
   }
 
@@ -494,10 +595,14 @@ class PlanRuleMaker {
     const std::string out = o_.out_dir;
     std::vector<std::string> files;
     for (const auto& e : evals_) files.push_back(e.second);
-    const std::string eval_config = w_.config_file("eval", nullptr);
+    const std::string eval_config = w_.config_file("eval", nullptr), list = w_.work() + "/evaluations.txt";
+    std::string text;
+    for (const auto& f : files) text += f + "\n";
+    files_[list] = text;
+    files.push_back(list);
     files.push_back(eval_config);
     w_.raw_rule({out + "/table.csv"}, files,
-                {"$(BIN)/rfcorr-eval combine --quiet --config " + eval_config + " $(filter %.eval.h5,$^) --out " + out +
+                {"$(BIN)/rfcorr-eval combine --quiet --config " + eval_config + " --list " + list + " --out " + out +
                  "/curves.h5 --csv " + out + "/curves.csv --table $@.tmp --plot " + out + "/curves.png --title " +
                  plan_.name + " && mv $@.tmp $@"});
     w_.raw_rule({out + "/summary.md"}, {out + "/table.csv", o_.pipeline, eval_config},
@@ -513,6 +618,7 @@ class PlanRuleMaker {
   std::vector<PendingEval> pending_;
   std::vector<std::pair<std::string, std::string>> evals_;  // (curve, eval file)
   std::map<std::string, std::string> forests_;             // training_of(run) -> its forest file
+  std::map<std::string, std::string> files_;               // PlanRules::files
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 // writes its output under a temporary name and renames it on success, so an interrupted or failed rule never
 // leaves a file that make would take for finished.
 #include <nlohmann/json.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -44,13 +45,17 @@ std::string training_of(const Plan& plan, const Run& r);
 struct PlanRules {
   std::vector<std::string> all;
   std::vector<Rule> rules;
+  /// Files the rules read that the plan itself writes (path -> content): the list of every evaluation the
+  /// curves pool, which no command line could hold in a large experiment.
+  std::map<std::string, std::string> files;
 };
 
 /// Expands a plan into its rules (what makefile() and snakefile() write).
 PlanRules plan_rules(const Plan& plan, const MakefileOptions& options);
 
-/// Writes one JSON file per config section (and per run with overrides) under out_dir/work/config, each
-/// rewritten only when its content changes, so that its time stamp tells make what changed.
+/// Writes one JSON file per config section (and per run with overrides) under out_dir/work/config, and the
+/// files the rules read that the plan makes (PlanRules::files), each rewritten only when its content changes,
+/// so that its time stamp tells make what changed.
 void write_config_files(const Plan& plan, const MakefileOptions& options);
 
 /// The Makefile text. Its default target `all` makes the summary, the curves and the plots.

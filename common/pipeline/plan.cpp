@@ -236,7 +236,9 @@ const config::EnumNames<Method>& method_names() {
   static const config::EnumNames<Method> names = {{"forest", Method::kForest},
                                                   {"regularized", Method::kRegularized},
                                                   {"zoomout", Method::kZoomOut},
-                                                  {"wks", Method::kWks}};
+                                                  {"wks", Method::kWks},
+                                                  {"unsupervised", Method::kUnsupervised},
+                                                  {"chosen", Method::kChosen}};
   return names;
 }
 
@@ -259,6 +261,12 @@ std::string method_list(const std::vector<Method>& methods) {
   nlohmann::json names = nlohmann::json::array();
   for (Method m : methods) names.push_back(method_name(m));
   return names.dump();
+}
+
+std::string method_list_text() {
+  std::string text;
+  for (const auto& [name, method] : method_names()) text += (text.empty() ? "" : ", ") + name;
+  return text;
 }
 
 bool Plan::has(Method m) const { return std::find(methods.begin(), methods.end(), m) != methods.end(); }
@@ -330,8 +338,10 @@ Plan make_plan(const nlohmann::json& p, const std::string& data_dir, const nlohm
   if (plan.name.empty()) throw UsageError(origin + ": 'name' is required");
   for (const auto& m : get_or<std::vector<std::string>>(p, "methods", {"forest", "regularized"}, origin)) {
     plan.methods.push_back(
-        parse_named(method_names(), m, origin + ": unknown method '" + m + "' (methods: forest, regularized, zoomout, wks)"));
+        parse_named(method_names(), m, origin + ": unknown method '" + m + "' (methods: " + config::enum_choices(method_names()) + ")"));
   }
+  if (plan.has(Method::kChosen) && !plan.has(Method::kZoomOut))
+    throw UsageError(origin + ": method 'chosen' picks between the ZoomOut and the unsupervised maps: add 'zoomout' to methods");
   plan.symmetry = get_or<bool>(p, "symmetry", true, origin);
   plan.report = p.value("report", nlohmann::json::object());
   plan.symmetry_shape = get_or<std::string>(p, "symmetry_shape", "", origin);

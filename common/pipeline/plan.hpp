@@ -11,14 +11,20 @@
 namespace rfcorr::pipeline {
 
 /// A map an experiment makes and evaluates (pipeline key "methods").
-enum class Method { kForest, kRegularized, kZoomOut, kWks };
+/// kUnsupervised: the map without training (rfcorr-fmap unsupervised, then rfcorr-refine); kChosen: per
+/// matching, the ZoomOut map or the unsupervised one, whichever its confidence trusts more (rfcorr-refine
+/// choose).
+enum class Method { kForest, kRegularized, kZoomOut, kWks, kUnsupervised, kChosen };
 
 /// The methods' names (in pipelines, artifact names and curves), in the order a matching's maps are evaluated
-/// and listed: forest, regularized, zoomout, wks.
+/// and listed: forest, regularized, zoomout, wks, unsupervised, chosen.
 const config::EnumNames<Method>& method_names();
 
 /// The name of a method ("regularized").
 const std::string& method_name(Method method);
+
+/// Every method's name, for messages: "forest, regularized, ...".
+std::string method_list_text();
 
 /// The names of `methods` as a JSON list, for messages: ["forest","regularized"].
 std::string method_list(const std::vector<Method>& methods);

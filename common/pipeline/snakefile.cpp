@@ -30,10 +30,6 @@ std::string list(const std::vector<std::string>& files) {
 
 /// A make recipe line as a plain shell command.
 std::string shell_line(std::string line, const Rule& r, const MakefileOptions& o) {
-  std::string evals;
-  for (const auto& d : r.deps)
-    if (d.size() > 8 && d.compare(d.size() - 8, 8, ".eval.h5") == 0) evals += (evals.empty() ? "" : " ") + d;
-  replace_all(line, "$(filter %.eval.h5,$^)", evals);
   replace_all(line, "$(LAUNCH) ", "");
   replace_all(line, "$(BIN)", o.bin_dir);
   replace_all(line, "$@", r.targets.front());

@@ -94,3 +94,32 @@ TEST_CASE("a map's confidence survives its artifact, and only /map carries it", 
   std::ofstream(dir / "m.txt") << "0\n1\n2\n";
   CHECK_FALSE(fmap::read_map_confidence((dir / "m.txt").string(), "map", r));
 }
+
+TEST_CASE("the most trusted of several maps: the highest confidence, then the lowest distortion among equals", "[fmap]") {
+  auto c = [](double value, double distortion) {
+    fmap::MapConfidence m;
+    m.value = value;
+    m.distortion = distortion;
+    return m;
+  };
+  // Brute force over small candidate lists: the kept map has the least distortion among those within tie.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<fmap::MapConfidence> list;
+    const int n = 1 + trial % 4;
+    for (int i = 0; i < n; ++i) list.push_back(c(std::round(u(rng) * 10) / 10, u(rng)));
+    const double tie = trial % 2 ? 0.05 : 0.25;
+    const size_t kept = fmap::most_trusted(list, tie);
+    double highest = 0;
+    for (const auto& m : list) highest = std::max(highest, m.value);
+    REQUIRE(kept < list.size());
+    CHECK(list[kept].value >= highest - tie);
+    for (const auto& m : list)
+      if (m.value >= highest - tie) CHECK(list[kept].distortion <= m.distortion);
+  }
+  CHECK(fmap::most_trusted({c(1.0, 0.05), c(0.98, 0.02)}, 0.05) == 1);  // both saturated: the tighter map
+  CHECK(fmap::most_trusted({c(1.0, 0.05), c(0.90, 0.02)}, 0.05) == 0);  // a clearly lower confidence loses
+  CHECK(fmap::most_trusted({c(0.5, 0.03), c(0.5, 0.03)}, 0.05) == 0);   // the first of equals
+  CHECK_THROWS(fmap::most_trusted({}, 0.05));
+}

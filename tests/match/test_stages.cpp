@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "fmap/map_io.hpp"
 #include "io/artifact.hpp"
 #include "io/hdf5.hpp"
 #include "spectral/spectrum.hpp"
@@ -152,4 +153,60 @@ TEST_CASE("rfcorr-affinity compares Aubry's per-energy WKS whatever the tables' 
   std::int64_t same = 0;
   for (std::size_t i = 0; i < xn.indices.size(); ++i) same += xn.indices[i] == xp.indices[i];
   CHECK(double(same) >= 0.995 * double(xn.indices.size()));
+}
+
+TEST_CASE("rfcorr-fmap unsupervised maps two unseen wolf poses without training, and rfcorr-refine choose keeps the "
+          "map its confidence trusts more", "[match][stages]") {
+  WolfArtifacts a("unsupervised");
+  const fs::path start = a.dir / "u.start.h5", refined = a.dir / "u.h5", mirrored = a.dir / "mirror.h5";
+  REQUIRE(run(q(test::stage("fmap")) + " unsupervised --quiet --test " + q(a.spectrum(1)) + " --reference " +
+                  q(a.spectrum(2)) + " --test-wks " + q(a.wks(1)) + " --reference-wks " + q(a.wks(2)) + " --out " + q(start),
+              a.err) == 0);
+  REQUIRE(run(q(test::stage("refine")) + " --quiet --test " + q(a.spectrum(1)) + " --reference " + q(a.spectrum(2)) +
+                  " --map " + q(start) + " --out " + q(refined), a.err) == 0);
+  const auto wolf2 = spectral::read_spectrum(a.spectrum(2).string());
+  const double before = fraction_within(start, "map", wolf2, 0.1), after = fraction_within(refined, "map", wolf2, 0.1);
+  INFO("within 0.1: unsupervised " << before << ", after ZoomOut " << after);
+  CHECK(before > 0.3);  // chance: ~3%
+  CHECK(after > 0.6);
+
+  // A mirrored copy of the refined map (wolf2's symmetry through its vertex order is not known here: map every
+  // vertex to the image of its mirror on wolf1, found by the symmetry stage).
+  const fs::path sym1 = a.dir / "wolf1.sym.h5";
+  REQUIRE(run(q(test::stage("symmetry")) + " --quiet --mesh " + q(a.spectrum(1)) + " --out " + q(sym1), a.err) == 0);
+  io::ArtifactReader s(sym1.string(), "");
+  const Eigen::VectorXi mirror = io::read_vector<int32_t>(s.root(), "symmetry", wolf2.num_vertices());
+  Eigen::VectorXi good;
+  {
+    io::ArtifactReader in(refined.string(), "");
+    good = io::read_vector<int32_t>(in.root(), "map", wolf2.num_vertices());
+  }
+  const fs::path raw = a.dir / "mirror.raw.h5";  // the mirrored map without a confidence
+  {
+    std::vector<int> m(size_t(good.size()));
+    for (int v = 0; v < good.size(); ++v) m[size_t(v)] = good[mirror[v]];
+    io::ArtifactWriter w(raw.string(), io::Provenance{"map", "rfcorr-test", nlohmann::json::object(), {}});
+    fmap::write_point_map(w.root(), "map", m);
+    w.commit();
+  }
+  // Its confidence through rfcorr-refine keeping the input (one last step at k_end, which keeps its side).
+  REQUIRE(run(q(test::stage("refine")) + " --quiet --test " + q(a.spectrum(1)) + " --reference " + q(a.spectrum(2)) +
+                  " --map " + q(raw) + " --set refine.keep_input_within=100 --out " + q(mirrored),
+              a.err) == 0);
+  const fs::path chosen = a.dir / "chosen.h5";
+  const std::string choose = q(test::stage("refine")) + " choose --quiet --reference " + q(a.spectrum(2)) + " --map " +
+                             q(mirrored) + " " + q(refined) + " --label mirrored right --out " + q(chosen);
+  REQUIRE(run(choose, a.err) == 0);
+  io::ArtifactReader c(chosen.string(), "");
+  CHECK(io::read_attr_string(c.root(), "chosen") == "right");
+  CHECK(io::read_vector<int32_t>(c.root(), "map", wolf2.num_vertices()) == good);
+  // Labels that do not fit the maps, and a map without a confidence, are refused before anything is written.
+  const fs::path none = a.dir / "none.h5";
+  CHECK(run(q(test::stage("refine")) + " choose --quiet --reference " + q(a.spectrum(2)) + " --map " + q(refined) +
+                " --label a b --out " + q(none), a.err) != 0);
+  CHECK(test::slurp(a.err).find("--label: 2 labels for 1 maps") != std::string::npos);
+  CHECK(run(q(test::stage("refine")) + " choose --quiet --reference " + q(a.spectrum(2)) + " --map " + q(raw) +
+                " --out " + q(none), a.err) != 0);
+  CHECK(test::slurp(a.err).find("mirror.raw.h5") != std::string::npos);
+  CHECK_FALSE(fs::exists(none));
 }

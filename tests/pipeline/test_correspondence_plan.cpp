@@ -49,9 +49,9 @@ std::string error_of(F f) {
 }  // namespace
 
 TEST_CASE("the identity convention plans the same Makefile as before correspondences existed", "[pipeline][correspondence]") {
-  // Golden files: written by rfcorr-plan at 9e7cd39 (before the "correspondence" key) for the demo on the
+  // Golden files: written by rfcorr-plan before the "correspondence" key existed for the demo on the
   // embedded data and for vlasic (pairs without a reference) on empty stand-in files. A deliberate change of
-  // what the identity pipelines plan must regenerate them.
+  // what the identity pipelines plan must regenerate them (the pooled evaluations since come from a list file).
   auto out = test::scratch_dir("plan_golden");
   const fs::path demo_data = test::source_file("data/demo");
   CHECK(planned("pipelines/demo.json", demo_data, out / "demo") == test::slurp(test::source_file("tests/pipeline/golden/demo.plan.mk")));

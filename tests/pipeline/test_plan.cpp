@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "mesh/stretch.hpp"
 #include "pipeline/makefile.hpp"
 #include "pipeline/plan.hpp"
 #include "test_support.hpp"
@@ -376,4 +377,46 @@ TEST_CASE("runs of one training share its forest, runs of another training have 
     }
   CHECK(trains == 2);
   CHECK_THROWS_WITH(pipeline::keep_runs(plan, {"a"}), Catch::Contains("no run called 'a' (the runs: b, d)"));
+}
+
+TEST_CASE("train.augment: each training shape's stretched copies are spectra of the shape's own mesh, trained "
+          "on with its labels, and runs that draw the same copy share it", "[pipeline]") {
+  auto data = fake_dataset("plan_augment", {{"cat", 4}});
+  std::ifstream in(test::source_file("configs/default.json"));
+  const nlohmann::json defaults = nlohmann::json::parse(in);
+  nlohmann::json p = {{"name", "aug"}, {"dataset", "tosca"}, {"protocol", "explicit"}, {"methods", {"forest", "regularized"}},
+                      {"runs", {{{"id", "plain"}, {"train", {"cat0", "cat1"}}, {"reference", "cat0"}, {"tests", {"cat2"}}},
+                                {{"id", "a"}, {"train", {"cat0", "cat1"}}, {"reference", "cat0"}, {"tests", {"cat2"}},
+                                 {"config", {{"train", {{"augment", 2}}}}}},
+                                {{"id", "b"}, {"train", {"cat0", "cat1", "cat3"}}, {"reference", "cat0"}, {"tests", {"cat2"}},
+                                 {"config", {{"train", {{"augment", 2}}}}}}}}};
+  const auto plan = pipeline::make_plan(p, data.string(), defaults);
+  const auto rules = pipeline::plan_rules(plan, {"BIN", "/out", "aug.json"});
+  std::map<std::string, std::string> stretched;  // copy spectrum -> its command
+  std::map<std::string, std::string> train;      // run -> its training command
+  for (const auto& r : rules.rules) {
+    const std::string& line = r.recipe.back();
+    if (line.find("rfcorr-spectrum") != std::string::npos && line.find("--stretch") != std::string::npos)
+      stretched[r.targets.front()] = line;
+    if (line.find("rfcorr-train") != std::string::npos) train[r.run] = line;
+  }
+  // Two copies of each of cat0, cat1, cat3 (run b's draws of cat0 and cat1 are run a's: shared, not repeated).
+  CHECK(stretched.size() == 6);
+  for (const auto& [target, line] : stretched) {
+    INFO(line);
+    const std::string shape = target.substr(target.rfind('/') + 1, 4);  // catN
+    CHECK(line.find("--mesh " + (data / "tosca" / (shape + ".off")).string()) != std::string::npos);
+    const auto at = line.find("--stretch ") + 10;
+    const auto factors = mesh::parse_stretch(line.substr(at, line.find(' ', at) - at), "plan");
+    CHECK((factors == mesh::stretch_factors(1, shape, 1, 1.2, 1.08) || factors == mesh::stretch_factors(1, shape, 2, 1.2, 1.08)));
+  }
+  auto count = [](const std::string& s, const std::string& what) {
+    size_t n = 0;
+    for (size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+  };
+  CHECK(count(train["plain"], ".wks.h5") == 2);
+  CHECK(count(train["a"], ".wks.h5") == 6);
+  CHECK(count(train["b"], ".wks.h5") == 9);
+  CHECK(count(train["a"], "/augment/cat1.stretch") == 2);
 }

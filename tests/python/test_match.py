@@ -415,3 +415,29 @@ def test_rfcorr_eval_refuses_a_target_the_maps_do_not_go_to(tmp, wolves, chain):
     message, _ = stage_error("eval", "--map", chain["fmap"], "--map-dataset", "map_zoom", "--target", wolves["wolf0"][1],
                              *common)
     assert "has no dataset 'map_zoom' (its point maps: /map, /map_forest" in message
+
+
+def test_rfcorr_match_trains_on_the_stretched_copies_the_plans_make(tmp, wolves):
+    """train.augment = 1: rfcorr-match's forest is rfcorr-train's on wolf0, its copy, wolf1, its copy, each
+    copy made by rfcorr-spectrum --stretch with the factors the plans draw (printed in the copy's artifact)."""
+    work, out = os.path.join(tmp, "work.augment"), os.path.join(tmp, "maps.augment")
+    run_match(tmp, wolves, "forest", work, out, "--set", "train.augment=1")
+    import h5py
+    copies = sorted(f for f in os.listdir(work) if ".stretch" in f and f.endswith(".spectrum.h5"))
+    assert [c.split(".stretch")[0] for c in copies] == ["wolf0", "wolf1"]
+    tables = []
+    for name in ["wolf0", "wolf1"]:
+        factors = [c for c in copies if c.startswith(name + ".")][0].split(".stretch")[1].split(".spectrum")[0]
+        # the name holds the factors as format_stretch writes them, up to the key after the last dot
+        factors = factors.rsplit(".", 1)[0]
+        spectrum, table = (os.path.join(tmp, f"{name}.copy.{k}.h5") for k in ["spectrum", "wks"])
+        stage("spectrum", "--quiet", "--mesh", wolves[name][0], "--stretch", factors, "--out", spectrum)
+        stage("wks", "--quiet", "--spectrum", spectrum, "--out", table)
+        with h5py.File(spectrum, "r") as f:
+            assert f.attrs["stretch"] == factors
+        tables += [wolves[name][2], table]
+    forest = os.path.join(tmp, "augment.forest.h5")
+    stage("train", "--quiet", "--wks", *tables, "--out", forest, "--set", f"train.num_trees={TREES}")
+    pred = os.path.join(tmp, "augment.pred.h5")
+    stage("predict", "--quiet", "--forest", forest, "--wks", wolves["wolf2"][2], "--out", pred)
+    np.testing.assert_array_equal(read(os.path.join(out, "wolf2.map.h5"), "map"), read(pred, "label"))
