@@ -69,8 +69,10 @@ TEST_CASE("the Snakefile holds every rule of the Makefile with its inputs, comma
   CHECK(snake.find("\"OUT/work/config/geodesics.json\"") != std::string::npos);
   CHECK(snake.find("localrules: all, table_0, summary_0\n") != std::string::npos);
   CHECK(snake.find("$(") == std::string::npos);  // no make syntax left
-  CHECK(snake.find("BIN/rfcorr-eval combine --quiet --config OUT/work/config/eval.json OUT/work/runs/wolf/wolf2.") !=
+  // The pooled evaluations come from the list file the plan writes (a command line cannot hold thousands).
+  CHECK(snake.find("BIN/rfcorr-eval combine --quiet --config OUT/work/config/eval.json --list OUT/work/evaluations.txt") !=
         std::string::npos);
+  CHECK(snake.find("\"OUT/work/evaluations.txt\"") != std::string::npos);  // an input of the table's rule
   // A bigger shape asks for more memory, never less than the model's peak.
   CHECK(pipeline::estimate_resources("gtmatch", {50, 50}).mem_mb > pipeline::estimate_resources("gtmatch", {5, 5}).mem_mb);
   const auto& cost = pipeline::stage_cost("gtmatch");
