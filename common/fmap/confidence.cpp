@@ -21,6 +21,19 @@ void ConfidenceOptions::declare(config::OptionSet& s) {
         "differ by at most this (sqrt(area) units) plus confidence_relative_tolerance of the distance")
       .at_least(0);
   s.add("confidence_relative_tolerance", &relative_tolerance, "see confidence_tolerance").at_least(0);
+  s.add("confidence_agreement_good", &agreement_good,
+        "fraction of sample pairs agreeing from which a map's distances count as kept (the confidence is not "
+        "lowered)")
+      .at_least(0)
+      .at_most(1);
+  s.add("confidence_agreement_bad", &agreement_bad,
+        "fraction of sample pairs agreeing at which a map counts as wrong (confidence 0); linear in between")
+      .at_least(0)
+      .at_most(1);
+  s.relation("confidence_agreement_bad < confidence_agreement_good", [this]() -> std::string {
+    if (agreement_bad < agreement_good) return "";
+    return "confidence_agreement_bad must be below confidence_agreement_good";
+  });
   s.add("confidence_orientation_good", &orientation_good,
         "orientation score from which a map counts as keeping the sides (the confidence is not lowered)")
       .at_least(-1)
@@ -73,9 +86,11 @@ MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen:
   c.pair_agreement = double(agreeing_pairs) / double(pairs);
   c.distortion = finite_pairs > 0 ? distortion / double(finite_pairs) : std::numeric_limits<double>::infinity();
   c.consistency = double(consistent) / double(S);
-  const double span = o.orientation_good - o.orientation_bad;
-  const double factor = span > 0 ? std::clamp((orientation - o.orientation_bad) / span, 0.0, 1.0) : 1.0;
-  c.value = c.consistency * factor;
+  const auto ramp = [](double x, double bad, double good) {
+    return good > bad ? std::clamp((x - bad) / (good - bad), 0.0, 1.0) : 1.0;
+  };
+  c.value = ramp(c.pair_agreement, o.agreement_bad, o.agreement_good) *
+            ramp(orientation, o.orientation_bad, o.orientation_good);
   return c;
 }
 
@@ -105,8 +120,8 @@ MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const E
 
 std::string describe(const MapConfidence& c) {
   char text[200];
-  std::snprintf(text, sizeof text, "confidence %.2f (consistent %.2f, orientation %+.2f, distortion %.3f)", c.value,
-                c.consistency, c.orientation, c.distortion);
+  std::snprintf(text, sizeof text, "confidence %.2f (pairs agreeing %.2f, orientation %+.2f, distortion %.3f)", c.value,
+                c.pair_agreement, c.orientation, c.distortion);
   return text;
 }
 

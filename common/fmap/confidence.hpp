@@ -3,12 +3,13 @@
 // has a test that needs neither the truth nor a symmetry map:
 //  * points sent to the wrong place: a map that is right keeps the geodesic distances among points (the
 //    shapes of one class are nearly isometric), so among well-spread samples a of M most partners b satisfy
-//    d_M(a, b) ~ d_R(T(a), T(b)); a sample sent far away agrees with few of them. The fraction of samples
-//    that agree with most others estimates the fraction of the map that is right;
+//    d_M(a, b) ~ d_R(T(a), T(b)). The fraction of sample pairs that agree falls with every misplaced
+//    region, including one placed consistently within itself (a limb turned as a whole); the fraction of
+//    samples agreeing with most others does not, once the right part is the larger;
 //  * a whole map or a region mirrored: distances cannot see it (a mirror keeps them), the surface's
 //    orientation can (orientation_score: +1 for a map that keeps the sides, -1 for a mirrored one).
-// The confidence is their product: the share of samples placed consistently, scaled down as the
-// orientation score falls from `orientation_good` to `orientation_bad`. docs/confidence.md has the
+// The confidence is their product: the pair agreement mapped linearly from `agreement_bad` (0) to
+// `agreement_good` (1), scaled down as the orientation score falls from `orientation_good` to `orientation_bad`. docs/confidence.md has the
 // measurements that set the defaults and the warning threshold.
 #include <Eigen/Core>
 #include <string>
@@ -26,6 +27,8 @@ struct ConfidenceOptions {
   int num_samples = 64;          ///< farthest point samples of M at which the distances are compared
   double tolerance = 0.05;       ///< |d_M - d_R| allowed, in sqrt(area) units (unit-area shapes)...
   double relative_tolerance = 0.15;  ///< ... plus this fraction of the distance (non-isometric classes)
+  double agreement_good = 1.0;       ///< pair agreement at and above which the distances count as kept
+  double agreement_bad = 0.75;       ///< pair agreement at and below which the map counts as wrong (confidence 0)
   double orientation_good = 0.3;     ///< orientation score at and above which the sides count as kept
   double orientation_bad = -0.1;     ///< score at and below which the map counts as mirrored (confidence 0)
   double warn_below = 0.7;           ///< the stages warn on stderr when a map's confidence is lower (docs/confidence.md)
@@ -35,7 +38,7 @@ struct ConfidenceOptions {
 
 /// What the confidence of a map is made of.
 struct MapConfidence {
-  double value = 0;            ///< in [0, 1]: consistency x the orientation factor
+  double value = 0;            ///< in [0, 1]: the agreement factor x the orientation factor
   double consistency = 0;      ///< fraction of the samples whose distances agree with most partners
   double pair_agreement = 0;   ///< fraction of all sample pairs whose distances agree
   double distortion = 0;       ///< mean |d_M - d_R| over the sample pairs (sqrt(area) units; finer than the
@@ -72,7 +75,7 @@ MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen:
 /// @return the index of the map to keep (the first of equals)
 size_t most_trusted(const std::vector<MapConfidence>& candidates, double tie);
 
-/// One line for logs and summaries: "confidence 0.93 (consistent 0.95, orientation +0.81, distortion 0.021)".
+/// One line for logs and summaries: "confidence 0.93 (pairs agreeing 0.98, orientation +0.81, distortion 0.021)".
 std::string describe(const MapConfidence& c);
 
 }  // namespace rfcorr::fmap

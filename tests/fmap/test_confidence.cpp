@@ -44,9 +44,9 @@ TEST_CASE("confidence: high for the true map, low for its mirror image and for a
   CHECK(mirror.consistency > 0.9);  // a mirror keeps the distances
   CHECK(mirror.orientation < -0.5);
   CHECK(mirror.value < 0.1);
-  CHECK(shuffle.value < 0.75);       // about 60% of the samples keep their place
-  CHECK(shuffle.value > 0.35);
-  CHECK(shuffle.pair_agreement < right.pair_agreement - 0.3);
+  CHECK(shuffle.consistency > 0.35);  // about 60% of the samples keep their place...
+  CHECK(shuffle.pair_agreement < right.pair_agreement - 0.3);  // ... and agree with few pairs
+  CHECK(shuffle.value < 0.1);
 }
 
 TEST_CASE("confidence from distances: a sample sent far away disagrees with its partners", "[fmap]") {
@@ -59,9 +59,14 @@ TEST_CASE("confidence from distances: a sample sent far away disagrees with its 
   const auto c = fmap::confidence_from_distances(D_M, D_R, 1.0, o);
   CHECK(c.consistency == Approx(0.75));   // the moved point agrees with none, the others with 2 of 3
   CHECK(c.pair_agreement == Approx(6.0 / 12.0));
-  CHECK(c.value == Approx(0.75));
+  CHECK(c.value == 0);                    // half the pairs disagree: below the default agreement_bad
+  o.agreement_bad = 0.25;
+  o.agreement_good = 0.75;
+  CHECK(fmap::confidence_from_distances(D_M, D_R, 1.0, o).value == Approx(0.5));  // linear in between
   CHECK(fmap::confidence_from_distances(D_M, D_R, -1.0, o).value == 0);
-  CHECK(fmap::confidence_from_distances(D_M, D_R, 0.1, o).value == Approx(0.75 * 0.5));
+  CHECK(fmap::confidence_from_distances(D_M, D_R, 0.1, o).value == Approx(0.5 * 0.5));
+  std::swap(o.agreement_bad, o.agreement_good);
+  CHECK_FALSE(o.agreement_bad < o.agreement_good);
 }
 
 TEST_CASE("a map's confidence survives its artifact, and only /map carries it", "[fmap]") {
