@@ -169,9 +169,11 @@ int main(int argc, char** argv) {
     const nlohmann::json defaults = defaults_file.empty() ? nlohmann::json::parse(api::default_config_text())
                                                           : read_json(defaults_file, "the defaults");
     if (!defaults.is_object()) throw UsageError(defaults_file + ": the defaults are a JSON object of sections");
-    auto plan = pipeline::make_plan(pipeline, data.string(), defaults, pipeline_file);
+    auto plan = pipeline::make_plan(pipeline, fs::absolute(data).lexically_normal().string(), defaults, pipeline_file);
     if (!only_runs.empty()) pipeline::keep_runs(plan, only_runs);
-    pipeline::MakefileOptions options{bin_dir, out_dir, pipeline_file};
+    // Absolute, so that the Makefile runs from any folder (make -f OUT/plan.mk).
+    const auto absolute = [](const std::string& path) { return fs::absolute(path).lexically_normal().string(); };
+    pipeline::MakefileOptions options{absolute(bin_dir), absolute(out_dir), absolute(pipeline_file)};
     // rfcorr-colorize inlines three.js into each page: without it in this build, the exports are PLY pairs only.
     options.viewer_pages = !eval::default_three_js_path().empty() && fs::exists(eval::default_three_js_path());
     if (!options.viewer_pages && !plan.exports.empty())

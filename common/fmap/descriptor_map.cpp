@@ -28,6 +28,14 @@ void DescriptorMapOptions::declare(config::OptionSet& s, const std::string& pref
 void UnsupervisedOptions::declare(config::OptionSet& s) {
   map.declare(s, "");
   confidence.declare(s);
+  s.add("zoomout_k_start", &zoomout_k_start,
+        "refine.k_start of the pipelines' ZoomOut of this map (capped at refine.k_end): the descriptor map's size "
+        "keeps what the descriptors determined")
+      .at_least(1);
+  s.add("zoomout_keep_input_within", &zoomout_keep_input_within,
+        "refine.keep_input_within of the pipelines' ZoomOut of this map (0 = plain ZoomOut, which mends a start "
+        "map that is right only in places)")
+      .at_least(0);
 }
 
 Eigen::MatrixXd wks_descriptors(const wks::WksTable& table, int count) {

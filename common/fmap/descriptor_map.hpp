@@ -35,11 +35,17 @@ struct DescriptorMapOptions {
   void declare(config::OptionSet& s, const std::string& prefix);
 };
 
-/// The section "unsupervised" (rfcorr-fmap unsupervised): the descriptor map's keys and the confidence of the
-/// point map it gives.
+/// The section "unsupervised" (rfcorr-fmap unsupervised): the descriptor map's keys, the confidence of the
+/// point map it gives, and how the pipelines' ZoomOut of that map departs from the refine section's.
 struct UnsupervisedOptions {
   DescriptorMapOptions map;
   ConfidenceOptions confidence;
+  /// ZoomOut starts at the descriptor map's own size, not at refine.k_start: its first step then keeps what
+  /// the descriptors determined (docs/unsupervised.md has the measurement).
+  int zoomout_k_start = 40;
+  /// refine.keep_input_within for this map: 0, plain ZoomOut. Keeping the input's targets suits a learned
+  /// map that is already precise; an unsupervised start map is not.
+  double zoomout_keep_input_within = 0;
   void declare(config::OptionSet& s);
 };
 

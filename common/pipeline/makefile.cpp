@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "fmap/descriptor_map.hpp"
+#include "fmap/zoomout.hpp"
 #include "io/output.hpp"
 #include "mesh/stretch.hpp"
 #include "stage/registry.hpp"
@@ -474,7 +476,15 @@ class PlanRuleMaker {
     const std::string sym = symmetry_of(b), with_sym = sym.empty() ? "" : " --sym " + sym;
     std::vector<std::string> deps = {A, B, start};
     if (!sym.empty()) deps.push_back(sym);
-    w_.rule(refined, deps, "refine", "--test " + A + " --reference " + B + " --map " + start + with_sym, &r);
+    const fmap::UnsupervisedOptions method_defaults;
+    const fmap::ZoomOutOptions zoomout_defaults;
+    const nlohmann::json method = run_section(plan_, r, "unsupervised");
+    const int k_start = std::min(method.value("zoomout_k_start", method_defaults.zoomout_k_start),
+                                 run_section(plan_, r, "refine").value("k_end", zoomout_defaults.k_end));
+    const std::string zoomout_keys =
+        " --set refine.k_start=" + std::to_string(k_start) + " --set refine.keep_input_within=" +
+        nlohmann::json(method.value("zoomout_keep_input_within", method_defaults.zoomout_keep_input_within)).dump();
+    w_.rule(refined, deps, "refine", "--test " + A + " --reference " + B + " --map " + start + with_sym + zoomout_keys, &r);
     maps[Method::kUnsupervised] = {refined, "map"};
     if (plan_.has(Method::kChosen)) {
       const std::string learned = maps.at(Method::kZoomOut).first, chosen = w_.run_file(r, stem + ".chosen.h5");
