@@ -9,8 +9,8 @@
 //  * a whole map or a region mirrored: distances cannot see it (a mirror keeps them), the surface's
 //    orientation can (orientation_score: +1 for a map that keeps the sides, -1 for a mirrored one).
 // The confidence is their product: the pair agreement mapped linearly from `agreement_bad` (0) to
-// `agreement_good` (1), scaled down as the orientation score falls from `orientation_good` to `orientation_bad`. docs/confidence.md has the
-// measurements that set the defaults and the warning threshold.
+// `agreement_good` (1), scaled down as the orientation score falls from `orientation_good` to
+// `orientation_bad`. docs/confidence.md has the measurements that set the defaults and the warning threshold.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
