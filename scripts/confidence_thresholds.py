@@ -5,7 +5,8 @@ Reads every evaluation artifact (*.eval.h5) under the given experiment folders w
 confidence, takes the map's stored parts (the fraction of sample pairs agreeing and the orientation score)
 and the evaluation's true share of points within 0.05, and reports, for the thresholds given, how many of
 the failed maps (plain within 0.05 below --failed-below) the rule flags and how many of the others. A map
-evaluated twice (the unsupervised maps an experiment shares between its runs) counts once.
+evaluated twice (the unsupervised maps an experiment shares between its runs, or a file hard-linked from one
+experiment's folder into another's) counts once.
 
 The rule is the one the stages apply (docs/confidence.md):
     value = ramp(pair agreement; agreement_bad, agreement_good) x ramp(orientation; orientation_bad, orientation_good)
@@ -70,9 +71,10 @@ def main():
             sys.exit(f"confidence_thresholds.py: {folder}: not a folder")
         row = [0, 0, 0, 0]
         for method, map_path, within, agreement, orientation in maps_of(folder):
-            if map_path in seen:
+            identity = (os.stat(map_path).st_dev, os.stat(map_path).st_ino)
+            if identity in seen:
                 continue
-            seen.add(map_path)
+            seen.add(identity)
             counts = by_method.setdefault(method, [0, 0, 0, 0])
             value = ramp(agreement, a.agreement_bad, a.agreement_good) * ramp(orientation, a.orientation_bad, a.orientation_good)
             flagged = value < a.warn_below
