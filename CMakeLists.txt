@@ -135,8 +135,14 @@ if(RFCORR_BUILD_TESTS)
   add_test(NAME data.unpack
            COMMAND ${CMAKE_SOURCE_DIR}/scripts/unpack-test-data.sh ${RFCORR_SHARED_DATA} ${CMAKE_BINARY_DIR}/data)
   set_tests_properties(data.unpack PROPERTIES FIXTURES_SETUP test_data SKIP_REGULAR_EXPRESSION "RFCORR-SKIP")
-  catch_discover_tests(rfcorr_tests
+  catch_discover_tests(rfcorr_tests TEST_SPEC "~[slow]"
     PROPERTIES FIXTURES_REQUIRED test_data SKIP_REGULAR_EXPRESSION "RFCORR-SKIP" TIMEOUT 900)
+  # The tests tagged [slow] (skipped unless RFCORR_SLOW_TESTS=1) take up to half an hour on a loaded machine:
+  # their own entry, with a timeout of an hour (a test's TIMEOUT property overrides ctest --timeout).
+  cmake_policy(SET CMP0110 NEW)  # a test name with spaces and parentheses, as Catch2's own
+  add_test(NAME "tosca-quick's results are the recorded ones (with RFCORR_SLOW_TESTS=1)" COMMAND rfcorr_tests "[slow]")
+  set_tests_properties("tosca-quick's results are the recorded ones (with RFCORR_SLOW_TESTS=1)" PROPERTIES
+    FIXTURES_REQUIRED test_data SKIP_REGULAR_EXPRESSION "RFCORR-SKIP" TIMEOUT 3600)
 endif()
 
 # three.js for rfcorr-colorize --html, fetched from the npm registry by scripts/install-deps.sh into the

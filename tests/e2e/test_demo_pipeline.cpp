@@ -68,7 +68,7 @@ TEST_CASE("tosca-quick's results are the recorded ones (with RFCORR_SLOW_TESTS=1
   const char* slow = std::getenv("RFCORR_SLOW_TESTS");
   if (!slow || std::string(slow) != "1") {
     std::cout << "RFCORR-SKIP: tosca-quick runs only with RFCORR_SLOW_TESTS=1 (7 to 20 minutes on 2 cores; "
-                 "ctest --timeout 3600 -R tosca-quick)" << std::endl;
+                 "ctest -R tosca-quick)" << std::endl;
     return;
   }
   RFCORR_REQUIRE_DATA("tosca/wolf2.off");
