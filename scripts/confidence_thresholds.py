@@ -71,7 +71,8 @@ def main():
             sys.exit(f"confidence_thresholds.py: {folder}: not a folder")
         row = [0, 0, 0, 0]
         for method, map_path, within, agreement, orientation in maps_of(folder):
-            identity = (os.stat(map_path).st_dev, os.stat(map_path).st_ino)
+            stat = os.stat(map_path)
+            identity = (stat.st_dev, stat.st_ino)
             if identity in seen:
                 continue
             seen.add(identity)

@@ -15,7 +15,6 @@
 #include "eval/inputs.hpp"
 #include "forest/forest.hpp"
 #include "io/artifact.hpp"
-#include "mesh/stretch.hpp"
 #include "io/output.hpp"
 #include "match/prediction_file.hpp"
 #include "stage/cli.hpp"
@@ -218,9 +217,8 @@ int main(int argc, char** argv) {
         with_copies.push_back(training[i]);
         if (!label_specs.empty()) labels_with_copies.push_back(label_specs[i]);
         for (int c = 1; c <= train.augment; ++c) {
-          const auto factors = mesh::stretch_factors(std::uint64_t(train.augment_seed), training[i].name, c,
-                                                     train.augment_girth, train.augment_length);
-          with_copies.push_back(api::cached_shape(train_paths[i], spectrum_options, wks_options, cache, factors));
+          with_copies.push_back(api::cached_shape(train_paths[i], spectrum_options, wks_options, cache,
+                                                  train.copy_factors(training[i].name, c)));
           if (!label_specs.empty()) labels_with_copies.push_back(label_specs[i]);
         }
       }

@@ -5,6 +5,8 @@
 //
 // rfcorr-wks, rfcorr-fps and rfcorr-train call them too; tests/python compares the Python calls with the
 // stages' artifacts bit for bit.
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "geodesic/solver.hpp"
 #include "forest/forest.hpp"
 #include "mesh/mesh.hpp"
+#include "mesh/stretch.hpp"
 #include "sampling/fps.hpp"
 #include "spectral/spectrum.hpp"
 #include "wks/wks.hpp"
@@ -98,6 +101,11 @@ struct TrainSection {
           "[1 / this, this]")
         .at_least(1);
     s.add("augment_seed", &augment_seed, "seed of the copies' factors (with the shape's name and the copy)").at_least(0);
+  }
+  /// The stretch factors of copy `copy` (1, 2, ..., augment) of the training shape `name`: what the plans and
+  /// rfcorr-match both train on (mesh::stretch_factors with this section's seed and ranges).
+  std::array<double, 3> copy_factors(const std::string& name, int copy) const {
+    return mesh::stretch_factors(std::uint64_t(augment_seed), name, copy, augment_girth, augment_length);
   }
   /// |L|: num_labels, or the vertex count of the first training shape when it is 0.
   int resolved_num_labels(int first_shape_vertices) const {

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "api/steps.hpp"
+#include "config/options.hpp"
 #include "fmap/descriptor_map.hpp"
 #include "fmap/zoomout.hpp"
 #include "io/output.hpp"
@@ -160,6 +162,18 @@ nlohmann::json run_section(const Plan& plan, const Run& r, const std::string& na
   if (r.config.contains(name)) section.update(r.config.at(name));
   return section;
 }
+
+namespace {
+
+/// A run's section as its stages read it: the declared defaults, then the pipeline's and the run's values.
+template <class Options>
+Options run_options(const Plan& plan, const Run& r, const std::string& section) {
+  Options options;
+  config::bind(section, &options).apply_json(run_section(plan, r, section), "run '" + r.id + "'");
+  return options;
+}
+
+}  // namespace
 
 std::string training_of(const Plan& plan, const Run& r) {
   return nlohmann::json{r.train, r.reference, run_section(plan, r, "train"), run_section(plan, r, "labels")}.dump();
@@ -342,7 +356,7 @@ class PlanRuleMaker {
     std::vector<std::string> train_wks;
     // The training set: the WKS tables and, for shapes with their own meshes, the labellings derived from
     // their correspondence files; with train.augment, stretched copies of each shape with its labels.
-    const nlohmann::json train = run_section(plan_, r, "train");
+    const auto train = run_options<api::TrainSection>(plan_, r, "train");
     const auto copies = [&](const std::string& t) { return stretched_copies(t, train); };
     std::vector<std::string> train_deps;
     std::string train_args;
@@ -389,7 +403,7 @@ class PlanRuleMaker {
       train_args = "--wks " + join(train_wks) + " --labels " + join(labels);
     }
     // train.pieces > 1: the trees train in that many calls (on several machines), joined by --merge.
-    const int trees = train.value("num_trees", 15), pieces = std::min(train.value("pieces", 1), trees);
+    const int trees = train.forest.num_trees, pieces = std::min(train.pieces, trees);
     if (pieces <= 1) {
       w_.rule(forest, train_deps, "train", train_args, &r);
     } else {
@@ -408,14 +422,11 @@ class PlanRuleMaker {
 
   /// The WKS tables of the stretched copies of a training shape (train.augment of them), with their rules. A
   /// copy's files are named by its factors, so runs that draw the same copy share it.
-  std::vector<std::string> stretched_copies(const std::string& t, const nlohmann::json& train) {
+  std::vector<std::string> stretched_copies(const std::string& t, const api::TrainSection& train) {
     std::vector<std::string> out;
-    const int count = train.value("augment", 0);
-    const double girth = train.value("augment_girth", 1.2), length = train.value("augment_length", 1.08);
-    const auto seed = std::uint64_t(train.value("augment_seed", 1));
     const Shape& s = plan_.shape(t);
-    for (int c = 1; c <= count; ++c) {
-      const std::string factors = mesh::format_stretch(mesh::stretch_factors(seed, t, c, girth, length));
+    for (int c = 1; c <= train.augment; ++c) {
+      const std::string factors = mesh::format_stretch(train.copy_factors(t, c));
       std::string tag = factors;
       std::replace(tag.begin(), tag.end(), ',', 'x');
       const std::string stem = w_.work() + "/augment/" + t + ".stretch" + tag;
@@ -476,14 +487,11 @@ class PlanRuleMaker {
     const std::string sym = symmetry_of(b), with_sym = sym.empty() ? "" : " --sym " + sym;
     std::vector<std::string> deps = {A, B, start};
     if (!sym.empty()) deps.push_back(sym);
-    const fmap::UnsupervisedOptions method_defaults;
-    const fmap::ZoomOutOptions zoomout_defaults;
-    const nlohmann::json method = run_section(plan_, r, "unsupervised");
-    const int k_start = std::min(method.value("zoomout_k_start", method_defaults.zoomout_k_start),
-                                 run_section(plan_, r, "refine").value("k_end", zoomout_defaults.k_end));
-    const std::string zoomout_keys =
-        " --set refine.k_start=" + std::to_string(k_start) + " --set refine.keep_input_within=" +
-        nlohmann::json(method.value("zoomout_keep_input_within", method_defaults.zoomout_keep_input_within)).dump();
+    const auto method = run_options<fmap::UnsupervisedOptions>(plan_, r, "unsupervised");
+    const int k_start = std::min(method.zoomout_k_start, run_options<fmap::ZoomOutOptions>(plan_, r, "refine").k_end);
+    const std::string zoomout_keys = " --set refine.k_start=" + std::to_string(k_start) +
+                                     " --set refine.keep_input_within=" +
+                                     nlohmann::json(method.zoomout_keep_input_within).dump();
     w_.rule(refined, deps, "refine", "--test " + A + " --reference " + B + " --map " + start + with_sym + zoomout_keys, &r);
     maps[Method::kUnsupervised] = {refined, "map"};
     if (plan_.has(Method::kChosen)) {

@@ -263,12 +263,6 @@ std::string method_list(const std::vector<Method>& methods) {
   return names.dump();
 }
 
-std::string method_list_text() {
-  std::string text;
-  for (const auto& [name, method] : method_names()) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
-
 bool Plan::has(Method m) const { return std::find(methods.begin(), methods.end(), m) != methods.end(); }
 
 const Shape& Plan::shape(const std::string& name) const {

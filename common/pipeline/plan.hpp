@@ -23,9 +23,6 @@ const config::EnumNames<Method>& method_names();
 /// The name of a method ("regularized").
 const std::string& method_name(Method method);
 
-/// Every method's name, for messages: "forest, regularized, ...".
-std::string method_list_text();
-
 /// The names of `methods` as a JSON list, for messages: ["forest","regularized"].
 std::string method_list(const std::vector<Method>& methods);
 
