@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mesh/geometry.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -21,7 +22,15 @@ match::SparseMatches game_matches(const match::MatchingProblem& problem, const s
                                   const ShapeSolvers& solvers) {
   auto candidates = match::predicted_candidates(problem, C_pred, samples, options.max_candidates_per_sample,
                                                 options.min_probability);
-  return match::sparse_matching(std::move(candidates), samples, *solvers.M, *solvers.R, options);
+  match::SparseMatchingOptions used = options;
+  if (used.scale_search_min < 1) {
+    const double rim_M = mesh::boundary_length(problem.M.mesh), rim_R = mesh::boundary_length(problem.R.mesh);
+    const bool part = rim_M > rim_R + options.scale_search_boundary;
+    log::info("boundary of M " + std::to_string(rim_M) + ", of R " + std::to_string(rim_R) +
+              (part ? ": M may be a part, its distance scale is searched" : ": M is taken as whole (distance scale 1)"));
+    if (!part) used.scale_search_min = 1;
+  }
+  return match::sparse_matching(std::move(candidates), samples, *solvers.M, *solvers.R, used);
 }
 
 fmap::RegularizedMap regularized_map(const match::MatchingProblem& problem, const Eigen::MatrixXd& C_pred,
@@ -32,7 +41,7 @@ fmap::RegularizedMap regularized_map(const match::MatchingProblem& problem, cons
   return fmap::regularize(C_pred, problem.M.eigenvectors, problem.M.mass, problem.R.eigenvectors, problem.R.mass,
                           matches.p, matches.q, matches.weight, any ? solvers.M.get() : nullptr,
                           any ? solvers.R.get() : nullptr, options, &problem.R.mesh.F, &problem.M.mesh,
-                          &problem.R.mesh);
+                          &problem.R.mesh, matches.distance_scale);
 }
 
 fmap::SideDecision decide_side(std::vector<int>& map, const spectral::Spectrum& M, const spectral::Spectrum& R,

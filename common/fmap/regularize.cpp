@@ -77,7 +77,7 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
                           const std::vector<int>& q, const std::vector<double>& w,
                           const geodesic::DistanceSolver* solver_M, const geodesic::DistanceSolver* solver_R,
                           const RegularizeOptions& o, const mesh::Faces* faces_R, const mesh::TriMesh* mesh_M,
-                          const mesh::TriMesh* mesh_R) {
+                          const mesh::TriMesh* mesh_R, double distance_scale_M) {
   config::validate("fmap", o, "regularisation");
   const int available = int(std::min({C_pred.rows(), C_pred.cols(), phi_M.cols(), phi_R.cols()}));
   const int k = o.num_eigenpairs > 0 ? o.num_eigenpairs : available;
@@ -91,7 +91,7 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
   log::Timer timer;
   if (!p.empty()) {
     if (!solver_M || !solver_R) throw Error(ExitCode::kInternal, "regularize: matches but no distance solvers");
-    const Eigen::MatrixXd F_p = landmark_functions(solver_M->distances(p), o);
+    const Eigen::MatrixXd F_p = landmark_functions(distance_scale_M * solver_M->distances(p), o);
     const Eigen::MatrixXd F_q = landmark_functions(solver_R->distances(q), o);
     Eigen::MatrixXd D_p = project(phi_M, mass_M, F_p, k);
     Eigen::MatrixXd D_q = project(phi_R, mass_R, F_q, k);

@@ -62,11 +62,15 @@ struct RegularizedMap {
 /// @param[in] p, q, w   matched vertices of M and R with their weights
 /// @param[in] solver_M, solver_R  distances on both shapes (may be null when there are no matches)
 /// @param[in] mesh_M, mesh_R  the (oriented) meshes, needed when options.orientation_weight > 0
+/// @param[in] distance_scale_M  factor on M's distances so that they agree with R's (SparseMatches::distance_scale:
+///                    about sqrt(share) for a part of R scaled to unit area), so that the landmark bumps of both
+///                    shapes have one width on the surface
 RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, const Eigen::VectorXd& mass_M,
                           const Basis& phi_R, const Eigen::VectorXd& mass_R, const std::vector<int>& p,
                           const std::vector<int>& q, const std::vector<double>& w,
                           const geodesic::DistanceSolver* solver_M, const geodesic::DistanceSolver* solver_R,
                           const RegularizeOptions& options, const mesh::Faces* faces_R = nullptr,
-                          const mesh::TriMesh* mesh_M = nullptr, const mesh::TriMesh* mesh_R = nullptr);
+                          const mesh::TriMesh* mesh_M = nullptr, const mesh::TriMesh* mesh_R = nullptr,
+                          double distance_scale_M = 1);
 
 }  // namespace rfcorr::fmap

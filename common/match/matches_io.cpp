@@ -19,6 +19,7 @@ void write_matches(const io::Group& root, const SparseMatches& m, const MatchesR
   io::write_vector(root, "round", as_vector(m.round));
   io::write_attr(root, "num_candidates", int64_t(m.num_candidates));
   io::write_attr(root, "num_targets", int64_t(m.num_targets));
+  io::write_attr(root, "distance_scale", m.distance_scale);
   io::write_attr(root, "num_samples", int64_t(record.num_samples));
   io::write_attr(root, "reference_free", int64_t(record.reference_free));
   io::write_attr(root, "geodesic_method", record.geodesic_method);
@@ -44,6 +45,12 @@ SparseMatches read_matches(const std::string& path, int num_vertices_M, int num_
     m.p.push_back(p[i]);
     m.q.push_back(q[i]);
     m.weight.push_back(w[i]);
+  }
+  // Artifacts from before the scale search hold no scale: theirs was 1.
+  if (io::has_attr(r.root(), "distance_scale")) {
+    m.distance_scale = io::read_attr_double(r.root(), "distance_scale");
+    if (!std::isfinite(m.distance_scale) || m.distance_scale <= 0)
+      throw InputError(path, "attribute distance_scale", std::to_string(m.distance_scale) + ": must be finite and > 0");
   }
   return m;
 }

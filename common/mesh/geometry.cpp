@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "util/error.hpp"
@@ -21,6 +23,19 @@ Eigen::VectorXd face_areas(const TriMesh& mesh) {
 }
 
 double surface_area(const TriMesh& mesh) { return face_areas(mesh).sum(); }
+
+double boundary_length(const TriMesh& mesh) {
+  std::map<std::pair<int, int>, int> uses;
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    if (a == b || b == c || a == c) continue;
+    for (auto [i, j] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) ++uses[{std::min(i, j), std::max(i, j)}];
+  }
+  double length = 0;
+  for (const auto& [edge, count] : uses)
+    if (count == 1) length += (mesh.V.row(edge.first) - mesh.V.row(edge.second)).norm();
+  return length;
+}
 
 double unit_area_scale(const TriMesh& mesh) {
   const double area = surface_area(mesh);

@@ -14,6 +14,11 @@ Eigen::VectorXd face_areas(const TriMesh& mesh);
 /// Total surface area (sum of face_areas).
 double surface_area(const TriMesh& mesh);
 
+/// Total length of the boundary: the edges that exactly one face uses (faces naming a vertex twice left out).
+/// A closed surface has none; a cut or holed part of one has the cut's or the holes' rims.
+/// @param[in] mesh  mesh with in-range indices (a point cloud: 0)
+double boundary_length(const TriMesh& mesh);
+
 /// The factor s = 1 / sqrt(area) that brings the mesh to unit total area.
 /// @throws NumericalError when the area is zero or not finite
 double unit_area_scale(const TriMesh& mesh);

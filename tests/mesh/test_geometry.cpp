@@ -38,6 +38,23 @@ TEST_CASE("geometry: face and surface areas in closed form", "[mesh][geometry]")
   CHECK(mesh::surface_area(cube()) == Approx(6.0));
 }
 
+TEST_CASE("geometry: boundary length in closed form: none on a closed cube, the rim of an open one", "[mesh][geometry]") {
+  mesh::TriMesh m = cube();
+  CHECK(mesh::boundary_length(m) == 0);
+  // Without its last quad (two triangles) the cube has a square rim of four unit edges.
+  mesh::TriMesh open = m;
+  open.F.conservativeResize(10, 3);
+  CHECK(mesh::boundary_length(open) == Approx(4.0));
+  // Scaled by 2.5: the rim is 2.5 times longer. A face naming a vertex twice neither opens nor closes anything.
+  open.V *= 2.5;
+  open.F.conservativeResize(11, 3);
+  open.F.row(10) << 0, 0, 1;
+  CHECK(mesh::boundary_length(open) == Approx(10.0));
+  mesh::TriMesh cloud;
+  cloud.V = m.V;
+  CHECK(mesh::boundary_length(cloud) == 0);
+}
+
 TEST_CASE("geometry: scale_to_unit_area returns s = 1/sqrt(area) and leaves area 1", "[mesh][geometry]") {
   mesh::TriMesh m = cube();
   m.V = (m.V * 3.7).rowwise() + Eigen::RowVector3d(1, -2, 5);  // area 6 * 3.7^2
