@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fmap/orientation.hpp"
+#include "mesh/geometry.hpp"
 #include "sampling/fps.hpp"
 #include "util/error.hpp"
 
@@ -53,10 +54,19 @@ void ConfidenceOptions::declare(config::OptionSet& s) {
   s.add("confidence_orientation_smoothing", &orientation_smoothing,
         "eigenpairs on which the orientation score of the confidence smooths the mapped positions")
       .at_least(1);
+  s.add("confidence_part_scale_min", &part_scale_min,
+        "for a test shape with more boundary than the target (a part, enlarged at unit area), compare its "
+        "distances at the factor in 1 .. this (steps of 0.05) that agrees best; 1 = never")
+      .above(0)
+      .at_most(1);
+  s.add("confidence_part_boundary", &part_boundary,
+        "a test shape whose boundary is longer than the target's by this (unit-area lengths) may be a part")
+      .at_least(0);
 }
 
-MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
-                                        const ConfidenceOptions& o) {
+namespace {
+MapConfidence confidence_at_scale(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
+                                  const ConfidenceOptions& o, double scale) {
   const Eigen::Index S = D_M.rows();
   if (D_M.cols() != S || D_R.rows() != S || D_R.cols() != S)
     throw Error(ExitCode::kInternal, "confidence_from_distances: the distance matrices differ in size");
@@ -71,7 +81,7 @@ MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen:
     int agree = 0, partners = 0;
     for (Eigen::Index b = 0; b < S; ++b) {
       if (a == b) continue;
-      const double dm = D_M(a, b), dr = D_R(a, b);
+      const double dm = scale * D_M(a, b), dr = D_R(a, b);
       ++partners;
       if (std::isfinite(dm) && std::isfinite(dr)) distortion += std::abs(dm - dr), ++finite_pairs;
       // Unreachable (another component) never agrees.
@@ -91,7 +101,22 @@ MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen:
   };
   c.value = ramp(c.pair_agreement, o.agreement_bad, o.agreement_good) *
             ramp(orientation, o.orientation_bad, o.orientation_good);
+  c.distance_scale = scale;
   return c;
+}
+}  // namespace
+
+MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
+                                        const ConfidenceOptions& o, double scale_min) {
+  MapConfidence best = confidence_at_scale(D_M, D_R, orientation, o, 1.0);
+  const int num_scales = 1 + int(std::floor((1.0 - scale_min) / 0.05 + 1e-9));
+  for (int i = 1; i < num_scales; ++i) {
+    MapConfidence c = confidence_at_scale(D_M, D_R, orientation, o, 1.0 - 0.05 * i);
+    // Of equal agreements (the tolerance admits a range of scales), the scale that fits the distances best.
+    if (c.pair_agreement > best.pair_agreement || (c.pair_agreement == best.pair_agreement && c.distortion < best.distortion))
+      best = c;
+  }
+  return best;
 }
 
 MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const Eigen::VectorXd& mass_M,
@@ -115,7 +140,8 @@ MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const E
   const Eigen::MatrixXd D_R = geodesic::pairwise_distances(solver_R, images, true);
   const int smoothing = std::min<int>(o.orientation_smoothing, int(phi_M.cols()));
   const double orientation = orientation_score(M, phi_M, mass_M, R, T, smoothing).global;
-  return confidence_from_distances(D_M, D_R, orientation, o);
+  const bool part = o.part_scale_min < 1 && mesh::boundary_length(M) > mesh::boundary_length(R) + o.part_boundary;
+  return confidence_from_distances(D_M, D_R, orientation, o, part ? o.part_scale_min : 1.0);
 }
 
 std::string describe(const MapConfidence& c) {

@@ -33,6 +33,12 @@ struct ConfidenceOptions {
   double orientation_bad = -0.1;     ///< score at and below which the map counts as mirrored (confidence 0)
   double warn_below = 0.7;           ///< the stages warn on stderr when a map's confidence is lower (docs/confidence.md)
   int orientation_smoothing = 30;    ///< eigenpairs the orientation score smooths the mapped positions on
+  /// A part of the target (a cut or holed scan) is enlarged by 1 / sqrt(its share) at unit area, so its
+  /// distances are too long and a right map of it would count as wrong. For a test shape whose boundary is
+  /// longer than the target's by more than part_boundary (unit-area lengths, as gtmatch.scale_search_boundary),
+  /// M's distances are compared at the factor in 1, 0.95, ... part_scale_min that agrees best. 1: never.
+  double part_scale_min = 0.6;
+  double part_boundary = 0.1;  ///< see part_scale_min
   void declare(config::OptionSet& s);
 };
 
@@ -44,6 +50,7 @@ struct MapConfidence {
   double distortion = 0;       ///< mean |d_M - d_R| over the sample pairs (sqrt(area) units; finer than the
                                ///< fractions for telling two good maps of one pair apart)
   double orientation = 0;      ///< global orientation score of the map, in [-1, 1]
+  double distance_scale = 1;   ///< the factor on M's distances they were compared at (below 1 for a part)
   int num_samples = 0;
   bool flagged = false;        ///< value < the warn_below it was judged by: reported as probably wrong
 };
@@ -64,8 +71,10 @@ MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const E
 /// The same from distances already computed: D_M among the samples, D_R among their images.
 /// @param[in] D_M, D_R      S x S
 /// @param[in] orientation   the map's global orientation score
+/// @param[in] scale_min     M's distances are compared at the factor in 1, 0.95, ... scale_min whose pair
+///                          agreement is highest (1: as they are)
 MapConfidence confidence_from_distances(const Eigen::MatrixXd& D_M, const Eigen::MatrixXd& D_R, double orientation,
-                                        const ConfidenceOptions& options);
+                                        const ConfidenceOptions& options, double scale_min = 1);
 
 /// Which of several maps of one matching (M -> R, their confidences computed at the same samples of M) to
 /// trust most, without ground truth: among the maps whose value is within `tie` of the highest, the one of the

@@ -95,6 +95,7 @@ void write_confidence(const io::Group& root, const MapConfidence& c) {
   io::write_attr(root, "confidence_pair_agreement", c.pair_agreement);
   io::write_attr(root, "confidence_distortion", c.distortion);
   io::write_attr(root, "confidence_orientation", c.orientation);
+  io::write_attr(root, "confidence_distance_scale", c.distance_scale);
   io::write_attr(root, "confidence_samples", int64_t(c.num_samples));
   io::write_attr(root, "confidence_flagged", int64_t(c.flagged));
 }
@@ -107,6 +108,8 @@ bool read_confidence(const io::Group& root, MapConfidence& c) {
   c.distortion = io::read_attr_double(root, "confidence_distortion");
   c.orientation = io::read_attr_double(root, "confidence_orientation");
   c.num_samples = int(io::read_attr_int(root, "confidence_samples"));
+  // Maps from before the part scale hold none: theirs was 1.
+  if (io::has_attr(root, "confidence_distance_scale")) c.distance_scale = io::read_attr_double(root, "confidence_distance_scale");
   c.flagged = io::read_attr_int(root, "confidence_flagged") != 0;
   return true;
 }

@@ -128,3 +128,32 @@ TEST_CASE("the most trusted of several maps: the highest confidence, then the lo
   CHECK(fmap::most_trusted({c(0.5, 0.03), c(0.5, 0.03)}, 0.05) == 0);   // the first of equals
   CHECK_THROWS(fmap::most_trusted({}, 0.05));
 }
+
+TEST_CASE("confidence from distances: a part's enlarged distances agree at its scale, and only where allowed",
+          "[fmap]") {
+  // Ten points on a line, 0.2 apart on the target; the test shape is a part of 60% of the area, enlarged by
+  // 1 / sqrt(0.6) = 1.29 at unit area, mapped right.
+  const int n = 10;
+  Eigen::MatrixXd D_M(n, n), D_R(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) D_R(a, b) = 0.2 * std::abs(a - b), D_M(a, b) = D_R(a, b) / std::sqrt(0.6);
+  fmap::ConfidenceOptions o;
+  const auto as_is = fmap::confidence_from_distances(D_M, D_R, 1.0, o);
+  const auto searched = fmap::confidence_from_distances(D_M, D_R, 1.0, o, 0.6);
+  INFO(fmap::describe(as_is) << " | " << fmap::describe(searched));
+  CHECK(as_is.distance_scale == 1);
+  CHECK(as_is.pair_agreement < 0.75);  // pairs over 0.5 apart differ by more than 0.05 + 15%
+  CHECK(as_is.value == 0);
+  CHECK(searched.pair_agreement == 1);
+  CHECK(searched.value == 1);
+  // sqrt(0.6) = 0.775: of the scales that agree, the one of the least distortion, in steps of 0.05
+  CHECK(std::abs(searched.distance_scale - std::sqrt(0.6)) <= 0.025 + 1e-12);
+  // A wrong map of the part does not become right at any scale: a reversed half.
+  Eigen::MatrixXd D_wrong = D_R;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      const double ya = a < n / 2 ? a : 3 * n / 2 - 1 - a, yb = b < n / 2 ? b : 3 * n / 2 - 1 - b;
+      D_wrong(a, b) = 0.2 * std::abs(ya - yb);
+    }
+  CHECK(fmap::confidence_from_distances(D_M, D_wrong, 1.0, o, 0.6).value < 0.5);
+}
