@@ -59,19 +59,9 @@ ZoomOutMap zoomout_map(const spectral::Spectrum& M, const spectral::Spectrum& R,
   ZoomOutMap z;
   if (sym && options.orientation_at != fmap::OrientationAt::kAfter)
     z.before = decide_side(start, M, R, *sym, options.orientation, "before ZoomOut");
-  // A part (more boundary than R: refine.confidence_part_boundary) under partial ZoomOut can fold the map
-  // along its rim, and the orientation score of the folded map then judged right maps mirrored (FAUST_r
-  // parts: 4 of 100 flipped whole from 50-59% to 3-13% within 0.05); the side decided before it stays.
-  const bool partial = options.partial_below > 0 &&
-                       mesh::boundary_length(M.mesh) > mesh::boundary_length(R.mesh) + options.confidence.part_boundary &&
-                       fmap::image_share(start, &R.mesh) < options.partial_below;
   z.map = fmap::zoomout(start, M.eigenvectors, M.mass, R.eigenvectors, options, &z.C, &R.mesh);
-  if (sym && options.orientation_at != fmap::OrientationAt::kBefore) {
-    if (partial)
-      log::info("orientation after ZoomOut: not decided again for a part (the side decided before stays)");
-    else
-      z.after = decide_side(z.map, M, R, *sym, options.orientation, "after ZoomOut");
-  }
+  if (sym && options.orientation_at != fmap::OrientationAt::kBefore)
+    z.after = decide_side(z.map, M, R, *sym, options.orientation, "after ZoomOut");
   return z;
 }
 

@@ -48,8 +48,7 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
       .at_least(0.0);
   orientation.declare(s, "");
   s.add_enum("orientation_at", &orientation_at, orientation_at_names(),
-             "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it (not after a partial one), "
-             "or both");
+             "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it, or both");
   confidence.declare(s);
 }
 
