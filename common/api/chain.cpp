@@ -24,9 +24,9 @@ match::SparseMatches game_matches(const match::MatchingProblem& problem, const s
                                                 options.min_probability);
   match::SparseMatchingOptions used = options;
   if (used.scale_search_min < 1) {
-    const double rim_M = mesh::boundary_length(problem.M.mesh), rim_R = mesh::boundary_length(problem.R.mesh);
-    const bool part = rim_M > rim_R + options.scale_search_boundary;
-    log::info("boundary of M " + std::to_string(rim_M) + ", of R " + std::to_string(rim_R) +
+    const double extra = mesh::extra_boundary_length(problem.M.mesh, problem.R.mesh);
+    const bool part = extra > options.scale_search_boundary;
+    log::info("boundary of M longer than R's by " + std::to_string(extra) +
               (part ? ": M may be a part, its distance scale is searched" : ": M is taken as whole (distance scale 1)"));
     if (!part) used.scale_search_min = 1;
   }

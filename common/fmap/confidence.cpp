@@ -140,7 +140,7 @@ MapConfidence map_confidence(const mesh::TriMesh& M, const Basis& phi_M, const E
   const Eigen::MatrixXd D_R = geodesic::pairwise_distances(solver_R, images, true);
   const int smoothing = std::min<int>(o.orientation_smoothing, int(phi_M.cols()));
   const double orientation = orientation_score(M, phi_M, mass_M, R, T, smoothing).global;
-  const bool part = o.part_scale_min < 1 && mesh::boundary_length(M) > mesh::boundary_length(R) + o.part_boundary;
+  const bool part = o.part_scale_min < 1 && mesh::extra_boundary_length(M, R) > o.part_boundary;
   return confidence_from_distances(D_M, D_R, orientation, o, part ? o.part_scale_min : 1.0);
 }
 

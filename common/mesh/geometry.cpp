@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstdint>
+#include <utility>
+#include <vector>
 #include <sstream>
 
 #include "util/error.hpp"
@@ -25,17 +27,27 @@ Eigen::VectorXd face_areas(const TriMesh& mesh) {
 double surface_area(const TriMesh& mesh) { return face_areas(mesh).sum(); }
 
 double boundary_length(const TriMesh& mesh) {
-  std::map<std::pair<int, int>, int> uses;
+  // Undirected edges as sorted keys (min << 32 | max): an edge of one face appears once.
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * size_t(mesh.num_faces()));
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
     if (a == b || b == c || a == c) continue;
-    for (auto [i, j] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) ++uses[{std::min(i, j), std::max(i, j)}];
+    for (auto [i, j] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
+      edges.push_back((std::uint64_t(std::min(i, j)) << 32) | std::uint64_t(std::max(i, j)));
   }
+  std::sort(edges.begin(), edges.end());
   double length = 0;
-  for (const auto& [edge, count] : uses)
-    if (count == 1) length += (mesh.V.row(edge.first) - mesh.V.row(edge.second)).norm();
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) length += (mesh.V.row(int(edges[i] >> 32)) - mesh.V.row(int(edges[i] & 0xffffffffu))).norm();
+    i = j;
+  }
   return length;
 }
+
+double extra_boundary_length(const TriMesh& M, const TriMesh& R) { return boundary_length(M) - boundary_length(R); }
 
 double unit_area_scale(const TriMesh& mesh) {
   const double area = surface_area(mesh);

@@ -19,6 +19,11 @@ double surface_area(const TriMesh& mesh);
 /// @param[in] mesh  mesh with in-range indices (a point cloud: 0)
 double boundary_length(const TriMesh& mesh);
 
+/// How much longer M's boundary is than R's (boundary_length(M) - boundary_length(R)): a cut or holed part of
+/// R has its rims beyond R's own, a whole shape about none (the test for "M may be a part of R").
+/// @param[in] M, R  meshes in the same units (unit area after the spectrum stage)
+double extra_boundary_length(const TriMesh& M, const TriMesh& R);
+
 /// The factor s = 1 / sqrt(area) that brings the mesh to unit total area.
 /// @throws NumericalError when the area is zero or not finite
 double unit_area_scale(const TriMesh& mesh);
