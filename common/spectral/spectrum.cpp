@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/artifact.hpp"
+#include "geodesic/point_index.hpp"
 #include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
@@ -111,6 +112,100 @@ LaplacianProblem point_cloud_problem(const mesh::TriMesh& cloud, const SpectrumO
   return p;
 }
 
+
+// The components of the operator's graph (the pattern of W) holding less than `min_share` of its mass; the
+// largest is kept whatever its share.
+struct SmallComponents {
+  std::vector<int> kept_index;  ///< per operator vertex: its row in the reduced problem, -1 when left out
+  int num_vertices = 0;         ///< operator vertices left out
+  int num_components = 0;       ///< components left out
+  int kept_components = 0;
+};
+
+SmallComponents small_components(const LaplacianProblem& p, double min_share) {
+  const int n = p.num_operator_vertices();
+  std::vector<int> component(size_t(n), -1);
+  std::vector<double> mass;
+  std::vector<int> stack;
+  for (int first = 0; first < n; ++first) {
+    if (component[size_t(first)] >= 0) continue;
+    const int c = int(mass.size());
+    mass.push_back(0);
+    component[size_t(first)] = c;
+    stack.push_back(first);
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      mass[size_t(c)] += p.mass(v);
+      for (SparseMatrix::InnerIterator it(p.W, v); it; ++it)
+        if (component[size_t(it.row())] < 0) {
+          component[size_t(it.row())] = c;
+          stack.push_back(int(it.row()));
+        }
+    }
+  }
+  SmallComponents small;
+  const double total = p.mass.sum();
+  const size_t largest = size_t(std::max_element(mass.begin(), mass.end()) - mass.begin());
+  std::vector<char> keep(mass.size());
+  for (size_t c = 0; c < mass.size(); ++c) {
+    keep[c] = c == largest || mass[c] >= min_share * total;
+    ++(keep[c] ? small.kept_components : small.num_components);
+  }
+  small.kept_index.assign(size_t(n), -1);
+  int next = 0;
+  for (int v = 0; v < n; ++v) {
+    if (keep[size_t(component[size_t(v)])])
+      small.kept_index[size_t(v)] = next++;
+    else
+      ++small.num_vertices;
+  }
+  return small;
+}
+
+// The problem restricted to the kept vertices (W and mass only: what the eigensolver needs).
+LaplacianProblem without_small_components(const LaplacianProblem& p, const SmallComponents& small) {
+  const int m = p.num_operator_vertices() - small.num_vertices;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(size_t(p.W.nonZeros()));
+  LaplacianProblem r;
+  r.mass.resize(m);
+  for (int v = 0; v < int(p.W.outerSize()); ++v) {
+    const int col = small.kept_index[size_t(v)];
+    if (col < 0) continue;
+    r.mass(col) = p.mass(v);
+    for (SparseMatrix::InnerIterator it(p.W, v); it; ++it) entries.emplace_back(small.kept_index[size_t(it.row())], col, it.value());
+  }
+  r.W.resize(m, m);
+  r.W.setFromTriplets(entries.begin(), entries.end());
+  r.num_components = small.kept_components;
+  r.laplacian = p.laplacian;
+  return r;
+}
+
+// The eigenvectors of the kept vertices extended to every operator vertex: a left-out one takes the row of
+// the kept vertex nearest to it in R^3.
+Eigen::MatrixXd with_small_components(const Eigen::MatrixXd& kept, const LaplacianProblem& p,
+                                      const SmallComponents& small) {
+  const int n = p.num_operator_vertices();
+  geodesic::PointIndex::Points positions(n, 3);
+  std::vector<char> placed(size_t(n), 0);
+  for (int i = 0; i < p.mesh.num_vertices(); ++i) {
+    const int w = p.welded.empty() ? i : p.welded[size_t(i)];
+    if (!placed[size_t(w)]) positions.row(w) = p.mesh.V.row(i);
+    placed[size_t(w)] = 1;
+  }
+  geodesic::PointIndex::Points kept_positions(kept.rows(), 3);
+  for (int v = 0; v < n; ++v)
+    if (small.kept_index[size_t(v)] >= 0) kept_positions.row(small.kept_index[size_t(v)]) = positions.row(v);
+  const geodesic::PointIndex index(std::move(kept_positions));
+  Eigen::MatrixXd all(n, kept.cols());
+  for (int v = 0; v < n; ++v) {
+    const int row = small.kept_index[size_t(v)];
+    all.row(v) = kept.row(row >= 0 ? row : index.nearest(positions.row(v).data()).first);
+  }
+  return all;
+}
 }  // namespace
 
 void check_residual(double residual, const std::string& name) {
@@ -165,9 +260,23 @@ LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const Spectru
   return make_laplacian_problem(mesh, options.mass, name);
 }
 
-Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& options, const std::string& name) {
-  const int n = problem.num_operator_vertices(), k = options.num_eigenpairs;
+Spectrum solve_spectrum(const LaplacianProblem& full, const SpectrumOptions& options, const std::string& name) {
   config::validate("spectrum", options, name);  // the declared rules (k >= 2, ncv > k, ...), whoever set the values
+  // Specks (marching-cubes islands, scanner debris) would each take a zero eigenvalue and an indicator
+  // eigenvector, pushing the surface's eigenfunctions out of the first k and breaking the correspondence of
+  // basis indices between shapes that functional maps rely on.
+  const SmallComponents small = small_components(full, options.min_component_share);
+  LaplacianProblem reduced;
+  if (small.num_vertices > 0) {
+    reduced = without_small_components(full, small);
+    std::ostringstream m;
+    m << name << ": " << small.num_components << " of its components hold less than " << options.min_component_share
+      << " of the area (spectrum.min_component_share): their " << small.num_vertices
+      << " vertices take the eigenvector values of the nearest vertex of the rest";
+    log::info(m.str());
+  }
+  const LaplacianProblem& problem = small.num_vertices > 0 ? reduced : full;
+  const int n = problem.num_operator_vertices(), k = options.num_eigenpairs;
   if (n <= k)
     throw InputError(name, "", std::to_string(n) + " vertices are too few for " + std::to_string(k) +
                                    " eigenpairs (spectrum.num_eigenpairs must be below the vertex count)");
@@ -214,27 +323,29 @@ Spectrum solve_spectrum(const LaplacianProblem& problem, const SpectrumOptions& 
     throw NumericalError(m.str());
   }
   Spectrum s;
-  s.mesh = problem.mesh;
-  s.scale = problem.scale;
-  s.area = problem.area;
+  s.mesh = full.mesh;
+  s.scale = full.scale;
+  s.area = full.area;
   s.num_components = problem.num_components;
+  s.small_component_vertices = small.num_vertices;
   s.eigenvalues = std::move(d.values);
-  s.laplacian = problem.laplacian;
+  s.laplacian = full.laplacian;
   s.stats = d.stats;
-  if (problem.welded.empty()) {
+  if (small.num_vertices > 0) d.vectors = with_small_components(d.vectors, full, small);
+  if (full.welded.empty()) {
     s.eigenvectors = std::move(d.vectors);
-    s.mass = problem.mass;
+    s.mass = full.mass;
     return s;
   }
   // Every copy of a welded vertex takes its values and an equal share of its mass, so that Phi^T A Phi = I
   // still holds on the mesh's vertices.
-  const int nv = problem.mesh.num_vertices();
+  const int nv = full.mesh.num_vertices();
   s.eigenvectors.resize(nv, d.vectors.cols());
   s.mass.resize(nv);
   for (int i = 0; i < nv; ++i) {
-    const int w = problem.welded[size_t(i)];
+    const int w = full.welded[size_t(i)];
     s.eigenvectors.row(i) = d.vectors.row(w);
-    s.mass(i) = problem.mass(w) / problem.group_size[size_t(w)];
+    s.mass(i) = full.mass(w) / full.group_size[size_t(w)];
   }
   return s;
 }
@@ -270,6 +381,7 @@ void write_spectrum(const io::Group& root, const Spectrum& s) {
   io::write_attr(root, "scale", s.scale);
   io::write_attr(root, "area", s.area);
   io::write_attr(root, "num_components", int64_t(s.num_components));
+  io::write_attr(root, "small_component_vertices", int64_t(s.small_component_vertices));
   io::write_vector(root, "eigenvalues", s.eigenvalues);
   io::write_matrix(root, "eigenvectors", s.eigenvectors.cast<float>().eval());
   io::write_vector(root, "mass", s.mass);
@@ -302,6 +414,8 @@ Spectrum read_spectrum(const std::string& path) {
   s.scale = io::read_attr_double(root, "scale");
   s.area = io::read_attr_double(root, "area");
   s.num_components = int(io::read_attr_int(root, "num_components"));
+  if (io::has_attr(root, "small_component_vertices"))
+    s.small_component_vertices = int(io::read_attr_int(root, "small_component_vertices"));
   // Artifacts written before the robust Laplacian existed have no such attribute: cotangent.
   if (io::has_attr(root, "laplacian")) s.laplacian = io::read_attr_string(root, "laplacian");
   s.eigenvalues = io::read_vector<double>(root, "eigenvalues");

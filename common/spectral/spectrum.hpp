@@ -32,6 +32,7 @@ struct SpectrumOptions {
   MassType mass = MassType::kBarycentric;
   Factorization factorization = Factorization::kCholmodSimplicial;
   Disconnected disconnected = Disconnected::kWarn;
+  double min_component_share = 0.01;
   bool orient = true;
   LaplacianType laplacian = LaplacianType::kAuto;
   RobustOptions robust;
@@ -76,6 +77,13 @@ struct SpectrumOptions {
                "cholmod-simplicial | cholmod-supernodal | eigen-ldlt");
     s.add_enum("disconnected", &disconnected, disconnected_names(),
                "a mesh of several components (one zero eigenvalue each): warn | error");
+    s.add("min_component_share", &min_component_share,
+          "components holding less than this share of the surface's mass (marching-cubes islands, scanner specks) "
+          "get no eigenpairs of their own: each of their vertices takes the eigenvector values of the nearest vertex "
+          "of the rest, so that the first eigenpairs are the surface's and not a zero per speck (the largest "
+          "component is always kept; 0: every component its own)")
+        .at_least(0)
+        .below(1);
     s.add("orient", &orient,
           "orient the faces of every component consistently, outward by signed volume (mesh/orient.hpp; the "
           "vertex indices and the spectrum do not change, the orientation-aware steps need it)");
@@ -104,6 +112,9 @@ struct Spectrum {
   double scale = 1;              ///< s = 1 / sqrt(original area): original positions = mesh.V / s
   double area = 0;               ///< original surface area
   int num_components = 1;        ///< connected components = number of zero eigenvalues
+  /// Vertices of components below spectrum.min_component_share, which carry their nearest kept vertex's
+  /// eigenvector values and are not counted in num_components.
+  int small_component_vertices = 0;
   Eigen::VectorXd eigenvalues;   ///< k, ascending, of the unit-area mesh
   Eigen::MatrixXd eigenvectors;  ///< #V x k, A-orthonormal (stored as float32)
   Eigen::VectorXd mass;          ///< #V lumped mass of the unit-area mesh
@@ -140,7 +151,9 @@ void check_residual(double residual, const std::string& name);
 LaplacianProblem make_laplacian_problem(const mesh::TriMesh& mesh, const SpectrumOptions& options,
                                         const std::string& name);
 
-/// Solves for the first options.num_eigenpairs eigenpairs.
+/// Solves for the first options.num_eigenpairs eigenpairs. Components holding less than
+/// options.min_component_share of the mass are left out of the eigenproblem, their vertices given the values of
+/// the nearest vertex (in R^3) of the components kept.
 /// @param[in] problem  from make_laplacian_problem
 /// @param[in] options  the "spectrum" section
 /// @param[in] name     the mesh's file name, for messages

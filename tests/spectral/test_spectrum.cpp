@@ -80,6 +80,72 @@ TEST_CASE("the spectrum is invariant to rigid motion and uniform scale, and equi
   }
 }
 
+namespace {
+
+// `m` with a small closed tetrahedron (edge `edge`) beside the vertex `near`, pushed outward by `gap`: a
+// separate component, as marching cubes leaves islands.
+mesh::TriMesh with_speck(const mesh::TriMesh& m, int near, double edge, double gap) {
+  mesh::TriMesh out;
+  const int n = m.num_vertices();
+  out.V.resize(n + 4, 3);
+  out.V.topRows(n) = m.V;
+  const Eigen::RowVector3d c = m.V.row(near) * (1 + gap);
+  const Eigen::Matrix<double, 4, 3> t = (Eigen::Matrix<double, 4, 3>() << 1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1)
+                                            .finished() * (edge / std::sqrt(8.0));
+  for (int i = 0; i < 4; ++i) out.V.row(n + i) = c + t.row(i);
+  out.F.resize(m.num_faces() + 4, 3);
+  out.F.topRows(m.num_faces()) = m.F;
+  const int tf[4][3] = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  for (int f = 0; f < 4; ++f)
+    for (int j = 0; j < 3; ++j) out.F(m.num_faces() + f, j) = n + tf[f][j];
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a speck of a surface gets no eigenpairs: its vertices take their nearest vertex's values",
+          "[spectral]") {
+  const mesh::TriMesh sphere = test::perturbed(test::icosphere(3), 0.02, 21);
+  const int near = 17, n = sphere.num_vertices();
+  const mesh::TriMesh specked = with_speck(sphere, near, 0.01, 0.01);
+  const double share = 1 - mesh::surface_area(sphere) / mesh::surface_area(specked);
+  REQUIRE(share > 0);
+  REQUIRE(share < 1e-4);
+  const spectral::Spectrum alone = spectral::compute_spectrum(sphere, options_with_k(20), "sphere.off");
+  SECTION("below spectrum.min_component_share: the sphere's own spectrum") {
+    const spectral::Spectrum s = spectral::compute_spectrum(specked, options_with_k(20), "specked.off");
+    CHECK(s.num_components == 1);
+    CHECK(s.small_component_vertices == 4);
+    CHECK(std::abs(s.eigenvalues(0)) < 1e-8);
+    // The same surface at a (1 - share) of unit area: eigenvalues larger by 1 / (1 - share).
+    for (int i = 1; i < 20; ++i) CHECK(s.eigenvalues(i) * (1 - share) == Approx(alone.eigenvalues(i)).epsilon(1e-8));
+    const Eigen::VectorXi identity = Eigen::VectorXi::LinSpaced(n, 0, n - 1);
+    spectral::Spectrum sphere_part = s;
+    sphere_part.mesh = sphere;
+    sphere_part.eigenvectors = s.eigenvectors.topRows(n) * std::sqrt(1 - share);
+    sphere_part.eigenvalues = s.eigenvalues * (1 - share);
+    check_same_spectrum(alone, sphere_part, identity, 1e-7);
+    for (int i = n; i < n + 4; ++i) CHECK(s.eigenvectors.row(i) == s.eigenvectors.row(near));
+  }
+  SECTION("spectrum.min_component_share = 0: a zero eigenvalue for the speck") {
+    spectral::SpectrumOptions o = options_with_k(20);
+    o.min_component_share = 0;
+    const spectral::Spectrum s = spectral::compute_spectrum(specked, o, "specked.off");
+    CHECK(s.num_components == 2);
+    CHECK(s.small_component_vertices == 0);
+    CHECK(std::abs(s.eigenvalues(1)) < 1e-8);
+  }
+  SECTION("a component above the share keeps its eigenpairs") {
+    mesh::TriMesh two = with_speck(sphere, near, 0.01, 0.01);
+    two.V.bottomRows(4) = two.V.bottomRows(4) * 1.0;  // the same speck, grown to a third of the area
+    const Eigen::RowVector3d c = two.V.bottomRows(4).colwise().mean();
+    for (int i = n; i < n + 4; ++i) two.V.row(i) = c + (two.V.row(i) - c) * 300.0;
+    const spectral::Spectrum s = spectral::compute_spectrum(two, options_with_k(20), "two.off");
+    CHECK(s.num_components == 2);
+    CHECK(s.small_component_vertices == 0);
+  }
+}
+
 TEST_CASE("a spectrum survives writing and reading, eigenvectors as float32", "[spectral]") {
   const spectral::Spectrum s =
       spectral::compute_spectrum(test::perturbed(test::icosphere(2), 0.05, 12), options_with_k(12), "s.off");

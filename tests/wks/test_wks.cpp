@@ -20,9 +20,10 @@ using namespace rfcorr;
 
 namespace {
 
-spectral::Spectrum spectrum_of(const mesh::TriMesh& m, int k) {
+spectral::Spectrum spectrum_of(const mesh::TriMesh& m, int k, double min_component_share = 0.01) {
   spectral::SpectrumOptions o;
   o.num_eigenpairs = k;
+  o.min_component_share = min_component_share;
   return spectral::compute_spectrum(m, o, "test.off");
 }
 
@@ -244,7 +245,8 @@ TEST_CASE("k values are sorted, deduplicated, completed by the standard WKS and 
 
 TEST_CASE("a shape with a stray component: k counts the modes after every zero mode, so the main part's WKS is its own",
           "[wks]") {
-  // A sphere, and a small tetrahedron far from it (a marching-cubes island): the union's spectrum is the
+  // A sphere, and a small tetrahedron far from it (a marching-cubes island) kept as a component of its own
+  // (spectrum.min_component_share = 0; by default the spectrum leaves it out): the union's spectrum is the
   // sphere's (its area grows by a ten-thousandth) with a second zero eigenvalue and the island's modes far above.
   const mesh::TriMesh sphere = test::perturbed(test::icosphere(3), 0.05, 2);
   mesh::TriMesh both = sphere;
@@ -253,7 +255,7 @@ TEST_CASE("a shape with a stray component: k counts the modes after every zero m
   both.V.bottomRows(4) << 10, 0, 0, 10.01, 0, 0, 10, 0.01, 0, 10, 0, 0.01;
   both.F.conservativeResize(sphere.num_faces() + 4, 3);
   both.F.bottomRows(4) << n, n + 2, n + 1, n, n + 1, n + 3, n, n + 3, n + 2, n + 1, n + 2, n + 3;
-  const auto alone = spectrum_of(sphere, 40), with_island = spectrum_of(both, 40);
+  const auto alone = spectrum_of(sphere, 40), with_island = spectrum_of(both, 40, 0.0);
   REQUIRE(with_island.num_components == 2);
   const auto a = table_of(alone, {5, 9, 17}), b = table_of(with_island, {5, 9, 17});
   CHECK(b.k_values == a.k_values);  // the features a forest of connected shapes knows
