@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "mesh/geometry.hpp"
+#include "api/steps.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -24,10 +24,13 @@ match::SparseMatches game_matches(const match::MatchingProblem& problem, const s
                                                 options.min_probability);
   match::SparseMatchingOptions used = options;
   if (used.scale_search_min < 1) {
-    const double extra = mesh::extra_boundary_length(problem.M.mesh, problem.R.mesh);
-    const bool part = extra > options.scale_search_boundary;
-    log::info("boundary of M longer than R's by " + std::to_string(extra) +
-              (part ? ": M may be a part, its distance scale is searched" : ": M is taken as whole (distance scale 1)"));
+    double extra = 0;
+    const bool part = may_be_part(problem.M, problem.R, options.scale_search_boundary, &extra);
+    if (problem.M.point_cloud() || problem.R.point_cloud())
+      log::info("a point cloud is taken as whole (distance scale 1)");
+    else
+      log::info("boundary of M longer than R's by " + std::to_string(extra) +
+                (part ? ": M may be a part, its distance scale is searched" : ": M is taken as whole (distance scale 1)"));
     if (!part) used.scale_search_min = 1;
   }
   return match::sparse_matching(std::move(candidates), samples, *solvers.M, *solvers.R, used);

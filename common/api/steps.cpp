@@ -7,6 +7,7 @@
 
 #include "fmap/orientation.hpp"
 #include "forest/labelling.hpp"
+#include "mesh/geometry.hpp"
 #include "spectral/mesh_input.hpp"
 #include "geodesic/solver.hpp"
 #include "mesh/read.hpp"
@@ -63,6 +64,13 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
   return table;
 }
 
+bool may_be_part(const spectral::Spectrum& M, const spectral::Spectrum& R, double boundary, double* extra) {
+  const bool cloud = M.point_cloud() || R.point_cloud();
+  const double longer = cloud ? 0.0 : mesh::extra_boundary_length(M.mesh, R.mesh);
+  if (extra) *extra = longer;
+  return !cloud && longer > boundary;
+}
+
 fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
                                          const std::vector<int>& T, const fmap::ConfidenceOptions& options,
                                          const std::string& section, const std::string& what,
@@ -79,8 +87,10 @@ fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spec
   };
   const geodesic::DistanceSolver& solver_M = heat(heat_M, M.mesh, own_M);
   const geodesic::DistanceSolver& solver_R = heat(heat_R, R.mesh, own_R);
+  fmap::ConfidenceOptions used = options;
+  if (!may_be_part(M, R, options.part_boundary)) used.part_scale_min = 1;
   fmap::MapConfidence c =
-      fmap::map_confidence(M.mesh, M.eigenvectors, M.mass, solver_M, R.mesh, solver_R, T, {}, options);
+      fmap::map_confidence(M.mesh, M.eigenvectors, M.mass, solver_M, R.mesh, solver_R, T, {}, used);
   c.flagged = c.value < options.warn_below;
   log::info(what + ": " + fmap::describe(c));
   if (c.flagged) {

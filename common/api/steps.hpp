@@ -44,6 +44,14 @@ void round_as_stored(spectral::Spectrum& spectrum);
 ///         (io::check_output_size), InputError for k values beyond the spectrum
 wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOptions& options, const std::string& name);
 
+/// Whether M may be a part of R (a cut or holed scan), as the game's scale search and the confidence ask:
+/// M's boundary is longer than R's by more than `boundary` (unit-area lengths). A point cloud never is: the
+/// local triangles of its Laplacian leave boundary edges everywhere.
+/// @param[in] M, R      the spectra of the test shape and of the target
+/// @param[in] boundary  gtmatch.scale_search_boundary or the confidence_part_boundary key
+/// @param[out] extra    when not null, M's boundary length minus R's (0 for a point cloud)
+bool may_be_part(const spectral::Spectrum& M, const spectral::Spectrum& R, double boundary, double* extra = nullptr);
+
 /// How far a point map M -> R can be trusted without ground truth (fmap::map_confidence on heat-method
 /// distances among farthest point samples of M), logged as information, and a warning on stderr naming `what`
 /// when it is below options.warn_below: a map that is probably wrong says so.

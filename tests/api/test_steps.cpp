@@ -1,0 +1,71 @@
+#include <catch2/catch.hpp>
+
+#include "api/steps.hpp"
+#include "mesh/geometry.hpp"
+#include "spectral/spectral_test_util.hpp"
+
+using namespace rfcorr;
+
+namespace {
+
+spectral::Spectrum spectrum_of(const mesh::TriMesh& m, const std::string& name) {
+  spectral::SpectrumOptions o;
+  o.num_eigenpairs = 10;
+  return spectral::compute_spectrum(m, o, name);
+}
+
+// The faces of `m` whose corners all lie below the plane z = `height`, the vertices kept (unused ones dropped).
+mesh::TriMesh cut_below(const mesh::TriMesh& m, double height) {
+  std::vector<int> faces, index(size_t(m.num_vertices()), -1);
+  int used = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    bool below = true;
+    for (int j = 0; j < 3; ++j) below = below && m.V(m.F(f, j), 2) < height;
+    if (!below) continue;
+    faces.push_back(f);
+    for (int j = 0; j < 3; ++j)
+      if (index[size_t(m.F(f, j))] < 0) index[size_t(m.F(f, j))] = used++;
+  }
+  mesh::TriMesh cut;
+  cut.V.resize(used, 3);
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (index[size_t(v)] >= 0) cut.V.row(index[size_t(v)]) = m.V.row(v);
+  cut.F.resize(Eigen::Index(faces.size()), 3);
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int j = 0; j < 3; ++j) cut.F(Eigen::Index(i), j) = index[size_t(m.F(faces[i], j))];
+  return cut;
+}
+
+}  // namespace
+
+TEST_CASE("a cut shape may be a part, a whole one and a point cloud are not", "[api]") {
+  const spectral::Spectrum sphere = spectrum_of(test::icosphere(3), "sphere.off");
+  double extra = -1;
+  CHECK_FALSE(api::may_be_part(sphere, sphere, 0.1, &extra));
+  CHECK(extra == 0);
+
+  const spectral::Spectrum cap = spectrum_of(cut_below(test::icosphere(3), 0.5), "cut.off");
+  CHECK(api::may_be_part(cap, sphere, 0.1, &extra));
+  CHECK(extra == Approx(mesh::boundary_length(cap.mesh)));
+  CHECK_FALSE(api::may_be_part(cap, sphere, extra + 0.01));
+
+  // A point cloud is taken as whole, even one whose local triangles have a long boundary (here a real one:
+  // the cloud of the same cap; on scanned clouds the local triangles leave such edges everywhere).
+  const mesh::TriMesh points = test::fibonacci_sphere(1500);
+  mesh::TriMesh cap_points;
+  std::vector<int> kept;
+  for (int v = 0; v < points.num_vertices(); ++v)
+    if (points.V(v, 2) < 0.5) kept.push_back(v);
+  cap_points.V.resize(Eigen::Index(kept.size()), 3);
+  cap_points.N.resize(Eigen::Index(kept.size()), 3);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    cap_points.V.row(Eigen::Index(i)) = points.V.row(kept[i]);
+    cap_points.N.row(Eigen::Index(i)) = points.N.row(kept[i]);
+  }
+  const spectral::Spectrum cloud = spectrum_of(cap_points, "cap.ply");
+  REQUIRE(cloud.point_cloud());
+  CHECK(mesh::boundary_length(cloud.mesh) > 0.1);
+  CHECK_FALSE(api::may_be_part(cloud, sphere, 0.1, &extra));
+  CHECK(extra == 0);
+  CHECK_FALSE(api::may_be_part(cap, cloud, 0.1));
+}
