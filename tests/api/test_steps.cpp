@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "api/chain.hpp"
 #include "api/steps.hpp"
 #include "mesh/geometry.hpp"
 #include "spectral/spectral_test_util.hpp"
@@ -8,9 +9,9 @@ using namespace rfcorr;
 
 namespace {
 
-spectral::Spectrum spectrum_of(const mesh::TriMesh& m, const std::string& name) {
+spectral::Spectrum spectrum_of(const mesh::TriMesh& m, const std::string& name, int k = 10) {
   spectral::SpectrumOptions o;
-  o.num_eigenpairs = 10;
+  o.num_eigenpairs = k;
   return spectral::compute_spectrum(m, o, name);
 }
 
@@ -68,4 +69,34 @@ TEST_CASE("a cut shape may be a part, a whole one and a point cloud are not", "[
   CHECK_FALSE(api::may_be_part(cloud, sphere, 0.1, &extra));
   CHECK(extra == 0);
   CHECK_FALSE(api::may_be_part(cap, cloud, 0.1));
+}
+
+TEST_CASE("ZoomOut is partial for a map that covers a part of a surface, never for a point cloud", "[api]") {
+  // The map sends every vertex above z = 0 to the nearest vertex below it: its image is about half of the
+  // shape, as a part's would be.
+  auto onto_lower_part = [](const mesh::TriMesh& m) {
+    std::vector<int> lower, map(size_t(m.num_vertices()));
+    for (int v = 0; v < m.num_vertices(); ++v)
+      if (m.V(v, 2) < 0) lower.push_back(v);
+    for (int v = 0; v < m.num_vertices(); ++v) {
+      int best = lower.front();
+      for (int u : lower)
+        if ((m.V.row(u) - m.V.row(v)).squaredNorm() < (m.V.row(best) - m.V.row(v)).squaredNorm()) best = u;
+      map[size_t(v)] = best;
+    }
+    return map;
+  };
+  fmap::ZoomOutOptions o;
+  o.k_start = 10;
+  o.k_end = 20;
+  o.num_samples = 0;
+  const spectral::Spectrum sphere = spectrum_of(test::icosphere(3), "sphere.off", 30);
+  const api::ZoomOutMap on_mesh = api::zoomout_map(sphere, sphere, onto_lower_part(sphere.mesh), o, nullptr);
+  CHECK(on_mesh.C.cols() == 20);
+  CHECK(on_mesh.C.rows() < 20);
+  const spectral::Spectrum cloud = spectrum_of(test::fibonacci_sphere(1500), "cloud.ply", 30);
+  REQUIRE(cloud.point_cloud());
+  const api::ZoomOutMap on_cloud = api::zoomout_map(cloud, cloud, onto_lower_part(cloud.mesh), o, nullptr);
+  CHECK(on_cloud.C.rows() == 20);
+  CHECK(on_cloud.C.cols() == 20);
 }
