@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "io/artifact.hpp"
 #include "geodesic/point_index.hpp"
+#include "io/artifact.hpp"
 #include "io/output.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/orient.hpp"
@@ -112,7 +112,6 @@ LaplacianProblem point_cloud_problem(const mesh::TriMesh& cloud, const SpectrumO
   return p;
 }
 
-
 // The components of the operator's graph (the pattern of W) holding less than `min_share` of its mass; the
 // largest is kept whatever its share.
 struct SmallComponents {
@@ -174,7 +173,8 @@ LaplacianProblem without_small_components(const LaplacianProblem& p, const Small
     const int col = small.kept_index[size_t(v)];
     if (col < 0) continue;
     r.mass(col) = p.mass(v);
-    for (SparseMatrix::InnerIterator it(p.W, v); it; ++it) entries.emplace_back(small.kept_index[size_t(it.row())], col, it.value());
+    for (SparseMatrix::InnerIterator it(p.W, v); it; ++it)
+      entries.emplace_back(small.kept_index[size_t(it.row())], col, it.value());
   }
   r.W.resize(m, m);
   r.W.setFromTriplets(entries.begin(), entries.end());
@@ -206,6 +206,7 @@ Eigen::MatrixXd with_small_components(const Eigen::MatrixXd& kept, const Laplaci
   }
   return all;
 }
+
 }  // namespace
 
 void check_residual(double residual, const std::string& name) {
