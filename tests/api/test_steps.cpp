@@ -2,6 +2,7 @@
 
 #include "api/chain.hpp"
 #include "api/steps.hpp"
+#include "discretise/variants.hpp"
 #include "mesh/geometry.hpp"
 #include "spectral/spectral_test_util.hpp"
 
@@ -15,26 +16,12 @@ spectral::Spectrum spectrum_of(const mesh::TriMesh& m, const std::string& name, 
   return spectral::compute_spectrum(m, o, name);
 }
 
-// The faces of `m` whose corners all lie below the plane z = `height`, the vertices kept (unused ones dropped).
+// The faces of `m` whose corners all lie below the plane z = `height` (one piece on a sphere).
 mesh::TriMesh cut_below(const mesh::TriMesh& m, double height) {
-  std::vector<int> faces, index(size_t(m.num_vertices()), -1);
-  int used = 0;
-  for (int f = 0; f < m.num_faces(); ++f) {
-    bool below = true;
-    for (int j = 0; j < 3; ++j) below = below && m.V(m.F(f, j), 2) < height;
-    if (!below) continue;
-    faces.push_back(f);
-    for (int j = 0; j < 3; ++j)
-      if (index[size_t(m.F(f, j))] < 0) index[size_t(m.F(f, j))] = used++;
-  }
-  mesh::TriMesh cut;
-  cut.V.resize(used, 3);
-  for (int v = 0; v < m.num_vertices(); ++v)
-    if (index[size_t(v)] >= 0) cut.V.row(index[size_t(v)]) = m.V.row(v);
-  cut.F.resize(Eigen::Index(faces.size()), 3);
-  for (size_t i = 0; i < faces.size(); ++i)
-    for (int j = 0; j < 3; ++j) cut.F(Eigen::Index(i), j) = index[size_t(m.F(faces[i], j))];
-  return cut;
+  std::vector<char> keep(size_t(m.num_faces()));
+  for (int f = 0; f < m.num_faces(); ++f)
+    keep[size_t(f)] = m.V(m.F(f, 0), 2) < height && m.V(m.F(f, 1), 2) < height && m.V(m.F(f, 2), 2) < height;
+  return experiments::discretise::keep_largest_part(m, keep).mesh;
 }
 
 }  // namespace
