@@ -1,4 +1,6 @@
 // rfcorr-refine: ZoomOut refinement of a point map (Melzi et al. 2019), beyond the paper.
+#include <algorithm>
+
 #include "api/chain.hpp"
 #include "api/steps.hpp"
 #include "eval/inputs.hpp"
@@ -96,7 +98,8 @@ int main(int argc, char** argv) {
     refined.C = std::move(zoomed.C);
     refined.confidence =
         api::point_map_confidence(M, R, refined.map, options.confidence, "refine", test + " -> " + reference + ": the refined map");
-    log::info("ZoomOut " + std::to_string(options.k_start) + " -> " + std::to_string(options.k_end) + " in " +
+    log::info("ZoomOut " + std::to_string(std::min(options.k_start, zoomed.k_end)) + " -> " +
+              std::to_string(zoomed.k_end) + " in " +
               std::to_string(total.seconds()) + " s");
     std::vector<std::string> inputs = {test, reference, map_file};
     if (!sym_file.empty()) inputs.push_back(sym_file);

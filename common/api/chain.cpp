@@ -66,6 +66,7 @@ ZoomOutMap zoomout_map(const spectral::Spectrum& M, const spectral::Spectrum& R,
   // The share a map's image covers of a point cloud's local triangles (or of a surface, from a cloud) says
   // nothing of parts: 75% on FAUST_r's pairs of clouds, whose maps are whole.
   if (M.point_cloud() || R.point_cloud()) used.partial_below = 0;
+  z.k_end = std::min({used.k_end, M.num_eigenpairs(), R.num_eigenpairs()});
   z.map = fmap::zoomout(start, M.eigenvectors, M.mass, R.eigenvectors, used, &z.C, &R.mesh);
   if (sym && options.orientation_at != fmap::OrientationAt::kBefore)
     z.after = decide_side(z.map, M, R, *sym, options.orientation, "after ZoomOut");

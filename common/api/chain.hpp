@@ -70,6 +70,7 @@ struct ZoomOutMap {
   std::vector<int> map;              ///< M -> R
   Eigen::MatrixXd C;                 ///< the last pull-back functional map
   fmap::SideDecision before, after;  ///< the side decisions (when a symmetry map was given)
+  int k_end = 0;                     ///< the last spectral size (refine.k_end, capped by the spectra)
 };
 
 /// rfcorr-refine: ZoomOut from a map M -> R, with the side decided before and/or after it

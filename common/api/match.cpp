@@ -140,7 +140,8 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   r.side_before_zoomout = zoomed.before;
   r.side_after_zoomout = zoomed.after;
   r.seconds_zoomout = zoom.seconds();
-  log::info("ZoomOut " + std::to_string(o.refine.k_start) + " -> " + std::to_string(o.refine.k_end) + " in " +
+  log::info("ZoomOut " + std::to_string(std::min(o.refine.k_start, zoomed.k_end)) + " -> " +
+            std::to_string(zoomed.k_end) + " in " +
             seconds_text(r.seconds_zoomout));
   r.map = r.map_zoomout;
   return confident(o.refine.confidence, "refine");

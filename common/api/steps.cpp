@@ -29,8 +29,12 @@ spectral::Spectrum stored_spectrum(const mesh::TriMesh& mesh, const spectral::Sp
 }
 
 wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOptions& options, const std::string& name) {
-  const Eigen::VectorXi ks = wks::resolve_k_values(options, spectrum.num_eigenpairs(), spectrum.num_components, name);
-  const wks::EnergyGrid grid = wks::resolve_energy_grid(options, spectrum.eigenvalues, spectrum.num_components);
+  const int K = options.num_eigenpairs > 0 ? std::min(options.num_eigenpairs, spectrum.num_eigenpairs())
+                                           : spectrum.num_eigenpairs();
+  const Eigen::VectorXd eigenvalues = spectrum.eigenvalues.head(K);
+  const Eigen::MatrixXd eigenvectors = spectrum.eigenvectors.leftCols(K);
+  const Eigen::VectorXi ks = wks::resolve_k_values(options, K, spectrum.num_components, name);
+  const wks::EnergyGrid grid = wks::resolve_energy_grid(options, eigenvalues, spectrum.num_components);
   const auto pairs = wks::resolve_orientation_pairs(options, int(grid.energies.size()));
   const double rows = double(ks.size()) * double(grid.energies.size()) + double(pairs.rows());
   // The eigenvectors' rows, not the mesh's: a spectrum given as bare eigenpairs (rfcorr.wks) has no mesh.
@@ -40,8 +44,8 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
                             " energies + " + std::to_string(pairs.rows()) + " orientation rows, x " +
                             std::to_string(spectrum.eigenvectors.rows()) + " vertices, float32)",
                         "wks.num_energies, wks.k_values or wks.orientation_energies");
-  wks::WksTable table = wks::compute_wks_table(spectrum.eigenvalues, spectrum.eigenvectors, spectrum.num_components,
-                                               grid, ks, options.normalisation);
+  wks::WksTable table =
+      wks::compute_wks_table(eigenvalues, eigenvectors, spectrum.num_components, grid, ks, options.normalisation);
   // Without faces (a spectrum given as bare eigenpairs, e.g. rfcorr.wks in Python) there is no orientation.
   if (pairs.rows() == 0 || spectrum.mesh.num_faces() == 0) return table;
   const int ik = table.num_k() - 1;  // the standard WKS: every eigenpair
@@ -54,9 +58,9 @@ wks::WksTable wks_table(const spectral::Spectrum& spectrum, const wks::WksOption
     functions.col(Eigen::Index(c)) = wks::per_energy_row(table, table.feature_index(ik, energies[c]), name).cast<double>();
   for (Eigen::Index j = 0; j < pairs.size(); ++j)
     columns.data()[j] = int(std::lower_bound(energies.begin(), energies.end(), pairs.data()[j]) - energies.begin());
-  const int smoothing = std::min(options.orientation_smoothing, spectrum.num_eigenpairs());
+  const int smoothing = std::min(options.orientation_smoothing, K);
   const Eigen::MatrixXd orientation =
-      fmap::pseudo_scalar_rows(spectrum.mesh, functions, columns, spectrum.eigenvectors, spectrum.mass, smoothing);
+      fmap::pseudo_scalar_rows(spectrum.mesh, functions, columns, eigenvectors, spectrum.mass, smoothing);
   table.values.conservativeResize(table.num_wks_features() + pairs.rows(), Eigen::NoChange);
   table.values.bottomRows(pairs.rows()) = orientation.cast<float>();
   table.orientation_pairs = pairs;

@@ -38,7 +38,7 @@ void round_as_stored(spectral::Spectrum& spectrum);
 
 /// The WKS table rfcorr-wks computes from a spectrum.
 /// @param[in] spectrum  e.g. from stored_spectrum or spectral::read_spectrum
-/// @param[in] options   the "wks" section
+/// @param[in] options   the "wks" section (the descriptors use the spectrum's first wks.num_eigenpairs)
 /// @param[in] name      the spectrum's name, for messages about k values that do not fit it
 /// @throws UsageError naming the key for options out of range or a table above the output size limit
 ///         (io::check_output_size), InputError for k values beyond the spectrum

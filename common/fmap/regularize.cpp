@@ -1,5 +1,6 @@
 #include "fmap/regularize.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fmap/least_squares.hpp"
@@ -10,7 +11,8 @@
 namespace rfcorr::fmap {
 
 void RegularizeOptions::declare(config::OptionSet& s) {
-  s.add("num_eigenpairs", &num_eigenpairs, "size k of the functional map (0 = all eigenpairs of the spectra)")
+  s.add("num_eigenpairs", &num_eigenpairs,
+        "size k of the functional map: the spectra's first k eigenpairs (fewer if they hold fewer; 0 = all)")
       .at_least(0);
   // mu < 0 would make I + mu D_p W D_p^T indefinite: the solve of Eq. 16 needs it positive definite.
   s.add("match_weight", &match_weight,
@@ -80,10 +82,7 @@ RegularizedMap regularize(const Eigen::MatrixXd& C_pred, const Basis& phi_M, con
                           const mesh::TriMesh* mesh_R, double distance_scale_M) {
   config::validate("fmap", o, "regularisation");
   const int available = int(std::min({C_pred.rows(), C_pred.cols(), phi_M.cols(), phi_R.cols()}));
-  const int k = o.num_eigenpairs > 0 ? o.num_eigenpairs : available;
-  if (k > available)
-    throw InputError("fmap.num_eigenpairs = " + std::to_string(k) + " but only " + std::to_string(available) +
-                     " eigenpairs are available");
+  const int k = o.num_eigenpairs > 0 ? std::min(o.num_eigenpairs, available) : available;
   if (p.size() != q.size() || p.size() != w.size()) throw Error(ExitCode::kInternal, "regularize: match lists differ in length");
   const NearestMethod nearest = o.nearest;
   RegularizedMap r;

@@ -27,7 +27,9 @@ inline const config::EnumNames<LandmarkFunction>& landmark_function_names() {
 
 /// The "fmap" config section.
 struct RegularizeOptions {
-  int num_eigenpairs = 0;      ///< size k of the functional map (0 = every eigenpair of the spectra)
+  /// Size k of the functional map (fewer if the spectra hold fewer; 0 = all): spectra computed with more
+  /// eigenpairs for ZoomOut leave Eq. 16 as it was.
+  int num_eigenpairs = 100;
   /// mu of Eq. 16. The paper's mu = 1 acts on distances in its shapes' own units (TOSCA: sqrt(area) of a few
   /// hundred); on unit-area shapes the same balance needs a mu of that order (measured: docs/regularisation.md).
   double match_weight = 100.0;

@@ -24,6 +24,9 @@ namespace rfcorr::wks {
 struct WksOptions {
   int num_energies = 100;
   double variance = 6;
+  /// The descriptors are built from the spectrum's first eigenpairs only: the spectra hold more for ZoomOut,
+  /// and a table's meaning must not depend on how many were computed.
+  int num_eigenpairs = 100;
   std::vector<int> k_values = {5, 9, 17, 30, 54, 99};
   /// One grid for every shape, so that a feature (e, k) means the same on all of them (the forest compares
   /// them across shapes). Unit-area shapes have lambda_99 ~ 4 pi 99 (Weyl; log 7.1 measured on TOSCA) and
@@ -41,8 +44,12 @@ struct WksOptions {
     s.add("num_energies", &num_energies, "energies e of the grid (Aubry: 100)").at_least(2);
     s.add("variance", &variance, "sigma = variance x the log-energy spacing (Aubry's wks_variance: 6)")
         .above(0);
+    s.add("num_eigenpairs", &num_eigenpairs,
+          "eigenpairs of the spectrum the descriptors use, the first ones (0 = all; fewer if the spectrum holds "
+          "fewer)")
+        .at_least(0);
     s.add("k_values", &k_values,
-          "eigenpair counts k of the table, each in 1..#eigenpairs-1; k = #eigenpairs-1 (the standard WKS) "
+          "eigenpair counts k of the table, each in 1..K-1 (K: the eigenpairs used); k = K-1 (the standard WKS) "
           "is always added")
         .at_least(1);
     s.add("log_energy_range", &log_energy_range,

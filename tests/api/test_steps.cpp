@@ -87,3 +87,27 @@ TEST_CASE("ZoomOut is partial for a map that covers a part of a surface, never f
   CHECK(on_cloud.C.rows() == 20);
   CHECK(on_cloud.C.cols() == 20);
 }
+
+TEST_CASE("the descriptors use the spectrum's first wks.num_eigenpairs, however many it holds", "[api]") {
+  const spectral::Spectrum more = spectrum_of(test::icosphere(3), "sphere.off", 60);
+  spectral::Spectrum fewer = more;  // the same eigenpairs, cut to the first 30
+  fewer.eigenvalues = more.eigenvalues.head(30).eval();
+  fewer.eigenvectors = more.eigenvectors.leftCols(30).eval();
+  wks::WksOptions o;
+  o.k_values = {5, 9, 17};
+  o.num_eigenpairs = 30;
+  const wks::WksTable a = api::wks_table(more, o, "more.h5"), b = api::wks_table(fewer, o, "fewer.h5");
+  CHECK(a.k_values == (Eigen::VectorXi(4) << 5, 9, 17, 29).finished());
+  CHECK(a.k_values == b.k_values);
+  CHECK(a.orientation_smoothing == b.orientation_smoothing);
+  REQUIRE(a.values.rows() == b.values.rows());
+  CHECK((a.values - b.values).cwiseAbs().maxCoeff() == 0.0f);
+
+  // 0 = every eigenpair, and a count above the spectrum's takes them all: the standard WKS's k is then 59.
+  o.num_eigenpairs = 0;
+  CHECK(api::wks_table(more, o, "more.h5").k_values(3) == 59);
+  o.num_eigenpairs = 100;
+  const wks::WksTable all = api::wks_table(more, o, "more.h5");
+  CHECK(all.k_values(3) == 59);
+  CHECK((all.values - a.values).cwiseAbs().maxCoeff() > 0.0f);
+}

@@ -6,6 +6,7 @@
 #include "fmap/functional_map.hpp"
 #include "fmap/least_squares.hpp"
 #include "fmap/nearest.hpp"
+#include "fmap/regularize.hpp"
 
 using namespace rfcorr::fmap;
 
@@ -126,4 +127,25 @@ TEST_CASE("k nearest neighbours agree between backends and with a sort of all di
       }
     }
   }
+}
+
+TEST_CASE("fmap.num_eigenpairs takes the bases' first k, fewer when they hold fewer", "[fmap]") {
+  const int n = 300;
+  const Basis phi_M = random_basis(n, 40, 11), phi_R = random_basis(n, 40, 12);
+  const Eigen::VectorXd mass = Eigen::VectorXd::Constant(n, 1.0 / n);
+  Eigen::MatrixXd C_pred = Eigen::MatrixXd::Identity(40, 40);
+  C_pred(1, 2) = C_pred(2, 1) = 0.3;
+  RegularizeOptions o;
+  o.pred_map = true;
+  o.num_eigenpairs = 20;
+  // Bases of 40 and their first 20 columns give the same map: the eigenpairs past k play no part.
+  const RegularizedMap wide = regularize(C_pred, phi_M, mass, phi_R, mass, {}, {}, {}, nullptr, nullptr, o);
+  const RegularizedMap narrow = regularize(C_pred.topLeftCorner(20, 20), phi_M.leftCols(20), mass,
+                                           phi_R.leftCols(20), mass, {}, {}, {}, nullptr, nullptr, o);
+  CHECK(wide.C_reg.rows() == 20);
+  CHECK(wide.map_reg == narrow.map_reg);
+  CHECK(wide.map_pred == narrow.map_pred);
+  // Asked for more than the bases hold: all of them (the default 100 on spectra of 40 eigenpairs).
+  o.num_eigenpairs = 100;
+  CHECK(regularize(C_pred, phi_M, mass, phi_R, mass, {}, {}, {}, nullptr, nullptr, o).C_reg.rows() == 40);
 }
