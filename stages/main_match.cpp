@@ -290,6 +290,8 @@ int main(int argc, char** argv) {
       if (r.side_decided_zoomout) {
         io::write_attr(w.root(), "orientation_zoomout_before", r.side_after_zoomout.score_before);
         io::write_attr(w.root(), "orientation_zoomout_after", r.side_after_zoomout.score_after);
+        io::write_attr(w.root(), "orientation_retried", int64_t(r.side_retried_zoomout));
+        io::write_attr(w.root(), "orientation_took_local", int64_t(r.side_local_zoomout));
       }
       fmap::write_confidence(w.root(), r.confidence);
       fmap::write_map_target(w.root(), reference.spectrum.mesh);

@@ -92,12 +92,16 @@ int main(int argc, char** argv) {
     if (!sym_file.empty() && options.orientation.mode != fmap::OrientationMode::kNone)
       sym = eval::read_trusted_symmetry(sym_file, R.num_vertices(), options.orientation.max_symmetry_residual);
     const bool orient = !sym.empty();
-    api::ZoomOutMap zoomed = api::zoomout_map(M, R, std::move(T), options, orient ? &sym : nullptr);
+    api::RefinedZoomOut result = api::refine_map(M, R, T, options, orient ? &sym : nullptr);
+    api::ZoomOutMap& zoomed = result.zoomed;
     fmap::RefinedMap refined;
     refined.map = std::move(zoomed.map);
     refined.C = std::move(zoomed.C);
-    refined.confidence =
-        api::point_map_confidence(M, R, refined.map, options.confidence, "refine", test + " -> " + reference + ": the refined map");
+    refined.confidence = result.confidence;
+    api::report_confidence(refined.confidence, options.confidence, "refine",
+                           test + " -> " + reference + ": the refined map");
+    refined.retried = result.retried;
+    refined.took_local = result.took_local;
     log::info("ZoomOut " + std::to_string(std::min(options.k_start, zoomed.k_end)) + " -> " +
               std::to_string(zoomed.k_end) + " in " +
               std::to_string(total.seconds()) + " s");

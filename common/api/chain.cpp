@@ -1,6 +1,7 @@
 #include "api/chain.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "api/steps.hpp"
 #include "util/error.hpp"
@@ -71,6 +72,34 @@ ZoomOutMap zoomout_map(const spectral::Spectrum& M, const spectral::Spectrum& R,
   if (sym && options.orientation_at != fmap::OrientationAt::kBefore)
     z.after = decide_side(z.map, M, R, *sym, options.orientation, "after ZoomOut");
   return z;
+}
+
+RefinedZoomOut refine_map(const spectral::Spectrum& M, const spectral::Spectrum& R, const std::vector<int>& start,
+                          const fmap::ZoomOutOptions& options, const std::vector<int>* sym,
+                          const geodesic::DistanceSolver* heat_M, const geodesic::DistanceSolver* heat_R) {
+  RefinedZoomOut r;
+  r.zoomed = zoomout_map(M, R, start, options, sym);
+  r.confidence = measure_point_map_confidence(M, R, r.zoomed.map, options.confidence, heat_M, heat_R);
+  if (!sym || !options.orientation_retry || options.orientation.mode != fmap::OrientationMode::kGlobal ||
+      r.confidence.value >= 1)
+    return r;
+  fmap::ZoomOutOptions local = options;
+  local.orientation.mode = fmap::OrientationMode::kLocal;
+  ZoomOutMap other = zoomout_map(M, R, start, local, sym);
+  const fmap::MapConfidence c = measure_point_map_confidence(M, R, other.map, options.confidence, heat_M, heat_R);
+  r.retried = true;
+  r.took_local = c.value > r.confidence.value;
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "ZoomOut with the side decided vertex by vertex (refine.orientation_retry): confidence %.3f "
+                "against %.3f, %s",
+                c.value, r.confidence.value, r.took_local ? "kept" : "not kept");
+  log::info(text);
+  if (r.took_local) {
+    r.zoomed = std::move(other);
+    r.confidence = c;
+  }
+  return r;
 }
 
 UnsupervisedMap unsupervised_map(const spectral::Spectrum& M, const spectral::Spectrum& R, const wks::WksTable& wks_M,

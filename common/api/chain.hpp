@@ -82,6 +82,27 @@ struct ZoomOutMap {
 ZoomOutMap zoomout_map(const spectral::Spectrum& M, const spectral::Spectrum& R, std::vector<int> start,
                        const fmap::ZoomOutOptions& options, const std::vector<int>* sym);
 
+/// What refine_map gives.
+struct RefinedZoomOut {
+  ZoomOutMap zoomed;               ///< the map kept, with its side decisions
+  fmap::MapConfidence confidence;  ///< of zoomed.map, measured and not yet reported (report_confidence)
+  bool retried = false;            ///< ZoomOut ran again with the local side decision (refine.orientation_retry)
+  bool took_local = false;         ///< ... and its map, of higher confidence, was kept
+};
+
+/// rfcorr-refine's map: zoomout_map and its map's confidence; with refine.orientation_retry, a global side
+/// decision and a confidence below 1, zoomout_map again with the local side decision, keeping the map of
+/// higher confidence (the first on a tie).
+/// @param[in] M, R     the spectra of the test shape and of the reference
+/// @param[in] start    the map to refine
+/// @param[in] options  the "refine" section
+/// @param[in] sym      R's symmetry map, or null: no side decision and no retry
+/// @param[in] heat_M, heat_R  heat-method solvers for the confidence, when the caller has them
+RefinedZoomOut refine_map(const spectral::Spectrum& M, const spectral::Spectrum& R, const std::vector<int>& start,
+                          const fmap::ZoomOutOptions& options, const std::vector<int>* sym,
+                          const geodesic::DistanceSolver* heat_M = nullptr,
+                          const geodesic::DistanceSolver* heat_R = nullptr);
+
 /// What unsupervised_map gives.
 struct UnsupervisedMap {
   Eigen::MatrixXd C;     ///< the descriptor functional map C_MR (k x k)

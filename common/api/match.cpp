@@ -134,7 +134,11 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
   // rfcorr-refine --sym: the side before and/or after ZoomOut, as refine.orientation_at says.
   const std::vector<int>* sym = usable_symmetry(symmetry, o.refine.orientation, r);
   r.side_decided_zoomout = sym != nullptr;
-  ZoomOutMap zoomed = zoomout_map(problem.M, problem.R, r.map_regularized, o.refine, sym);
+  RefinedZoomOut refined =
+      refine_map(problem.M, problem.R, r.map_regularized, o.refine, sym, solvers.M.get(), solvers.R.get());
+  ZoomOutMap& zoomed = refined.zoomed;
+  r.side_retried_zoomout = refined.retried;
+  r.side_local_zoomout = refined.took_local;
   r.map_zoomout = std::move(zoomed.map);
   r.C_zoomout = std::move(zoomed.C);
   r.side_before_zoomout = zoomed.before;
@@ -144,7 +148,9 @@ MatchResult match_to_reference(const match::MatchingProblem& problem, MatchMetho
             std::to_string(zoomed.k_end) + " in " +
             seconds_text(r.seconds_zoomout));
   r.map = r.map_zoomout;
-  return confident(o.refine.confidence, "refine");
+  r.confidence = refined.confidence;
+  report_confidence(r.confidence, o.refine.confidence, "refine", what);
+  return r;
 }
 
 std::vector<std::string> map_output_names(const std::vector<std::string>& test_paths) {

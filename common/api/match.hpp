@@ -82,6 +82,8 @@ struct MatchResult {
   bool side_decided_zoomout = false; ///< ... and of the map around ZoomOut (rfcorr-refine --sym)
   fmap::SideDecision side;           ///< rfcorr-fmap's decision on the regularised map
   fmap::SideDecision side_before_zoomout, side_after_zoomout;  ///< rfcorr-refine's (refine.orientation_at)
+  bool side_retried_zoomout = false;  ///< ZoomOut ran again with the local side decision (refine.orientation_retry)
+  bool side_local_zoomout = false;    ///< ... and that map was kept
   std::vector<std::string> warnings; ///< why a given symmetry map was not used (also logged as warnings)
   double seconds_matching = 0, seconds_regularization = 0, seconds_zoomout = 0;
 };

@@ -75,11 +75,10 @@ bool may_be_part(const spectral::Spectrum& M, const spectral::Spectrum& R, doubl
   return !cloud && longer > boundary;
 }
 
-fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
-                                         const std::vector<int>& T, const fmap::ConfidenceOptions& options,
-                                         const std::string& section, const std::string& what,
-                                         const geodesic::DistanceSolver* heat_M,
-                                         const geodesic::DistanceSolver* heat_R) {
+fmap::MapConfidence measure_point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
+                                                 const std::vector<int>& T, const fmap::ConfidenceOptions& options,
+                                                 const geodesic::DistanceSolver* heat_M,
+                                                 const geodesic::DistanceSolver* heat_R) {
   // The heat method whatever geodesics.method says: 2 x 64 sources need no exact distances, and it runs on
   // point clouds' local triangles and on degenerate meshes alike. The caller's solvers when they are heat.
   std::unique_ptr<geodesic::DistanceSolver> own_M, own_R;
@@ -96,6 +95,11 @@ fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spec
   fmap::MapConfidence c =
       fmap::map_confidence(M.mesh, M.eigenvectors, M.mass, solver_M, R.mesh, solver_R, T, {}, used);
   c.flagged = c.value < options.warn_below;
+  return c;
+}
+
+void report_confidence(const fmap::MapConfidence& c, const fmap::ConfidenceOptions& options,
+                       const std::string& section, const std::string& what) {
   log::info(what + ": " + fmap::describe(c));
   if (c.flagged) {
     char threshold[32];
@@ -106,6 +110,15 @@ fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spec
                                                         : " (parts of it are placed inconsistently)") +
               "; docs/confidence.md says what to try");
   }
+}
+
+fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
+                                         const std::vector<int>& T, const fmap::ConfidenceOptions& options,
+                                         const std::string& section, const std::string& what,
+                                         const geodesic::DistanceSolver* heat_M,
+                                         const geodesic::DistanceSolver* heat_R) {
+  const fmap::MapConfidence c = measure_point_map_confidence(M, R, T, options, heat_M, heat_R);
+  report_confidence(c, options, section, what);
   return c;
 }
 

@@ -68,6 +68,17 @@ fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spec
                                          const geodesic::DistanceSolver* heat_M = nullptr,
                                          const geodesic::DistanceSolver* heat_R = nullptr);
 
+/// point_map_confidence without the messages (its `flagged` set all the same), for a caller that compares
+/// candidate maps before it reports the one it keeps (report_confidence).
+fmap::MapConfidence measure_point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
+                                                 const std::vector<int>& T, const fmap::ConfidenceOptions& options,
+                                                 const geodesic::DistanceSolver* heat_M = nullptr,
+                                                 const geodesic::DistanceSolver* heat_R = nullptr);
+
+/// The messages of point_map_confidence for a confidence already measured.
+void report_confidence(const fmap::MapConfidence& c, const fmap::ConfidenceOptions& options,
+                       const std::string& section, const std::string& what);
+
 /// The farthest point samples rfcorr-fps computes (Euclidean or geodesic, as options.metric says).
 /// @param[in] mesh     the mesh (rfcorr-match and the pipelines sample the spectrum's unit-area mesh)
 /// @param[in] options  the "fps" section

@@ -84,6 +84,8 @@ void write_refined_map(const io::Group& root, const RefinedMap& r) {
     io::write_attr(root, "orientation_after", r.after.score_after);
     io::write_attr(root, "orientation_mirrored_area_before", r.before.mirrored_area);
     io::write_attr(root, "orientation_mirrored_area_after", r.after.mirrored_area);
+    io::write_attr(root, "orientation_retried", int64_t(r.retried));
+    io::write_attr(root, "orientation_took_local", int64_t(r.took_local));
   }
   write_confidence(root, r.confidence);
   io::write_attr(root, "seconds_total", r.seconds_total);

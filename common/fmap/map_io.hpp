@@ -63,6 +63,8 @@ struct RefinedMap {
   bool oriented = false;  ///< the side was decided (a symmetry map was given, refine.orientation not none)
   SideDecision before, after;  ///< the decisions before and after ZoomOut (zero when not taken)
   MapConfidence confidence;    ///< of `map`
+  bool retried = false;        ///< refined again with the local side decision (refine.orientation_retry)
+  bool took_local = false;     ///< ... and that map kept
   double seconds_total = 0;
 };
 

@@ -47,6 +47,9 @@ void ZoomOutOptions::declare(config::OptionSet& s) {
         "(docs/regularisation.md); 0 = plain ZoomOut")
       .at_least(0.0);
   orientation.declare(s, "");
+  s.add("orientation_retry", &orientation_retry,
+        "with orientation = global and a symmetry map: when the refined map's confidence is below 1, refine again "
+        "with orientation = local and keep the map of higher confidence");
   s.add_enum("orientation_at", &orientation_at, orientation_at_names(),
              "where rfcorr-refine decides the side (with --sym): before ZoomOut, after it, or both");
   confidence.declare(s);

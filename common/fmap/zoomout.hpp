@@ -42,6 +42,10 @@ struct ZoomOutOptions {
   int k_start = 20;  ///< first spectral size
   int k_end = 100;   ///< last spectral size (at most the number of eigenpairs)
   int step = 5;      ///< increase of k per iteration
+  /// With orientation = global and a symmetry map, a refined map the confidence does not fully trust is
+  /// refined again with orientation = local, and the map of higher confidence is kept: a region left on the
+  /// mirror side comes back where the whole-map decision cannot move it (docs/orientation.md, section 4).
+  bool orientation_retry = true;
   NearestMethod nearest = NearestMethod::kAuto;  ///< nearest-neighbour backend: auto (exact), kdtree, brute or surface
   FinalNearest final_nearest = FinalNearest::kSurface;
   int num_samples = 8000;  ///< vertices of each shape the intermediate steps use (0 or >= |V|: all)

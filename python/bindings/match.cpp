@@ -134,6 +134,9 @@ py::object match_shapes(py::handle test_h, py::handle reference_h, const PyFores
   d["seconds"] = py::dict("matching"_a = r.seconds_matching, "regularization"_a = r.seconds_regularization,
                           "zoomout"_a = r.seconds_zoomout);
   d["side_decided"] = r.side_decided || r.side_decided_zoomout;
+  // refine.orientation_retry: ZoomOut ran again with the side decided vertex by vertex, and its map was kept.
+  d["side_retried"] = r.side_retried_zoomout;
+  d["side_local"] = r.side_local_zoomout;
   // The reference's symmetry map the side was decided with: evaluate(..., symmetry=d["sym"]) scores it.
   d["sym"] = sym.map.empty() ? py::object(py::none()) : py::object(to_numpy(sym.map));
   d["config"] = py::module_::import("json").attr("loads")(sections.resolved().dump());

@@ -140,7 +140,8 @@ def match(test, reference, forest, method="regularized", reference_labels=None, 
 
     Returns the point map M -> R: an int32 array with one vertex of R per vertex of M (``T[m]`` is the image
     of test vertex m). With ``return_details``, a dict with every map (map_forest, map_regularized,
-    map_zoomout, ...), the samples, the matches, the functional maps, ``side_decided`` and ``sym`` (the
+    map_zoomout, ...), the samples, the matches, the functional maps, ``side_decided``, ``side_retried`` and
+    ``side_local`` (ZoomOut ran again with the side decided vertex by vertex, and that map was kept), ``sym`` (the
     reference's symmetry map used, for ``evaluate(..., symmetry=...)``; None without one): a ``MatchResult``.
     """
     result = _core.match(test, reference, forest, method=method, reference_labels=reference_labels,

@@ -111,3 +111,48 @@ TEST_CASE("the descriptors use the spectrum's first wks.num_eigenpairs, however 
   CHECK(all.k_values(3) == 59);
   CHECK((all.values - a.values).cwiseAbs().maxCoeff() > 0.0f);
 }
+
+TEST_CASE("refine_map refines again with the side decided vertex by vertex when the confidence is below 1, "
+          "and keeps the map of higher confidence", "[api]") {
+  std::vector<int> sym;
+  const spectral::Spectrum s = spectrum_of(test::lopsided_sphere(3, sym), "lopsided.off", 40);
+  std::vector<int> identity(sym.size()), limb(sym.size());
+  for (size_t v = 0; v < sym.size(); ++v) identity[v] = int(v);
+  // A "limb" on the mirror side: the lopsided end's cap mapped to its mirror image.
+  const double top = 0.6 * s.mesh.V.col(1).maxCoeff();
+  for (size_t v = 0; v < sym.size(); ++v) limb[v] = s.mesh.V(Eigen::Index(v), 1) > top ? sym[v] : int(v);
+  auto count_right = [](const std::vector<int>& T) {
+    int n = 0;
+    for (size_t v = 0; v < T.size(); ++v) n += T[v] == int(v);
+    return n;
+  };
+  fmap::ZoomOutOptions o;
+  o.k_start = 10;
+  o.k_end = 30;
+  o.num_samples = 0;
+  o.keep_input_within = 10;  // above the shape's size: one step at k_end from the input, which keeps the limb
+
+  o.orientation_retry = false;
+  const api::RefinedZoomOut global = api::refine_map(s, s, limb, o, &sym);
+  CHECK_FALSE(global.retried);
+  REQUIRE(global.confidence.value < 1);
+
+  o.orientation_retry = true;
+  const api::RefinedZoomOut retried = api::refine_map(s, s, limb, o, &sym);
+  INFO("confidence " << global.confidence.value << " -> " << retried.confidence.value << "; right "
+                     << count_right(global.zoomed.map) << " -> " << count_right(retried.zoomed.map) << " of "
+                     << sym.size());
+  CHECK(retried.retried);
+  CHECK(retried.took_local);
+  CHECK(retried.confidence.value > global.confidence.value);
+  CHECK(count_right(retried.zoomed.map) > count_right(global.zoomed.map));
+  fmap::ZoomOutOptions local = o;
+  local.orientation.mode = fmap::OrientationMode::kLocal;
+  CHECK(retried.zoomed.map == api::zoomout_map(s, s, limb, local, &sym).map);
+
+  // A map the confidence trusts fully is not refined again, and without a symmetry map there is no side.
+  const api::RefinedZoomOut right = api::refine_map(s, s, identity, o, &sym);
+  CHECK(right.confidence.value == 1);
+  CHECK_FALSE(right.retried);
+  CHECK_FALSE(api::refine_map(s, s, limb, o, nullptr).retried);
+}

@@ -53,23 +53,6 @@ mesh::TriMesh mirrored(mesh::TriMesh m) {  // x -> -x, faces reversed to stay ou
   for (int f = 0; f < m.num_faces(); ++f) std::swap(m.F(f, 1), m.F(f, 2));
   return m;
 }
-// An icosphere deformed so that x -> -x is its only symmetry: sym(v) is the vertex at the mirror position.
-mesh::TriMesh lopsided_sphere(int level, std::vector<int>& sym) {
-  mesh::TriMesh m = test::icosphere(level);
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    const Eigen::RowVector3d p = m.V.row(v);
-    m.V.row(v) = p.cwiseProduct(Eigen::RowVector3d(1.0, 1.6, 0.8)) * (1 + 0.25 * p.y() + 0.15 * p.z() * p.z() + 0.1 * p.x() * p.x());
-  }
-  sym.assign(size_t(m.num_vertices()), -1);
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    Eigen::RowVector3d q = m.V.row(v);
-    q.x() *= -1;
-    Eigen::Index best;
-    (m.V.rowwise() - q).rowwise().squaredNorm().minCoeff(&best);
-    sym[size_t(v)] = int(best);
-  }
-  return m;
-}
 }  // namespace
 
 TEST_CASE("the orientation operator agrees with finite differences and converges", "[fmap][orientation]") {
@@ -111,7 +94,7 @@ TEST_CASE("the orientation operator is antisymmetric in f, g and changes sign on
 TEST_CASE("the orientation score tells a map from its mirror, and choose_side keeps the right side",
           "[fmap][orientation]") {
   std::vector<int> sym;
-  const mesh::TriMesh m = lopsided_sphere(3, sym);
+  const mesh::TriMesh m = test::lopsided_sphere(3, sym);
   int fixed_points = 0;
   for (size_t v = 0; v < sym.size(); ++v) {
     REQUIRE(sym[sym[v]] == int(v));

@@ -7,6 +7,7 @@
 #include <map>
 #include <random>
 #include <utility>
+#include <vector>
 
 #include "mesh/mesh.hpp"
 #include "spectral/laplacian.hpp"
@@ -165,6 +166,24 @@ inline mesh::TriMesh damaged(const mesh::TriMesh& clean, int split_every, int ze
   for (size_t i = 0; i < V.size(); ++i) m.V.row(Eigen::Index(i)) = V[i];
   m.F.resize(Eigen::Index(F.size()), 3);
   for (size_t i = 0; i < F.size(); ++i) m.F.row(Eigen::Index(i)) = F[i];
+  return m;
+}
+
+/// An icosphere deformed so that x -> -x is its only symmetry: sym(v) is the vertex at the mirror position.
+inline mesh::TriMesh lopsided_sphere(int level, std::vector<int>& sym) {
+  mesh::TriMesh m = test::icosphere(level);
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    const Eigen::RowVector3d p = m.V.row(v);
+    m.V.row(v) = p.cwiseProduct(Eigen::RowVector3d(1.0, 1.6, 0.8)) * (1 + 0.25 * p.y() + 0.15 * p.z() * p.z() + 0.1 * p.x() * p.x());
+  }
+  sym.assign(size_t(m.num_vertices()), -1);
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    Eigen::RowVector3d q = m.V.row(v);
+    q.x() *= -1;
+    Eigen::Index best;
+    (m.V.rowwise() - q).rowwise().squaredNorm().minCoeff(&best);
+    sym[size_t(v)] = int(best);
+  }
   return m;
 }
 
