@@ -77,16 +77,20 @@ ZoomOutMap zoomout_map(const spectral::Spectrum& M, const spectral::Spectrum& R,
 RefinedZoomOut refine_map(const spectral::Spectrum& M, const spectral::Spectrum& R, const std::vector<int>& start,
                           const fmap::ZoomOutOptions& options, const std::vector<int>* sym,
                           const geodesic::DistanceSolver* heat_M, const geodesic::DistanceSolver* heat_R) {
+  // One pair of solvers for both candidates' confidences.
+  std::unique_ptr<geodesic::DistanceSolver> own_M, own_R;
+  const geodesic::DistanceSolver* solver_M = &confidence_solver(heat_M, M.mesh, own_M);
+  const geodesic::DistanceSolver* solver_R = &confidence_solver(heat_R, R.mesh, own_R);
   RefinedZoomOut r;
   r.zoomed = zoomout_map(M, R, start, options, sym);
-  r.confidence = measure_point_map_confidence(M, R, r.zoomed.map, options.confidence, heat_M, heat_R);
+  r.confidence = measure_point_map_confidence(M, R, r.zoomed.map, options.confidence, solver_M, solver_R);
   if (!sym || !options.orientation_retry || options.orientation.mode != fmap::OrientationMode::kGlobal ||
       r.confidence.value >= 1)
     return r;
   fmap::ZoomOutOptions local = options;
   local.orientation.mode = fmap::OrientationMode::kLocal;
   ZoomOutMap other = zoomout_map(M, R, start, local, sym);
-  const fmap::MapConfidence c = measure_point_map_confidence(M, R, other.map, options.confidence, heat_M, heat_R);
+  const fmap::MapConfidence c = measure_point_map_confidence(M, R, other.map, options.confidence, solver_M, solver_R);
   r.retried = true;
   r.took_local = c.value > r.confidence.value;
   char text[160];

@@ -75,21 +75,22 @@ bool may_be_part(const spectral::Spectrum& M, const spectral::Spectrum& R, doubl
   return !cloud && longer > boundary;
 }
 
+const geodesic::DistanceSolver& confidence_solver(const geodesic::DistanceSolver* given, const mesh::TriMesh& mesh,
+                                                 std::unique_ptr<geodesic::DistanceSolver>& own) {
+  // The heat method whatever geodesics.method says: 2 x 64 sources need no exact distances, and it runs on
+  // point clouds' local triangles and on degenerate meshes alike.
+  if (given && given->method() == geodesic::Method::kHeat) return *given;
+  own = geodesic::make_solver(mesh, geodesic::Method::kHeat);
+  return *own;
+}
+
 fmap::MapConfidence measure_point_map_confidence(const spectral::Spectrum& M, const spectral::Spectrum& R,
                                                  const std::vector<int>& T, const fmap::ConfidenceOptions& options,
                                                  const geodesic::DistanceSolver* heat_M,
                                                  const geodesic::DistanceSolver* heat_R) {
-  // The heat method whatever geodesics.method says: 2 x 64 sources need no exact distances, and it runs on
-  // point clouds' local triangles and on degenerate meshes alike. The caller's solvers when they are heat.
   std::unique_ptr<geodesic::DistanceSolver> own_M, own_R;
-  auto heat = [](const geodesic::DistanceSolver* given, const mesh::TriMesh& mesh,
-                 std::unique_ptr<geodesic::DistanceSolver>& own) -> const geodesic::DistanceSolver& {
-    if (given && given->method() == geodesic::Method::kHeat) return *given;
-    own = geodesic::make_solver(mesh, geodesic::Method::kHeat);
-    return *own;
-  };
-  const geodesic::DistanceSolver& solver_M = heat(heat_M, M.mesh, own_M);
-  const geodesic::DistanceSolver& solver_R = heat(heat_R, R.mesh, own_R);
+  const geodesic::DistanceSolver& solver_M = confidence_solver(heat_M, M.mesh, own_M);
+  const geodesic::DistanceSolver& solver_R = confidence_solver(heat_R, R.mesh, own_R);
   fmap::ConfidenceOptions used = options;
   if (!may_be_part(M, R, options.part_boundary)) used.part_scale_min = 1;
   fmap::MapConfidence c =

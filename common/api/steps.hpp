@@ -7,6 +7,7 @@
 // stages' artifacts bit for bit.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,11 @@ fmap::MapConfidence point_map_confidence(const spectral::Spectrum& M, const spec
                                          const std::string& section, const std::string& what,
                                          const geodesic::DistanceSolver* heat_M = nullptr,
                                          const geodesic::DistanceSolver* heat_R = nullptr);
+
+/// The distance solver the confidence uses on `mesh`: `given` when it is a heat-method solver, otherwise one set
+/// up in `own` (a caller that measures several maps of one pair sets them up once).
+const geodesic::DistanceSolver& confidence_solver(const geodesic::DistanceSolver* given, const mesh::TriMesh& mesh,
+                                                 std::unique_ptr<geodesic::DistanceSolver>& own);
 
 /// point_map_confidence without the messages (its `flagged` set all the same), for a caller that compares
 /// candidate maps before it reports the one it keeps (report_confidence).
